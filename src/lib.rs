@@ -1,0 +1,2 @@
+//! a2c-playground: Advantage Actor-Critic on CartPole-v1 with its own autodiff.
+pub mod error;
