@@ -11,7 +11,7 @@ mod params;
 mod tape;
 
 pub use params::{ParamId, Params};
-pub use tape::{Graph, Tape, Var};
+pub use tape::{log_softmax_column, Graph, Tape, Var};
 
 /// The matrix type of the whole crate: column-major f32.
 pub type Matrix = nalgebra::DMatrix<f32>;
