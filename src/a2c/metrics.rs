@@ -1,0 +1,131 @@
+//! What the learner reports after each update, under the tutorial's names.
+use serde_json::{Map, Value};
+use std::collections::VecDeque;
+
+/// How many finished episodes `mean_reward` and `mean_length` average over.
+pub const RECENT_EPISODES: usize = 100;
+
+/// One update's metrics. Losses are the f32 values the update computed.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Metrics {
+    pub policy_loss: f32,
+    pub value_loss: f32,
+    pub entropy: f32,
+    pub grad_norm: f32,
+    pub total_loss: f32,
+    pub global_step: u64,
+    pub updates: u64,
+    pub episodes: u64,
+    /// Mean return of the last [`RECENT_EPISODES`] finished episodes; none before the first.
+    pub mean_reward: Option<f64>,
+    pub mean_length: Option<f64>,
+    /// Env steps per second of time spent training (pauses do not count).
+    pub fps: f64,
+}
+
+/// A metric's value, for the JSON object and the CSV row.
+enum Number {
+    F32(f32),
+    F64(f64),
+    Int(u64),
+    Missing,
+}
+
+impl Metrics {
+    /// The names, in CSV column order.
+    pub const NAMES: [&'static str; 11] = [
+        "global_step",
+        "updates",
+        "episodes",
+        "mean_reward",
+        "mean_length",
+        "policy_loss",
+        "value_loss",
+        "entropy",
+        "grad_norm",
+        "total_loss",
+        "fps",
+    ];
+
+    fn numbers(&self) -> [Number; 11] {
+        let opt = |v: Option<f64>| v.map_or(Number::Missing, Number::F64);
+        [
+            Number::Int(self.global_step),
+            Number::Int(self.updates),
+            Number::Int(self.episodes),
+            opt(self.mean_reward),
+            opt(self.mean_length),
+            Number::F32(self.policy_loss),
+            Number::F32(self.value_loss),
+            Number::F32(self.entropy),
+            Number::F32(self.grad_norm),
+            Number::F32(self.total_loss),
+            Number::F64(self.fps),
+        ]
+    }
+
+    /// A JSON object; a missing mean is `null`, and an f32 becomes the f64 of the same value.
+    pub fn to_json(&self) -> Value {
+        let mut map = Map::new();
+        for (name, n) in Self::NAMES.iter().zip(self.numbers()) {
+            let v = match n {
+                Number::F32(x) => Value::from(x as f64),
+                Number::F64(x) => Value::from(x),
+                Number::Int(x) => Value::from(x),
+                Number::Missing => Value::Null,
+            };
+            map.insert(name.to_string(), v);
+        }
+        Value::Object(map)
+    }
+
+    pub fn csv_header() -> String {
+        Self::NAMES.join(",")
+    }
+
+    /// One CSV row: each float in its shortest round-trip form, a missing mean left empty.
+    pub fn csv_row(&self) -> String {
+        let cells: Vec<String> = self
+            .numbers()
+            .into_iter()
+            .map(|n| match n {
+                Number::F32(x) => format!("{x}"),
+                Number::F64(x) => format!("{x}"),
+                Number::Int(x) => format!("{x}"),
+                Number::Missing => String::new(),
+            })
+            .collect();
+        cells.join(",")
+    }
+
+    /// Everything but `fps`, which measures the machine rather than the run.
+    pub fn deterministic_part(&self) -> Metrics {
+        Metrics { fps: 0.0, ..self.clone() }
+    }
+}
+
+/// The returns and lengths of the most recent finished episodes.
+#[derive(Clone, Debug, Default)]
+pub struct RecentEpisodes {
+    episodes: VecDeque<(f32, u32)>,
+}
+
+impl RecentEpisodes {
+    pub fn push(&mut self, reward: f32, length: u32) {
+        if self.episodes.len() == RECENT_EPISODES {
+            self.episodes.pop_front();
+        }
+        self.episodes.push_back((reward, length));
+    }
+
+    /// Mean reward and mean length, summed in order, or none before the first episode.
+    pub fn means(&self) -> (Option<f64>, Option<f64>) {
+        if self.episodes.is_empty() {
+            return (None, None);
+        }
+        let n = self.episodes.len() as f64;
+        let reward: f64 = self.episodes.iter().map(|e| e.0 as f64).sum();
+        let length: f64 = self.episodes.iter().map(|e| e.1 as f64).sum();
+        (Some(reward / n), Some(length / n))
+    }
+}

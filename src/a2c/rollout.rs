@@ -1,0 +1,243 @@
+//! Collecting one rollout of `n_steps × n_envs` transitions, and keeping what
+//! the page shows of it (env 0's states, finished episodes' values and rewards).
+use super::gae::{compute_gae, Rollout};
+use crate::autodiff::Tape;
+use crate::categorical;
+use crate::env::VecEnv;
+use crate::error::Result;
+use crate::math;
+use crate::nn::{ActorCritic, N_ACTIONS, OBS_DIM};
+use crate::rng::Rng;
+use std::collections::VecDeque;
+
+/// Preallocated `[n_steps × n_envs]` buffers: step `t` of env `e` at `t·n_envs + e`.
+#[derive(Clone, Debug)]
+pub struct RolloutBuffer {
+    pub n_steps: usize,
+    pub n_envs: usize,
+    /// Observations acted on, 4 floats each: a 4×(n_steps·n_envs) matrix.
+    pub obs: Vec<f32>,
+    pub actions: Vec<usize>,
+    pub rewards: Vec<f32>,
+    pub values: Vec<f32>,
+    pub next_values: Vec<f32>,
+    /// What GAE treats as "no bootstrap": terminated, or done when time-outs count as failures.
+    pub no_bootstrap: Vec<bool>,
+    pub done: Vec<bool>,
+    pub advantages: Vec<f32>,
+    pub returns: Vec<f32>,
+}
+
+impl RolloutBuffer {
+    pub fn new(n_steps: usize, n_envs: usize) -> Self {
+        let n = n_steps * n_envs;
+        RolloutBuffer {
+            n_steps,
+            n_envs,
+            obs: vec![0.0; n * OBS_DIM],
+            actions: vec![0; n],
+            rewards: vec![0.0; n],
+            values: vec![0.0; n],
+            next_values: vec![0.0; n],
+            no_bootstrap: vec![false; n],
+            done: vec![false; n],
+            advantages: vec![0.0; n],
+            returns: vec![0.0; n],
+        }
+    }
+
+    /// Fills `advantages` and `returns` from the collected rollout.
+    pub fn compute_gae(&mut self, gamma: f32, gae_lambda: f32) -> Result<()> {
+        let rollout = Rollout {
+            n_envs: self.n_envs,
+            rewards: &self.rewards,
+            values: &self.values,
+            next_values: &self.next_values,
+            terminated: &self.no_bootstrap,
+            done: &self.done,
+        };
+        compute_gae(&rollout, gamma, gae_lambda, &mut self.advantages, &mut self.returns)
+    }
+}
+
+/// Width of one row of [`Env0Trace`]: x, ẋ, θ, θ̇, π(left), π(right), V, flag.
+/// (The page's worker reads rows of this width; keep the two in step.)
+pub const TRACE_WIDTH: usize = 8;
+
+/// One episode, finished, as the value-vs-return scatter needs it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct FinishedEpisode {
+    pub values: Vec<f32>,
+    pub rewards: Vec<f32>,
+    /// Ended by the time limit: its return is censored.
+    pub truncated: bool,
+}
+
+/// How many finished episodes are kept for the page between two reads.
+pub const KEPT_EPISODES: usize = 64;
+
+/// What the page sees of training: env 0's last rollout and recent episodes.
+#[derive(Clone, Debug, Default)]
+pub struct Observers {
+    /// `n_steps` rows of [`TRACE_WIDTH`] for env 0; the flag is 0 (the episode
+    /// goes on), 1 (this step terminated it) or 2 (the time limit truncated it).
+    pub env0_trace: Vec<f32>,
+    running: Vec<FinishedEpisode>,
+    pub finished: VecDeque<FinishedEpisode>,
+}
+
+impl Observers {
+    fn new(n_envs: usize, n_steps: usize) -> Self {
+        Observers {
+            env0_trace: vec![0.0; n_steps * TRACE_WIDTH],
+            running: vec![FinishedEpisode::default(); n_envs],
+            finished: VecDeque::new(),
+        }
+    }
+
+    fn record(&mut self, env: usize, value: f32, reward: f32, done: bool, truncated: bool) {
+        let ep = &mut self.running[env];
+        ep.values.push(value);
+        ep.rewards.push(reward);
+        if done {
+            let mut ep = std::mem::take(ep);
+            ep.truncated = truncated;
+            if self.finished.len() == KEPT_EPISODES {
+                self.finished.pop_front();
+            }
+            self.finished.push_back(ep);
+        }
+    }
+}
+
+/// Finished episodes of the rollout, in the order they ended.
+pub struct EpisodeEnd {
+    pub reward: f32,
+    pub length: u32,
+}
+
+/// The acting side of the learner: envs, the action sampler and a tape for
+/// batches of `n_envs`.
+#[derive(Clone, Debug)]
+pub struct Collector {
+    pub envs: VecEnv,
+    rng: Rng,
+    tape: Tape,
+    bootstrap_truncated: bool,
+    pub observers: Observers,
+    actions: Vec<u32>,
+    scratch_values: Vec<f32>,
+}
+
+impl Collector {
+    pub fn new(n_envs: usize, n_steps: usize, seed: u64, bootstrap_truncated: bool) -> Result<Self> {
+        let mut envs = VecEnv::new(n_envs, seed)?;
+        envs.reset();
+        Ok(Collector {
+            envs,
+            // Stream 2 of the seed samples actions (stream 1 initialises the network).
+            rng: Rng::new(seed, 2),
+            tape: Tape::new(),
+            bootstrap_truncated,
+            observers: Observers::new(n_envs, n_steps),
+            actions: vec![0; n_envs],
+            scratch_values: vec![0.0; n_envs],
+        })
+    }
+
+    /// Runs π in every env for `buf.n_steps` steps, filling the buffer
+    /// (advantages and returns excepted) and calling `on_episode` for every
+    /// episode that ends.
+    pub fn collect(
+        &mut self,
+        net: &ActorCritic,
+        buf: &mut RolloutBuffer,
+        mut on_episode: impl FnMut(EpisodeEnd),
+    ) -> Result<()> {
+        let n = buf.n_envs;
+        for t in 0..buf.n_steps {
+            let rows = t * n..(t + 1) * n;
+            let obs = &mut buf.obs[t * n * OBS_DIM..(t + 1) * n * OBS_DIM];
+            obs.copy_from_slice(self.envs.observations());
+            let state0 = self.envs.state(0)?;
+            {
+                let mut g = self.tape.graph(&net.params);
+                let x = g.input(OBS_DIM, n, obs);
+                let (logits, values) = net.record(&mut g, x);
+                let logp = g.log_softmax(logits);
+                let logp = g.value(logp).as_slice();
+                buf.values[rows.clone()].copy_from_slice(g.value(values).as_slice());
+                for e in 0..n {
+                    let a = categorical::sample(&logp[e * N_ACTIONS..(e + 1) * N_ACTIONS], &mut self.rng);
+                    buf.actions[t * n + e] = a;
+                    self.actions[e] = a as u32;
+                }
+                let row = &mut self.observers.env0_trace[t * TRACE_WIDTH..(t + 1) * TRACE_WIDTH];
+                for (r, s) in row.iter_mut().zip(state0) {
+                    *r = s as f32;
+                }
+                row[4] = math::exp_f32(logp[0]);
+                row[5] = math::exp_f32(logp[1]);
+                row[6] = buf.values[t * n];
+            }
+            self.envs.step(&self.actions)?;
+            let mut any_truncated = false;
+            for e in 0..n {
+                let i = t * n + e;
+                let (terminated, truncated) = (self.envs.terminated()[e], self.envs.truncated()[e]);
+                let done = terminated || truncated;
+                buf.rewards[i] = self.envs.rewards()[e];
+                buf.done[i] = done;
+                buf.no_bootstrap[i] = terminated || (truncated && !self.bootstrap_truncated);
+                any_truncated |= done && !buf.no_bootstrap[i];
+                self.observers.record(e, buf.values[i], buf.rewards[i], done, truncated && !terminated);
+                if done {
+                    on_episode(EpisodeEnd {
+                        reward: self.envs.episode_returns()[e],
+                        length: self.envs.episode_lengths()[e],
+                    });
+                }
+            }
+            self.observers.env0_trace[t * TRACE_WIDTH + 7] = match (buf.done[t * n], self.envs.terminated()[0]) {
+                (false, _) => 0.0,
+                (true, true) => 1.0,
+                (true, false) => 2.0,
+            };
+            if any_truncated {
+                // A time-out bootstraps from V of the episode's final observation,
+                // never of the reset one the env now shows.
+                self.values_of(net, true);
+                for e in 0..n {
+                    let i = t * n + e;
+                    if buf.done[i] && !buf.no_bootstrap[i] {
+                        buf.next_values[i] = self.scratch_values[e];
+                    }
+                }
+            }
+        }
+        // V(s_{t+1}) of a step that did not end its episode is V of the next step's observation.
+        for i in 0..(buf.n_steps - 1) * n {
+            if !buf.done[i] {
+                buf.next_values[i] = buf.values[i + n];
+            }
+        }
+        self.values_of(net, false);
+        let last = (buf.n_steps - 1) * n;
+        for e in 0..n {
+            if !buf.done[last + e] {
+                buf.next_values[last + e] = self.scratch_values[e];
+            }
+        }
+        Ok(())
+    }
+
+    /// V of every env's final observations (`finals`) or current ones, into `scratch_values`.
+    fn values_of(&mut self, net: &ActorCritic, finals: bool) {
+        let obs = if finals { self.envs.final_observations() } else { self.envs.observations() };
+        let n = self.envs.num_envs();
+        let mut g = self.tape.graph(&net.params);
+        let x = g.input(OBS_DIM, n, obs);
+        let (_, values) = net.record(&mut g, x);
+        self.scratch_values.copy_from_slice(g.value(values).as_slice());
+    }
+}
