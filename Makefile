@@ -1,0 +1,104 @@
+# The two commands of the README: `make play` and `make test`. Every target
+# first installs whatever it is missing (scripts/ensure-tools.sh).
+
+SHELL := bash
+.SHELLFLAGS := -euo pipefail -c
+# One thing at a time: the machine has two cores and the output stays readable.
+.NOTPARALLEL:
+.DEFAULT_GOAL := help
+
+# cargo install puts wasm-pack and wasm-bindgen here; a fresh shell may not
+# have it on PATH yet.
+export PATH := $(or $(CARGO_HOME),$(HOME)/.cargo)/bin:$(PATH)
+export DEBIAN_FRONTEND := noninteractive
+
+ENSURE := scripts/ensure-tools.sh
+PORT ?= 8000
+
+# The web package is rebuilt only when the Rust sources or the build settings
+# change; its .wasm file stands for the whole package.
+PKG_DIR := www/pkg
+PKG_WASM := $(PKG_DIR)/a2c_playground_bg.wasm
+RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo/config.toml)
+
+# The web app's targets exist once www/package.json does.
+WEB_APP := $(wildcard www/package.json)
+
+# Each target's header says what it does.
+HEADER := @printf '\n==> %s\n'
+
+.PHONY: help play test test-native test-wasm test-web dist bench bench-web clean \
+	tools browser-tools npm-packages
+
+help:
+	@echo "make play       build the wasm package and serve the playground (prints the URL)"
+	@echo "make test       native tests, the same tests in wasm (Node), then the web app's tests"
+	@echo "make dist       static site in www/dist/ (works from any static server or sub-path)"
+	@echo "make bench      native and wasm throughput and learning benchmarks"
+	@echo "make bench-web  the playground's targets in headless Chromium"
+	@echo "make clean      remove www/pkg, www/dist and test artifacts (not cargo's target/)"
+
+tools:
+	$(HEADER) "Checking tools (installing what is missing)"
+	@$(ENSURE) wasm
+
+browser-tools:
+	@$(ENSURE) browser
+
+npm-packages: $(PKG_WASM)
+	@$(ENSURE) npm
+
+$(PKG_WASM): $(RUST_INPUTS) | tools
+	$(HEADER) "Building the wasm package (release) into $(PKG_DIR)/"
+	wasm-pack build --release --target web --out-dir $(PKG_DIR)
+	@touch $@
+
+play: $(PKG_WASM)
+ifneq ($(WEB_APP),)
+	@$(ENSURE) npm
+	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
+	npm --prefix www run dev
+else
+	$(HEADER) "Serving www/ at http://localhost:$(PORT)/ (Ctrl-C stops it)"
+	python3 -m http.server --directory www $(PORT)
+endif
+
+test: test-native test-wasm $(if $(WEB_APP),test-web)
+
+test-native: | tools
+	$(HEADER) "Native tests: cargo test"
+	cargo test
+
+test-wasm: | tools
+	$(HEADER) "The same tests compiled to wasm, run in Node: wasm-pack test --node"
+	wasm-pack test --node
+
+test-web: dist browser-tools
+	$(HEADER) "Web app unit tests (Node's test runner): npm --prefix www test"
+	npm --prefix www test
+	$(HEADER) "Browser tests (headless Chromium via playwright-core) against www/dist/"
+	npm --prefix www run test:browser
+
+ifneq ($(WEB_APP),)
+dist: npm-packages
+	$(HEADER) "Building the static site into www/dist/"
+	npm --prefix www run build
+else
+dist:
+	@echo "make dist: www/package.json is missing, so there is no web app to build yet" >&2; exit 1
+endif
+
+bench:
+	$(HEADER) "Benchmarks: cargo run --release --bin bench"
+	@cargo metadata --no-deps --format-version 1 | python3 -c \
+	  'import json,sys; sys.exit(0 if any(t["name"] == "bench" and "bin" in t["kind"] for p in json.load(sys.stdin)["packages"] for t in p["targets"]) else 1)' || \
+	  { echo "make bench: the crate has no binary named 'bench' (src/bin/bench.rs) yet" >&2; exit 1; }
+	cargo run --release --bin bench
+
+bench-web: dist browser-tools
+	$(HEADER) "Playground benchmarks in headless Chromium: npm --prefix www run bench"
+	npm --prefix www run bench
+
+clean:
+	$(HEADER) "Removing www/pkg, www/dist and test artifacts (cargo clean removes Rust's build cache)"
+	rm -rf $(PKG_DIR) www/dist test-results www/test-results

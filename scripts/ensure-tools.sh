@@ -1,0 +1,203 @@
+#!/usr/bin/env bash
+# Installs what building and testing need, and only what is missing, so that
+# `make play` and `make test` work on a fresh Debian machine (as root). Where it
+# cannot install something it stops and says exactly what to install by hand.
+#
+#   scripts/ensure-tools.sh wasm      wasm32 target, wasm-pack, wasm-bindgen-cli, binaryen, node
+#   scripts/ensure-tools.sh browser   Chromium and ChromeDriver (browser tests)
+#   scripts/ensure-tools.sh npm       www/node_modules (npm ci) when missing or stale
+#
+# With no argument it does `wasm`. Several arguments may be given.
+set -euo pipefail
+
+# wasm-pack is pinned so every machine builds the package the same way.
+WASM_PACK_VERSION=0.15.1
+# Vite 8 needs Node 20.19 or newer.
+NODE_MIN_MAJOR=20
+NODE_MIN_MINOR=19
+WASM_TARGET=wasm32-unknown-unknown
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+
+say() { printf '  %s\n' "$*"; }
+installing() { printf '  installing %s...\n' "$*"; }
+die() {
+  printf '\nensure-tools: %s\n' "$1" >&2
+  shift
+  for line in "$@"; do printf '    %s\n' "$line" >&2; done
+  exit 1
+}
+
+# Prints the version a command reports (the first x.y.z in `CMD --version`), or nothing.
+version_of() {
+  command -v "$1" >/dev/null 2>&1 || return 0
+  "$1" --version 2>/dev/null | grep -oE '[0-9]+\.[0-9]+\.[0-9]+' | head -n 1 || true
+}
+
+APT_UPDATED=0
+# apt_install WHAT PACKAGE...
+apt_install() {
+  local what=$1
+  shift
+  [ "$(id -u)" -eq 0 ] || die "not root, so cannot install $what. Install by hand:" "sudo apt-get install -y $*"
+  command -v apt-get >/dev/null 2>&1 ||
+    die "no apt-get, so cannot install $what. Install by hand with your system's package manager: $*"
+  installing "$what (apt-get)"
+  if [ "$APT_UPDATED" -eq 0 ]; then
+    say "apt-get update"
+    DEBIAN_FRONTEND=noninteractive apt-get update -qq
+    APT_UPDATED=1
+  fi
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" </dev/null
+}
+
+require_cargo() {
+  command -v cargo >/dev/null 2>&1 && command -v rustc >/dev/null 2>&1 ||
+    die "no cargo/rustc on PATH. Install the Rust toolchain by hand with rustup (the installer on the" \
+      "Rust website), run \`rustup default stable\`, put ~/.cargo/bin on PATH, then re-run."
+}
+
+ensure_wasm_target() {
+  local sysroot
+  sysroot="$(rustc --print sysroot)"
+  if [ -d "$sysroot/lib/rustlib/$WASM_TARGET" ]; then
+    say "found Rust target $WASM_TARGET"
+    return
+  fi
+  command -v rustup >/dev/null 2>&1 ||
+    die "the Rust toolchain at $sysroot has no $WASM_TARGET standard library and there is no rustup to add it." \
+      "Install a toolchain through rustup, then: rustup target add $WASM_TARGET"
+  installing "Rust target $WASM_TARGET (rustup target add)"
+  rustup target add "$WASM_TARGET"
+}
+
+ensure_wasm_pack() {
+  local have
+  have="$(version_of wasm-pack)"
+  if [ "$have" = "$WASM_PACK_VERSION" ]; then
+    say "found wasm-pack $have"
+    return
+  fi
+  [ -z "$have" ] || say "found wasm-pack $have, but this project pins $WASM_PACK_VERSION"
+  installing "wasm-pack $WASM_PACK_VERSION (cargo install)"
+  cargo install wasm-pack --version "=$WASM_PACK_VERSION" --locked
+  have="$(version_of wasm-pack)"
+  [ "$have" = "$WASM_PACK_VERSION" ] ||
+    die "installed wasm-pack $WASM_PACK_VERSION, but \`wasm-pack\` on PATH is ${have:-missing} ($(command -v wasm-pack || true))." \
+      "Put ${CARGO_HOME:-$HOME/.cargo}/bin first on PATH or remove the other wasm-pack."
+}
+
+# wasm-pack uses a wasm-bindgen found on PATH only if its version equals the
+# wasm-bindgen crate in Cargo.lock; otherwise it tries to download one, which
+# fails on a machine that reaches only package registries.
+wasm_bindgen_lock_version() {
+  [ -f "$ROOT/Cargo.lock" ] || (cd "$ROOT" && cargo generate-lockfile --quiet)
+  awk '
+    /^\[\[package\]\]/ { in_wb = 0 }
+    /^name = "wasm-bindgen"$/ { in_wb = 1 }
+    in_wb && /^version = / { gsub(/"/, "", $3); print $3; exit }
+  ' "$ROOT/Cargo.lock"
+}
+
+ensure_wasm_bindgen() {
+  local want have runner
+  want="$(wasm_bindgen_lock_version)"
+  [ -n "$want" ] || die "Cargo.lock names no wasm-bindgen package; is wasm-bindgen a dependency in Cargo.toml?"
+  have="$(version_of wasm-bindgen)"
+  runner="$(version_of wasm-bindgen-test-runner)"
+  if [ "$have" = "$want" ] && [ "$runner" = "$want" ]; then
+    say "found wasm-bindgen-cli $have (matches Cargo.lock)"
+    return
+  fi
+  [ -z "$have" ] || say "found wasm-bindgen $have, but Cargo.lock has $want"
+  installing "wasm-bindgen-cli $want (cargo install)"
+  # --locked first, for the exact dependency set upstream shipped. That lock
+  # file can name a version the registry no longer serves (webpki-roots 1.0.11
+  # for 0.2.130), and then only freshly resolved dependencies install at all.
+  if ! cargo install wasm-bindgen-cli --version "=$want" --locked; then
+    say "the locked install failed; retrying with freshly resolved dependencies"
+    cargo install wasm-bindgen-cli --version "=$want"
+  fi
+  have="$(version_of wasm-bindgen)"
+  [ "$have" = "$want" ] ||
+    die "installed wasm-bindgen-cli $want, but \`wasm-bindgen\` on PATH is ${have:-missing} ($(command -v wasm-bindgen || true))." \
+      "Put ${CARGO_HOME:-$HOME/.cargo}/bin first on PATH or remove the other wasm-bindgen."
+}
+
+ensure_binaryen() {
+  if command -v wasm-opt >/dev/null 2>&1; then
+    say "found wasm-opt ($(wasm-opt --version))"
+    return
+  fi
+  apt_install "binaryen for wasm-opt" binaryen
+}
+
+ensure_node() {
+  local v major minor
+  v="$(version_of node)"
+  [ -n "$v" ] && command -v npm >/dev/null 2>&1 ||
+    die "no node/npm on PATH. Install Node.js $NODE_MIN_MAJOR.$NODE_MIN_MINOR or newer with npm by hand" \
+      "(Debian 12's own nodejs package is too old for Vite 8)."
+  IFS=. read -r major minor _ <<<"$v"
+  if [ "$major" -lt "$NODE_MIN_MAJOR" ] || { [ "$major" -eq "$NODE_MIN_MAJOR" ] && [ "$minor" -lt "$NODE_MIN_MINOR" ]; }; then
+    die "Node.js $v is too old: Vite 8 needs $NODE_MIN_MAJOR.$NODE_MIN_MINOR or newer. Install a newer Node.js by hand."
+  fi
+  say "found node $v, npm $(npm --version)"
+}
+
+ensure_browser() {
+  if command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1; then
+    say "found $(chromium --version 2>/dev/null | head -n 1)"
+    return
+  fi
+  # Debian's Chromium: the browser tests drive it through playwright-core with
+  # executablePath /usr/bin/chromium, since Playwright's own browser download
+  # cannot be fetched here.
+  apt_install "chromium and chromium-driver" chromium chromium-driver
+}
+
+ensure_npm_packages() {
+  local www="$ROOT/www"
+  if [ ! -f "$www/package.json" ]; then
+    say "no www/package.json yet; no Node packages to install"
+    return
+  fi
+  [ -f "$www/package-lock.json" ] ||
+    die "www/package-lock.json is missing; npm ci needs it. Run \`npm --prefix www install\` and commit the lock file."
+  ensure_node
+  # npm writes node_modules/.package-lock.json on every install, so it tells
+  # whether node_modules is older than the lock file.
+  if [ -f "$www/node_modules/.package-lock.json" ] &&
+    [ ! "$www/package-lock.json" -nt "$www/node_modules/.package-lock.json" ]; then
+    say "found www/node_modules (up to date with package-lock.json)"
+    return
+  fi
+  installing "Node packages (npm ci in www/)"
+  npm --prefix "$www" ci --no-audit --no-fund
+}
+
+[ $# -gt 0 ] || set -- wasm
+for part in "$@"; do
+  case "$part" in
+    wasm)
+      printf 'Checking the Rust/wasm tools...\n'
+      require_cargo
+      ensure_wasm_target
+      ensure_wasm_pack
+      ensure_wasm_bindgen
+      ensure_binaryen
+      # `wasm-pack test --node` runs the wasm tests in Node.
+      ensure_node
+      ;;
+    browser)
+      printf 'Checking the browser for browser tests...\n'
+      ensure_browser
+      ;;
+    npm)
+      printf 'Checking the Node packages of www/...\n'
+      ensure_npm_packages
+      ;;
+    *) die "unknown part '$part'; accepted: wasm, browser, npm" ;;
+  esac
+done
