@@ -1,2 +1,4 @@
 //! a2c-playground: Advantage Actor-Critic on CartPole-v1 with its own autodiff.
 pub mod error;
+pub mod optim;
+pub mod a2c;

@@ -1,0 +1,686 @@
+//! The one validated configuration of a training run, shared by the JS API,
+//! the command line and the page.
+//!
+//! [`FIELDS`] is the single description of every key: its type, range and
+//! one-line doc drive validation, error messages and the page's form. The
+//! structs derive serde only to move between JSON and Rust; a test checks the
+//! table and the structs list the same keys.
+//!
+//! Parsing starts from a base (the `preset` key, or the tutorial's defaults),
+//! checks every given key against the table, overlays it, and validates the
+//! whole. Hyperparameters are kept as `f64`, exactly as JSON gives them (and
+//! as PyTorch's Python floats are); the learner rounds them to `f32` where it
+//! computes in `f32`, so a value must stay in range after that rounding too.
+use serde::{de::DeserializeOwned, Deserialize, Serialize};
+use serde_json::{Map, Value};
+
+use crate::error::{Error, Result};
+use crate::nn::{Activation, Architecture, NetworkShape};
+
+/// A setting that takes one of a few names. The enums of the network live in
+/// [`crate::nn`], which knows nothing of JSON; this gives them their names.
+pub trait Named: Copy + PartialEq + 'static {
+    /// Every variant, in the order the page lists them.
+    const VARIANTS: &'static [Self];
+    /// The name of each of [`Named::VARIANTS`], index for index.
+    const NAMES: &'static [&'static str];
+
+    fn name(self) -> &'static str {
+        let i = Self::VARIANTS.iter().position(|&v| v == self);
+        i.map_or("", |i| Self::NAMES[i])
+    }
+
+    fn from_name(name: &str) -> Option<Self> {
+        let i = Self::NAMES.iter().position(|&n| n == name)?;
+        Self::VARIANTS.get(i).copied()
+    }
+}
+
+/// The optimiser of the learner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OptimizerKind {
+    /// `torch.optim.Adam`, the tutorial's.
+    Adam,
+    /// `torch.optim.RMSprop`, Stable-Baselines3's A2C default.
+    RmsProp,
+}
+
+impl Named for OptimizerKind {
+    const VARIANTS: &'static [Self] = &[OptimizerKind::Adam, OptimizerKind::RmsProp];
+    const NAMES: &'static [&'static str] = &["adam", "rmsprop"];
+}
+
+impl Named for Architecture {
+    const VARIANTS: &'static [Self] = &[
+        Architecture::Shared,
+        Architecture::Separate,
+        Architecture::Hybrid,
+    ];
+    const NAMES: &'static [&'static str] = &["shared", "separate", "hybrid"];
+}
+
+impl Named for Activation {
+    const VARIANTS: &'static [Self] = &[Activation::Relu, Activation::Tanh];
+    const NAMES: &'static [&'static str] = &["relu", "tanh"];
+}
+
+/// serde glue for [`Named`] fields: a name in JSON, a variant in Rust.
+mod by_name {
+    use super::Named;
+    use serde::{de::Error as _, Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<T: Named, S: Serializer>(value: &T, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(value.name())
+    }
+
+    pub fn deserialize<'de, T: Named, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+        let name = String::deserialize(d)?;
+        T::from_name(&name).ok_or_else(|| D::Error::custom(format!("unknown name \"{name}\"")))
+    }
+}
+
+/// The keys of a network alone: what the JS `Network` accepts.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct NetworkConfig {
+    #[serde(with = "by_name")]
+    pub architecture: Architecture,
+    pub hidden_dim: usize,
+    pub shared_dim: usize,
+    pub separate_dim: usize,
+    #[serde(with = "by_name")]
+    pub activation: Activation,
+    /// Seeds the initial weights; in a [`Config`] it seeds the whole run.
+    pub seed: u64,
+}
+
+/// Every setting of a training run. [`Config::default`] is the tutorial's
+/// (the `seed` preset); see [`FIELDS`] for each key's meaning and range.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Config {
+    pub n_envs: usize,
+    pub n_steps: usize,
+    pub gamma: f64,
+    pub gae_lambda: f64,
+    pub value_coef: f64,
+    pub entropy_coef: f64,
+    pub max_grad_norm: f64,
+    pub lr: f64,
+    #[serde(with = "by_name")]
+    pub optimizer: OptimizerKind,
+    pub adam_eps: f64,
+    pub rmsprop_alpha: f64,
+    pub rmsprop_eps: f64,
+    pub normalize_advantage: bool,
+    /// With `false` the trainer passes `done` as `terminated` to GAE.
+    pub bootstrap_truncated: bool,
+    /// The network keys (and `seed`), flat in JSON like every other key.
+    #[serde(flatten)]
+    pub network: NetworkConfig,
+}
+
+/// The values a key accepts.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Kind {
+    /// An integral number from `min` to `max` inclusive.
+    Int {
+        min: u64,
+        max: u64,
+    },
+    /// A number from `min` (excluded when `min_exclusive`) to `max` inclusive.
+    Float {
+        min: f64,
+        max: f64,
+        min_exclusive: bool,
+    },
+    Bool,
+    /// One of the listed strings.
+    Choice(&'static [&'static str]),
+}
+
+/// One key of the configuration, as the page and the error messages show it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Field {
+    pub name: &'static str,
+    pub kind: Kind,
+    /// Also a key of [`NetworkConfig`], accepted by the JS `Network`.
+    pub network: bool,
+    pub doc: &'static str,
+}
+
+/// Coefficients and the clipping norm have no natural upper bound; they only
+/// have to stay finite once the learner rounds them to `f32`.
+const F32_LIMIT: f64 = f32::MAX as f64;
+
+/// The largest integer a JS number holds exactly, so a seed survives the page.
+const MAX_SEED: u64 = (1 << 53) - 1;
+
+/// n_envs × n_steps transitions are one batch; beyond this the activations of
+/// a 1024-wide network would not fit in wasm's memory.
+pub const MAX_BATCH: usize = 16_384;
+
+const fn field(name: &'static str, kind: Kind, network: bool, doc: &'static str) -> Field {
+    Field {
+        name,
+        kind,
+        network,
+        doc,
+    }
+}
+
+const fn unit(min_exclusive: bool) -> Kind {
+    Kind::Float {
+        min: 0.0,
+        max: 1.0,
+        min_exclusive,
+    }
+}
+
+const fn non_negative(min_exclusive: bool) -> Kind {
+    Kind::Float {
+        min: 0.0,
+        max: F32_LIMIT,
+        min_exclusive,
+    }
+}
+
+const WIDTH: Kind = Kind::Int { min: 1, max: 1024 };
+
+/// Every key, in the order the page shows them.
+#[rustfmt::skip]
+pub const FIELDS: &[Field] = &[
+    field("n_envs", Kind::Int { min: 1, max: 256 }, false,
+        "CartPole copies stepped in lockstep; an update learns from n_envs × n_steps transitions."),
+    field("n_steps", Kind::Int { min: 1, max: 2048 }, false,
+        "Steps collected in every environment before each update."),
+    field("gamma", unit(false), false,
+        "Discount factor γ: how much a reward one step later is worth."),
+    field("gae_lambda", unit(false), false,
+        "GAE λ: 0 gives the one-step TD advantage, 1 the discounted return minus V."),
+    field("value_coef", non_negative(false), false,
+        "c1, the weight of the value loss MSE(V, R) in the total loss."),
+    field("entropy_coef", non_negative(false), false,
+        "c2, the weight of the entropy bonus that keeps the policy exploring."),
+    field("max_grad_norm", non_negative(true), false,
+        "Gradients are scaled down to at most this global L2 norm; a huge value means no clipping."),
+    field("lr", unit(true), false,
+        "Learning rate of the optimiser."),
+    field("optimizer", Kind::Choice(OptimizerKind::NAMES), false,
+        "adam (the tutorial's) or rmsprop (Stable-Baselines3's A2C)."),
+    field("adam_eps", unit(true), false,
+        "Adam's ε, added to the denominator for numerical stability."),
+    field("rmsprop_alpha", unit(false), false,
+        "RMSprop's smoothing constant for the running average of squared gradients."),
+    field("rmsprop_eps", unit(true), false,
+        "RMSprop's ε, added to the denominator for numerical stability."),
+    field("normalize_advantage", Kind::Bool, false,
+        "Rescale each batch's advantages to mean 0 and standard deviation 1, as the tutorial does."),
+    field("bootstrap_truncated", Kind::Bool, false,
+        "At the 500-step time limit, bootstrap from V of the final observation; off treats it as a failure, as the tutorial does."),
+    field("architecture", Kind::Choice(Architecture::NAMES), true,
+        "shared trunk with two heads, separate actor and critic networks, or hybrid (shared encoder, separate layers)."),
+    field("hidden_dim", WIDTH, true,
+        "Width of the hidden layers of the shared and separate networks."),
+    field("shared_dim", WIDTH, true,
+        "Width of the hybrid network's shared encoder."),
+    field("separate_dim", WIDTH, true,
+        "Width of the hybrid network's actor and critic layers."),
+    field("activation", Kind::Choice(Activation::NAMES), true,
+        "Hidden-layer nonlinearity: relu (the tutorial's) or tanh (Stable-Baselines3's)."),
+    field("seed", Kind::Int { min: 0, max: MAX_SEED }, true,
+        "Seeds the weights, the environments and the action sampling: same seed, same run, on every platform."),
+];
+
+/// The key that names a base configuration; the other keys override it.
+const PRESET_KEY: &str = "preset";
+
+const PRESET_NAMES: &[&str] = &["seed", "sb3", "fast"];
+
+/// Every preset name, in the order the page lists them.
+pub fn preset_names() -> &'static [&'static str] {
+    PRESET_NAMES
+}
+
+/// Every key, in the order the page shows them.
+pub fn fields() -> &'static [Field] {
+    FIELDS
+}
+
+/// [`FIELDS`] as JSON for the page: for each key its `name`, `type`
+/// ("integer", "number", "boolean" or "string"), `default`, `accepts` (the
+/// range in words), `min`/`max` (and `min_exclusive`) or `choices`, `network`
+/// and `doc`.
+pub fn fields_json() -> Value {
+    let defaults = Config::default().to_json_value();
+    let describe = |f: &Field| {
+        let mut m = Map::new();
+        m.insert("name".into(), f.name.into());
+        m.insert("default".into(), defaults[f.name].clone());
+        m.insert("accepts".into(), f.kind.describe().into());
+        let type_name = match f.kind {
+            Kind::Int { min, max } => {
+                m.insert("min".into(), min.into());
+                m.insert("max".into(), max.into());
+                "integer"
+            }
+            Kind::Float {
+                min,
+                max,
+                min_exclusive,
+            } => {
+                m.insert("min".into(), min.into());
+                m.insert("max".into(), max.into());
+                m.insert("min_exclusive".into(), min_exclusive.into());
+                "number"
+            }
+            Kind::Bool => "boolean",
+            Kind::Choice(names) => {
+                m.insert("choices".into(), names.to_vec().into());
+                "string"
+            }
+        };
+        m.insert("type".into(), type_name.into());
+        m.insert("network".into(), f.network.into());
+        m.insert("doc".into(), f.doc.into());
+        Value::Object(m)
+    };
+    Value::Array(FIELDS.iter().map(describe).collect())
+}
+
+impl Default for NetworkConfig {
+    /// The tutorial's `ActorCriticNetwork`: shared, 256 wide, ReLU; the
+    /// hybrid widths are issue 2's; the seed is the tutorial's `train_a2c` default.
+    fn default() -> Self {
+        NetworkConfig {
+            architecture: Architecture::Shared,
+            hidden_dim: 256,
+            shared_dim: 128,
+            separate_dim: 64,
+            activation: Activation::Relu,
+            seed: 42,
+        }
+    }
+}
+
+impl Default for Config {
+    /// The tutorial's `A2CAgent` and `train_a2c` defaults: Adam lr 3e-4,
+    /// n_steps 5, 8 envs, γ 0.99, λ 0.95, c1 0.5, c2 0.01, clip 0.5, advantage
+    /// normalisation. `bootstrap_truncated` is on: the tutorial cuts a
+    /// time-out like a failure, which the issue treats as a bug to fix by
+    /// default; set it to false to reproduce the tutorial exactly.
+    fn default() -> Self {
+        Config {
+            n_envs: 8,
+            n_steps: 5,
+            gamma: 0.99,
+            gae_lambda: 0.95,
+            value_coef: 0.5,
+            entropy_coef: 0.01,
+            max_grad_norm: 0.5,
+            lr: 3e-4,
+            optimizer: OptimizerKind::Adam,
+            adam_eps: 1e-8,
+            rmsprop_alpha: 0.99,
+            rmsprop_eps: 1e-5,
+            normalize_advantage: true,
+            bootstrap_truncated: true,
+            network: NetworkConfig::default(),
+        }
+    }
+}
+
+impl Config {
+    /// A named base configuration; see [`preset_names`].
+    ///
+    /// - `seed`: the tutorial's settings, [`Config::default`].
+    /// - `sb3`: Stable-Baselines3's A2C with rl-baselines3-zoo's CartPole-v1
+    ///   settings (`n_envs: 8, ent_coef: 0.0`, the rest SB3 defaults): separate
+    ///   64×64 tanh networks, RMSprop lr 7e-4 (alpha 0.99, eps 1e-5), n_steps
+    ///   5, γ 0.99, λ 1.0, c1 0.5, c2 0.0, clip 0.5, no advantage
+    ///   normalisation; SB3 bootstraps on time-outs, so `bootstrap_truncated` stays on.
+    /// - `fast`: for now the same as `sb3`; it is a placeholder until the
+    ///   learning benchmark tunes it to solve soonest.
+    pub fn preset(name: &str) -> Result<Config> {
+        match name {
+            "seed" => Ok(Config::default()),
+            "sb3" | "fast" => Ok(Config {
+                lr: 7e-4,
+                optimizer: OptimizerKind::RmsProp,
+                rmsprop_alpha: 0.99,
+                rmsprop_eps: 1e-5,
+                gae_lambda: 1.0,
+                entropy_coef: 0.0,
+                normalize_advantage: false,
+                network: NetworkConfig {
+                    architecture: Architecture::Separate,
+                    hidden_dim: 64,
+                    activation: Activation::Tanh,
+                    ..NetworkConfig::default()
+                },
+                ..Config::default()
+            }),
+            _ => Err(Error::new(format!(
+                "{PRESET_KEY} must be {}, got {}{}",
+                one_of(PRESET_NAMES),
+                Value::from(name),
+                suggestion(name, PRESET_NAMES.iter().copied())
+            ))),
+        }
+    }
+
+    /// Parses a JSON object of settings: `preset` (default `seed`) gives the
+    /// base, every other key overrides it.
+    pub fn from_json_value(value: &Value) -> Result<Config> {
+        let given = as_object(value, "config")?;
+        let base = match given.get(PRESET_KEY) {
+            None => Config::default(),
+            Some(Value::String(name)) => Config::preset(name)?,
+            Some(other) => {
+                return Err(Error::new(format!(
+                    "{PRESET_KEY} must be {}, got {other}",
+                    one_of(PRESET_NAMES)
+                )))
+            }
+        }
+        .to_json_map();
+        let settings = given.iter().filter(|(key, _)| *key != PRESET_KEY);
+        let config: Config = overlay(base, settings, |key| {
+            FIELDS.iter().find(|f| f.name == key).ok_or_else(|| {
+                let keys = FIELDS.iter().map(|f| f.name).chain([PRESET_KEY]);
+                unknown_key(key, keys, "")
+            })
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// [`Config::from_json_value`] of JSON text.
+    pub fn from_json_str(text: &str) -> Result<Config> {
+        Config::from_json_value(&parse_json(text, "config")?)
+    }
+
+    /// Every key with its value (no `preset`: the result stands alone), for
+    /// the page and for sharing a run.
+    pub fn to_json_value(&self) -> Value {
+        Value::Object(self.to_json_map())
+    }
+
+    fn to_json_map(&self) -> Map<String, Value> {
+        object_of(self)
+    }
+
+    /// Checks every key's range and the settings that constrain each other;
+    /// for a `Config` built in Rust rather than parsed.
+    pub fn validate(&self) -> Result<()> {
+        check_all(&self.to_json_map(), |_| true)?;
+        let batch = self.n_envs.saturating_mul(self.n_steps);
+        if batch > MAX_BATCH {
+            return Err(Error::new(format!(
+                "n_envs × n_steps (the batch of one update) must be at most {MAX_BATCH}, got {} × {} = {batch}",
+                self.n_envs, self.n_steps
+            )));
+        }
+        Ok(())
+    }
+}
+
+impl NetworkConfig {
+    /// The structure [`crate::nn::ActorCritic::new`] builds, without the seed.
+    pub fn shape(&self) -> NetworkShape {
+        NetworkShape {
+            architecture: self.architecture,
+            hidden_dim: self.hidden_dim,
+            shared_dim: self.shared_dim,
+            separate_dim: self.separate_dim,
+            activation: self.activation,
+        }
+    }
+
+    /// Parses a JSON object of network keys only (see [`FIELDS`], `network`);
+    /// keys left out take the tutorial's values. Trainer keys are rejected,
+    /// so a `Network` never silently ignores a setting.
+    pub fn from_json_value(value: &Value) -> Result<NetworkConfig> {
+        let given = as_object(value, "network config")?;
+        let base = NetworkConfig::default().to_json_map();
+        let network_keys = || FIELDS.iter().filter(|f| f.network).map(|f| f.name);
+        let config: NetworkConfig = overlay(base, given.iter(), |key| {
+            FIELDS
+                .iter()
+                .find(|f| f.network && f.name == key)
+                .ok_or_else(|| {
+                    if key == PRESET_KEY || FIELDS.iter().any(|f| f.name == key) {
+                        Error::new(format!(
+                        "config key \"{key}\" belongs to the trainer; a network accepts only {}",
+                        network_keys().collect::<Vec<_>>().join(", ")
+                    ))
+                    } else {
+                        unknown_key(key, network_keys(), " network")
+                    }
+                })
+        })?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    /// [`NetworkConfig::from_json_value`] of JSON text.
+    pub fn from_json_str(text: &str) -> Result<NetworkConfig> {
+        NetworkConfig::from_json_value(&parse_json(text, "network config")?)
+    }
+
+    /// Every network key with its value.
+    pub fn to_json_value(&self) -> Value {
+        Value::Object(self.to_json_map())
+    }
+
+    fn to_json_map(&self) -> Map<String, Value> {
+        object_of(self)
+    }
+
+    /// Checks every key's range; for a `NetworkConfig` built in Rust.
+    pub fn validate(&self) -> Result<()> {
+        check_all(&self.to_json_map(), |f| f.network)
+    }
+}
+
+impl Kind {
+    /// The accepted values in words, as error messages and the page say them.
+    pub fn describe(&self) -> String {
+        match *self {
+            Kind::Int { min, max } => format!("an integer from {min} to {max}"),
+            Kind::Float {
+                min,
+                max,
+                min_exclusive,
+            } if max == F32_LIMIT => {
+                let op = if min_exclusive { ">" } else { ">=" };
+                format!("a number {op} {} that fits in f32", number_text(min))
+            }
+            Kind::Float {
+                min,
+                max,
+                min_exclusive,
+            } => {
+                let open = if min_exclusive { "(" } else { "[" };
+                format!(
+                    "a number in {open}{}, {}]",
+                    number_text(min),
+                    number_text(max)
+                )
+            }
+            Kind::Bool => "true or false".to_string(),
+            Kind::Choice(names) => one_of(names),
+        }
+    }
+
+    /// The value in canonical form (an integer given as `8.0` becomes `8`),
+    /// or an error naming the key, what it accepts and what it got.
+    fn check(&self, name: &str, value: &Value) -> Result<Value> {
+        let checked = match *self {
+            Kind::Int { min, max } => {
+                let n = value.as_u64().or_else(|| {
+                    value
+                        .as_f64()
+                        .filter(|x| x.fract() == 0.0 && *x >= 0.0 && *x <= max as f64)
+                        .map(|x| x as u64)
+                });
+                n.filter(|n| (min..=max).contains(n)).map(Value::from)
+            }
+            Kind::Float { .. } => value
+                .as_f64()
+                .filter(|&x| self.float_in_range(x) && self.float_in_range(x as f32 as f64))
+                .map(Value::from),
+            Kind::Bool => value.as_bool().map(Value::from),
+            Kind::Choice(names) => value
+                .as_str()
+                .filter(|s| names.contains(s))
+                .map(Value::from),
+        };
+        checked.ok_or_else(|| {
+            let hint = match (self, value) {
+                (Kind::Choice(names), Value::String(s)) => suggestion(s, names.iter().copied()),
+                _ => String::new(),
+            };
+            Error::new(format!(
+                "{name} must be {}, got {value}{hint}",
+                self.describe()
+            ))
+        })
+    }
+
+    fn float_in_range(&self, x: f64) -> bool {
+        match *self {
+            Kind::Float {
+                min,
+                max,
+                min_exclusive,
+            } => {
+                let above_min = if min_exclusive { x > min } else { x >= min };
+                above_min && x <= max
+            }
+            _ => false,
+        }
+    }
+}
+
+/// Checks every key of a serialised config that `select` picks.
+fn check_all(map: &Map<String, Value>, select: impl Fn(&Field) -> bool) -> Result<()> {
+    for field in FIELDS.iter().filter(|f| select(f)) {
+        let value = map.get(field.name).unwrap_or(&Value::Null);
+        field.kind.check(field.name, value)?;
+    }
+    Ok(())
+}
+
+/// Checks each given setting against the field `field_for` finds for its key
+/// (or the error it gives), puts it over `base`, and reads the result.
+fn overlay<'a, T: DeserializeOwned>(
+    mut base: Map<String, Value>,
+    settings: impl Iterator<Item = (&'a String, &'a Value)>,
+    field_for: impl Fn(&str) -> Result<&'static Field>,
+) -> Result<T> {
+    for (key, value) in settings {
+        let field = field_for(key)?;
+        base.insert(key.clone(), field.kind.check(field.name, value)?);
+    }
+    serde_json::from_value(Value::Object(base)).map_err(|e| Error::new(format!("config: {e}")))
+}
+
+/// A config struct as a JSON object; its fields are numbers, booleans and
+/// names, which always serialise.
+fn object_of<T: Serialize>(config: &T) -> Map<String, Value> {
+    match serde_json::to_value(config) {
+        Ok(Value::Object(map)) => map,
+        _ => unreachable!("config structs serialise to objects"),
+    }
+}
+
+fn as_object<'a>(value: &'a Value, what: &str) -> Result<&'a Map<String, Value>> {
+    value.as_object().ok_or_else(|| {
+        Error::new(format!(
+            "{what} must be an object of settings like {{\"lr\": 0.001}}, got {value}"
+        ))
+    })
+}
+
+fn parse_json(text: &str, what: &str) -> Result<Value> {
+    serde_json::from_str(text).map_err(|e| Error::new(format!("{what} is not valid JSON: {e}")))
+}
+
+fn unknown_key<'a>(key: &str, valid: impl Iterator<Item = &'a str> + Clone, what: &str) -> Error {
+    let hint = match nearest(key, valid.clone()) {
+        Some(name) => format!("; did you mean \"{name}\"?"),
+        None => format!("; valid keys: {}", valid.collect::<Vec<_>>().join(", ")),
+    };
+    Error::new(format!(
+        "unknown{what} config key {}{hint}",
+        Value::from(key)
+    ))
+}
+
+/// `; did you mean "x"?` when a valid name is close to `typed`, else nothing.
+fn suggestion<'a>(typed: &str, valid: impl Iterator<Item = &'a str>) -> String {
+    nearest(typed, valid)
+        .map(|name| format!("; did you mean \"{name}\"?"))
+        .unwrap_or_default()
+}
+
+/// The valid name a user most likely meant. Case and `-` are ignored (the
+/// command line writes `gae-lambda`, JS habits give `gaeLambda`); a name that
+/// contains what was typed wins (`lambda` → `gae_lambda`), otherwise the
+/// nearest by edit distance, if that distance is small for the name's length.
+fn nearest<'a>(typed: &str, valid: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+    let typed = typed.to_lowercase().replace('-', "_");
+    let mut containing = None;
+    let mut closest: Option<(usize, &str)> = None;
+    for name in valid {
+        if containing.is_none() && typed.len() >= 3 && name.contains(typed.as_str()) {
+            containing = Some(name);
+        }
+        let d = edit_distance(&typed, name);
+        if closest.is_none_or(|(best, _)| d < best) {
+            closest = Some((d, name));
+        }
+    }
+    let limit = (typed.chars().count() / 3).max(2);
+    containing.or(closest.filter(|&(d, _)| d <= limit).map(|(_, name)| name))
+}
+
+/// Optimal-string-alignment distance: insertions, deletions, substitutions
+/// and swaps of neighbours each cost 1 (`gae_lamda` → `gae_lambda` is 1).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let width = b.len() + 1;
+    let mut d: Vec<usize> = vec![0; (a.len() + 1) * width];
+    for i in 0..=a.len() {
+        for j in 0..=b.len() {
+            d[i * width + j] = if i == 0 || j == 0 {
+                i + j
+            } else {
+                let cost = usize::from(a[i - 1] != b[j - 1]);
+                let mut best = (d[(i - 1) * width + j] + 1)
+                    .min(d[i * width + j - 1] + 1)
+                    .min(d[(i - 1) * width + j - 1] + cost);
+                if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                    best = best.min(d[(i - 2) * width + j - 2] + 1);
+                }
+                best
+            };
+        }
+    }
+    d[a.len() * width + b.len()]
+}
+
+/// `one of "a", "b", "c"`.
+fn one_of(names: &[&str]) -> String {
+    let quoted: Vec<String> = names.iter().map(|n| format!("\"{n}\"")).collect();
+    format!("one of {}", quoted.join(", "))
+}
+
+/// A number as a person writes it: `0`, `1`, `0.5`, `1e-8`.
+fn number_text(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{x:.0}")
+    } else {
+        Value::from(x).to_string()
+    }
+}

@@ -1,0 +1,6 @@
+//! The A2C learner: its validated configuration and the advantage estimate.
+pub mod config;
+pub mod gae;
+pub mod metrics;
+pub mod rollout;
+pub mod trainer;

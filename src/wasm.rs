@@ -1,0 +1,340 @@
+//! Every `#[wasm_bindgen]` export: the JS API.
+//!
+//! Long-lived state stays in Rust behind opaque classes; JS calls coarse
+//! methods (one per update or per frame). Every error crosses as a JS `Error`
+//! whose message names the argument or key and what is accepted. Inputs are
+//! taken as `JsValue` and checked here, so no JS value can reach a panic.
+use crate::a2c::config::{self, Config, NetworkConfig};
+use crate::a2c::trainer::{Batch, Trainer as RustTrainer};
+use crate::autodiff::Tape;
+use crate::env::CartPole as RustCartPole;
+use crate::error::Error;
+use crate::nn::ActorCritic;
+use crate::rng;
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
+use serde_json::Value;
+use wasm_bindgen::prelude::*;
+
+type JsResult<T> = Result<T, JsValue>;
+
+/// Seeds travel as JS numbers, which hold integers exactly up to 2^53 − 1.
+const MAX_SAFE_INTEGER: f64 = 9_007_199_254_740_991.0;
+
+fn js_error(e: Error) -> JsValue {
+    js_sys::Error::new(&e.0).into()
+}
+
+fn err(msg: String) -> JsValue {
+    js_error(Error::new(msg))
+}
+
+/// A JS value as JSON (`undefined` counts as an empty object, so every key takes its default).
+fn to_json(v: &JsValue, what: &str) -> JsResult<Value> {
+    if v.is_undefined() || v.is_null() {
+        return Ok(Value::Object(Default::default()));
+    }
+    if !v.is_object() || Array::is_array(v) {
+        return Err(err(format!("{what}: expected an object of settings, got {}", describe(v))));
+    }
+    let text = js_sys::JSON::stringify(v).map_err(|_| err(format!("{what}: could not be read as JSON")))?;
+    serde_json::from_str(&String::from(text)).map_err(|e| err(format!("{what}: {e}")))
+}
+
+fn from_json(v: &Value) -> JsValue {
+    js_sys::JSON::parse(&v.to_string()).expect("serde_json writes valid JSON")
+}
+
+fn describe(v: &JsValue) -> String {
+    if v.is_undefined() {
+        "undefined".into()
+    } else if let Some(s) = v.as_string() {
+        format!("the string {s:?}")
+    } else {
+        String::from(js_sys::JSON::stringify(v).map(String::from).unwrap_or_else(|_| "a value".into()))
+    }
+}
+
+fn seed_of(v: &JsValue, name: &str) -> JsResult<u64> {
+    match v.as_f64() {
+        Some(x) if x.fract() == 0.0 && (0.0..=MAX_SAFE_INTEGER).contains(&x) => Ok(x as u64),
+        _ => Err(err(format!("{name}: expected an integer from 0 to 2^53 − 1, got {}", describe(v)))),
+    }
+}
+
+/// A Float32Array, Float64Array or array of numbers, as f32s.
+fn numbers(v: &JsValue, name: &str) -> JsResult<Vec<f64>> {
+    if let Some(a) = v.dyn_ref::<Float32Array>() {
+        return Ok(a.to_vec().into_iter().map(f64::from).collect());
+    }
+    if let Some(a) = v.dyn_ref::<Float64Array>() {
+        return Ok(a.to_vec());
+    }
+    if Array::is_array(v) {
+        let a = Array::from(v);
+        return a
+            .iter()
+            .enumerate()
+            .map(|(i, x)| x.as_f64().ok_or_else(|| err(format!("{name}[{i}]: expected a number, got {}", describe(&x)))))
+            .collect();
+    }
+    Err(err(format!("{name}: expected a Float32Array or an array of numbers, got {}", describe(v))))
+}
+
+fn f32s(v: &JsValue, name: &str) -> JsResult<Vec<f32>> {
+    Ok(numbers(v, name)?.into_iter().map(|x| x as f32).collect())
+}
+
+fn set(obj: &Object, key: &str, value: &JsValue) {
+    Reflect::set(obj, &JsValue::from_str(key), value).expect("setting a key on a fresh object");
+}
+
+fn forward_object(probs: &[f32], values: &[f32]) -> JsValue {
+    let obj = Object::new();
+    set(&obj, "probs", &Float32Array::from(probs).into());
+    set(&obj, "values", &Float32Array::from(values).into());
+    obj.into()
+}
+
+/// One Gymnasium-exact CartPole-v1.
+#[wasm_bindgen]
+pub struct CartPole {
+    env: RustCartPole,
+}
+
+#[wasm_bindgen]
+impl CartPole {
+    #[wasm_bindgen(constructor)]
+    pub fn new(seed: JsValue) -> JsResult<CartPole> {
+        Ok(CartPole { env: RustCartPole::new(seed_of(&seed, "seed")?) })
+    }
+
+    /// Starts an episode; the observation as a Float32Array(4).
+    pub fn reset(&mut self) -> Float32Array {
+        Float32Array::from(&self.env.reset()[..])
+    }
+
+    /// `{obs: Float32Array(4), reward, terminated, truncated}`.
+    pub fn step(&mut self, action: JsValue) -> JsResult<JsValue> {
+        let a = match action.as_f64() {
+            Some(x) if x == 0.0 || x == 1.0 => x as u32,
+            _ => return Err(err(format!("action: expected 0 (push left) or 1 (push right), got {}", describe(&action)))),
+        };
+        let step = self.env.step(a).map_err(js_error)?;
+        let obj = Object::new();
+        set(&obj, "obs", &Float32Array::from(&step.obs[..]).into());
+        set(&obj, "reward", &JsValue::from(step.reward));
+        set(&obj, "terminated", &JsValue::from(step.terminated));
+        set(&obj, "truncated", &JsValue::from(step.truncated));
+        Ok(obj.into())
+    }
+
+    /// The float64 state [x, x_dot, theta, theta_dot].
+    pub fn state(&self) -> Float64Array {
+        Float64Array::from(&self.env.state()[..])
+    }
+
+    /// Sets the float64 state and starts a new episode at step 0.
+    #[wasm_bindgen(js_name = setState)]
+    pub fn set_state(&mut self, state: JsValue) -> JsResult<()> {
+        self.env.set_state(&numbers(&state, "state")?).map_err(js_error)
+    }
+}
+
+/// One of the tutorial's actor-critic networks, on its own.
+#[wasm_bindgen]
+pub struct Network {
+    net: ActorCritic,
+    tape: Tape,
+}
+
+#[wasm_bindgen]
+impl Network {
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> JsResult<Network> {
+        let cfg = NetworkConfig::from_json_value(&to_json(&config, "config")?).map_err(js_error)?;
+        let net = ActorCritic::new(cfg.shape(), cfg.seed).map_err(js_error)?;
+        Ok(Network { net, tape: Tape::new() })
+    }
+
+    /// `{probs: Float32Array(N×2), values: Float32Array(N)}` for N×4 observations.
+    pub fn forward(&mut self, obs: JsValue) -> JsResult<JsValue> {
+        let (probs, values) = self.net.forward(&mut self.tape, &f32s(&obs, "obs")?).map_err(js_error)?;
+        Ok(forward_object(&probs, &values))
+    }
+
+    /// The weights as PyTorch-state_dict-shaped JSON.
+    pub fn weights(&self) -> String {
+        self.net.weights_json()
+    }
+
+    /// Loads weights JSON: all or nothing.
+    #[wasm_bindgen(js_name = loadWeights)]
+    pub fn load_weights(&mut self, json: JsValue) -> JsResult<()> {
+        let text = json.as_string().ok_or_else(|| err(format!("weights: expected a JSON string, got {}", describe(&json))))?;
+        self.net.load_weights_json(&text).map_err(js_error)
+    }
+}
+
+/// The A2C learner: envs, network, optimiser.
+#[wasm_bindgen]
+pub struct Trainer {
+    trainer: RustTrainer,
+    tape: Tape,
+}
+
+#[wasm_bindgen]
+impl Trainer {
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue) -> JsResult<Trainer> {
+        let cfg = Config::from_json_value(&to_json(&config, "config")?).map_err(js_error)?;
+        Ok(Trainer { trainer: RustTrainer::new(cfg).map_err(js_error)?, tape: Tape::new() })
+    }
+
+    /// One rollout and one update; the metrics.
+    pub fn update(&mut self) -> JsResult<JsValue> {
+        Ok(from_json(&self.trainer.update().map_err(js_error)?.to_json()))
+    }
+
+    /// Whole updates until at least `env_steps` more env steps are done; the last metrics.
+    pub fn train(&mut self, env_steps: JsValue) -> JsResult<JsValue> {
+        let n = match env_steps.as_f64() {
+            Some(x) if x.fract() == 0.0 && (0.0..=MAX_SAFE_INTEGER).contains(&x) => x as u64,
+            _ => return Err(err(format!("env_steps: expected a whole number ≥ 0, got {}", describe(&env_steps)))),
+        };
+        Ok(from_json(&self.trainer.train(n).map_err(js_error)?.to_json()))
+    }
+
+    pub fn metrics(&self) -> JsValue {
+        from_json(&self.trainer.metrics().to_json())
+    }
+
+    /// The full config in use (every key).
+    pub fn config(&self) -> JsValue {
+        from_json(&self.trainer.config().to_json_value())
+    }
+
+    /// Every finished episode's reward, in order.
+    #[wasm_bindgen(js_name = episodeRewards)]
+    pub fn episode_rewards(&self) -> Float32Array {
+        Float32Array::from(self.trainer.episode_rewards())
+    }
+
+    pub fn forward(&mut self, obs: JsValue) -> JsResult<JsValue> {
+        let obs = f32s(&obs, "obs")?;
+        let (probs, values) = self.trainer.network().forward(&mut self.tape, &obs).map_err(js_error)?;
+        Ok(forward_object(&probs, &values))
+    }
+
+    pub fn weights(&self) -> String {
+        self.trainer.network().weights_json()
+    }
+
+    /// Loads weights JSON (all or nothing) and resets the optimiser's state.
+    #[wasm_bindgen(js_name = loadWeights)]
+    pub fn load_weights(&mut self, json: JsValue) -> JsResult<()> {
+        let text = json.as_string().ok_or_else(|| err(format!("weights: expected a JSON string, got {}", describe(&json))))?;
+        self.trainer.load_weights_json(&text).map_err(js_error)
+    }
+
+    /// Starts afresh with the same config.
+    pub fn reset(&mut self) -> JsResult<()> {
+        self.trainer.reset().map_err(js_error)
+    }
+
+    /// One optimiser step on `{obs, actions, advantages, returns}`; the metrics.
+    #[wasm_bindgen(js_name = updateFromBatch)]
+    pub fn update_from_batch(&mut self, batch: JsValue) -> JsResult<JsValue> {
+        if !batch.is_object() {
+            return Err(err(format!(
+                "batch: expected an object {{obs, actions, advantages, returns}}, got {}",
+                describe(&batch)
+            )));
+        }
+        let field = |name: &str| Reflect::get(&batch, &JsValue::from_str(name)).unwrap_or(JsValue::UNDEFINED);
+        let obs = f32s(&field("obs"), "obs")?;
+        let actions: Vec<usize> = numbers(&field("actions"), "actions")?
+            .into_iter()
+            .enumerate()
+            .map(|(i, a)| {
+                if a == 0.0 || a == 1.0 {
+                    Ok(a as usize)
+                } else {
+                    Err(err(format!("actions[{i}]: must be 0 or 1, got {a}")))
+                }
+            })
+            .collect::<JsResult<_>>()?;
+        let advantages = f32s(&field("advantages"), "advantages")?;
+        let returns = f32s(&field("returns"), "returns")?;
+        let batch = Batch { obs: &obs, actions: &actions, advantages: &advantages, returns: &returns };
+        Ok(from_json(&self.trainer.update_from_batch(&batch).map_err(js_error)?.to_json()))
+    }
+
+    /// Env 0 over the last rollout: n_steps rows of
+    /// [x, x_dot, theta, theta_dot, p_left, p_right, value, flag] (see `rollout::TRACE_WIDTH`).
+    #[wasm_bindgen(js_name = env0Trace)]
+    pub fn env0_trace(&self) -> Float32Array {
+        Float32Array::from(self.trainer.env0_trace())
+    }
+
+    /// The episodes finished since the last call:
+    /// `{values, rewards, lengths, truncated}`, each episode's steps consecutive.
+    #[wasm_bindgen(js_name = takeEpisodes)]
+    pub fn take_episodes(&mut self) -> JsValue {
+        let episodes = self.trainer.take_episodes();
+        let values: Vec<f32> = episodes.iter().flat_map(|e| e.values.iter().copied()).collect();
+        let rewards: Vec<f32> = episodes.iter().flat_map(|e| e.rewards.iter().copied()).collect();
+        let lengths: Vec<u32> = episodes.iter().map(|e| e.values.len() as u32).collect();
+        let truncated: Vec<u8> = episodes.iter().map(|e| e.truncated as u8).collect();
+        let obj = Object::new();
+        set(&obj, "values", &Float32Array::from(&values[..]).into());
+        set(&obj, "rewards", &Float32Array::from(&rewards[..]).into());
+        set(&obj, "lengths", &Uint32Array::from(&lengths[..]).into());
+        set(&obj, "truncated", &Uint8Array::from(&truncated[..]).into());
+        obj.into()
+    }
+
+    /// The float64 state of env `i` (0 is the one the page draws).
+    #[wasm_bindgen(js_name = envState)]
+    pub fn env_state(&self, i: JsValue) -> JsResult<Float64Array> {
+        let i = match i.as_f64() {
+            Some(x) if x.fract() == 0.0 && x >= 0.0 => x as usize,
+            _ => return Err(err(format!("env index: expected a whole number ≥ 0, got {}", describe(&i)))),
+        };
+        Ok(Float64Array::from(&self.trainer.env_state(i).map_err(js_error)?[..]))
+    }
+}
+
+/// Every config field: `{name, type, default, min?, max?, choices?, doc}`.
+#[wasm_bindgen(js_name = configFields)]
+pub fn config_fields() -> JsValue {
+    from_json(&config::fields_json())
+}
+
+/// The full config of a preset ("fast", "seed", "sb3").
+#[wasm_bindgen(js_name = presetConfig)]
+pub fn preset_config(name: JsValue) -> JsResult<JsValue> {
+    let name = name.as_string().ok_or_else(|| {
+        err(format!("preset: expected one of {}, got {}", config::preset_names().join(", "), describe(&name)))
+    })?;
+    Ok(from_json(&Config::preset(&name).map_err(js_error)?.to_json_value()))
+}
+
+/// The full, normalised config for `obj`, or an Error naming the field.
+#[wasm_bindgen(js_name = validateConfig)]
+pub fn validate_config(obj: JsValue) -> JsResult<JsValue> {
+    Ok(from_json(&Config::from_json_value(&to_json(&obj, "config")?).map_err(js_error)?.to_json_value()))
+}
+
+/// A fresh random seed from the system's random source, below 2^53.
+#[wasm_bindgen(js_name = randomSeed)]
+pub fn random_seed() -> JsResult<f64> {
+    Ok((rng::random_seed().map_err(js_error)? & ((1u64 << 53) - 1)) as f64)
+}
+
+/// A panic should never happen; if one does, say where before the trap.
+#[wasm_bindgen(start)]
+pub fn start() {
+    std::panic::set_hook(Box::new(|info| {
+        web_sys::console::error_1(&JsValue::from_str(&format!("a2c-playground panicked: {info}")));
+    }));
+}
