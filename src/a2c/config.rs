@@ -1,7 +1,7 @@
 //! The one validated configuration of a training run, shared by the JS API,
 //! the command line and the page.
 //!
-//! [`FIELDS`] is the single description of every key: its type, range and
+//! [`fields`] is the single description of every key: its type, range and
 //! one-line doc drive validation, error messages and the page's form. The
 //! structs derive serde only to move between JSON and Rust; a test checks the
 //! table and the structs list the same keys.
@@ -94,7 +94,7 @@ pub struct NetworkConfig {
 }
 
 /// Every setting of a training run. [`Config::default`] is the tutorial's
-/// (the `seed` preset); see [`FIELDS`] for each key's meaning and range.
+/// (the `seed` preset); see [`fields`] for each key's meaning and range.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Config {
     pub n_envs: usize,
@@ -187,7 +187,7 @@ const WIDTH: Kind = Kind::Int { min: 1, max: 1024 };
 
 /// Every key, in the order the page shows them.
 #[rustfmt::skip]
-pub const FIELDS: &[Field] = &[
+const FIELDS: &[Field] = &[
     field("n_envs", Kind::Int { min: 1, max: 256 }, false,
         "CartPole copies stepped in lockstep; an update learns from n_envs × n_steps transitions."),
     field("n_steps", Kind::Int { min: 1, max: 2048 }, false,
@@ -245,7 +245,7 @@ pub fn fields() -> &'static [Field] {
     FIELDS
 }
 
-/// [`FIELDS`] as JSON for the page: for each key its `name`, `type`
+/// [`fields`] as JSON for the page: for each key its `name`, `type`
 /// ("integer", "number", "boolean" or "string"), `default`, `accepts` (the
 /// range in words), `min`/`max` (and `min_exclusive`) or `choices`, `network`
 /// and `doc`.
@@ -435,7 +435,7 @@ impl NetworkConfig {
         }
     }
 
-    /// Parses a JSON object of network keys only (see [`FIELDS`], `network`);
+    /// Parses a JSON object of network keys only (see [`fields`], `network`);
     /// keys left out take the tutorial's values. Trainer keys are rejected,
     /// so a `Network` never silently ignores a setting.
     pub fn from_json_value(value: &Value) -> Result<NetworkConfig> {
