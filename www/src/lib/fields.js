@@ -1,0 +1,53 @@
+// Turning the settings form into a config object and attributing the
+// validator's messages to the field they name. configFields() describes each
+// field as {name, type: "int"|"float"|"bool"|"choice", default, min?, max?, choices?, doc}.
+
+// Parses what the user typed for one field. Returns {value} or {error}; the
+// ranges are left to validateConfig so there is one source of truth for them.
+export function parseFieldValue(field, raw) {
+  const { name, type } = field;
+  if (type === 'bool') {
+    if (typeof raw === 'boolean') return { value: raw };
+    if (raw === 'true' || raw === 'false') return { value: raw === 'true' };
+    return { error: `${name} must be true or false, got "${raw}"` };
+  }
+  if (type === 'choice') {
+    if (field.choices.includes(raw)) return { value: raw };
+    return { error: `${name} must be one of ${field.choices.map((c) => `"${c}"`).join(', ')}, got "${raw}"` };
+  }
+  const text = String(raw).trim();
+  if (type === 'int') {
+    if (!/^[+-]?\d+$/.test(text)) return { error: `${name} must be a whole number, got "${text}"` };
+    return { value: Number(text) };
+  }
+  if (type === 'float') {
+    const value = text === '' ? NaN : Number(text);
+    if (!Number.isFinite(value)) return { error: `${name} must be a number, got "${text}"` };
+    return { value };
+  }
+  return { error: `${name} has an unknown field type "${type}"` };
+}
+
+// The longest field name that appears as a whole word in `message`, or null.
+export function fieldNamedIn(message, names) {
+  let best = null;
+  for (const name of names) {
+    const re = new RegExp(`(^|[^A-Za-z0-9_])${name}($|[^A-Za-z0-9_])`);
+    if (re.test(message) && (best === null || name.length > best.length)) best = name;
+  }
+  return best;
+}
+
+// Names of the fields (configFields() entries) whose values differ between
+// two config objects. Floats are compared at f32 precision, which is what the
+// learner keeps: 0.0007 typed in equals the 0.000699999975 it reports.
+export function changedFields(a, b, fields) {
+  const same = (field, x, y) => (field.type === 'float' ? Math.fround(x) === Math.fround(y) : x === y);
+  return fields.filter((f) => !same(f, a[f.name], b[f.name])).map((f) => f.name);
+}
+
+// How a field's value is shown in its input: floats without f32 noise.
+export function formatFieldValue(field, value) {
+  if (field.type === 'float') return String(Number(Number(value).toPrecision(7)));
+  return String(value);
+}

@@ -1,0 +1,182 @@
+// The training curves, all against env steps, drawn with uPlot: each chart
+// is built once and updated in place with setData; the legend shows the
+// values under the cursor.
+
+import uPlot from 'uplot';
+import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../lib/protocol.js';
+import { formatNumber } from '../lib/format.js';
+
+// A policy over two actions has at most ln 2 nats of entropy.
+const MAX_ENTROPY = Math.LN2;
+// CartPole-v1 counts as solved at a 100-episode mean of 475.
+const SOLVED = 475;
+
+const CHARTS = [
+  {
+    id: 'reward', source: 'episodes', yLabel: 'reward',
+    series: [
+      { col: 'reward', label: 'episode', dots: true, color: 'muted' },
+      { col: 'mean100', label: '100-episode mean', color: 'accent' },
+    ],
+    refs: [{ value: SOLVED, label: 'solved (475)' }],
+    range: (u, min, max) => [0, Math.max(510, max)],
+  },
+  {
+    id: 'losses', source: 'metrics', yLabel: 'policy_loss', y2Label: 'value_loss',
+    series: [
+      { col: 'policy_loss', label: 'policy_loss', color: 'accent' },
+      { col: 'value_loss', label: 'value_loss', color: 'second', scale: 'v' },
+    ],
+  },
+  {
+    id: 'entropy', source: 'metrics', yLabel: 'entropy (nats)',
+    series: [{ col: 'entropy', label: 'entropy', color: 'accent' }],
+    refs: [{ value: MAX_ENTROPY, label: 'max ln 2' }],
+    range: (u, min, max) => [0, Math.max(0.75, max)],
+  },
+  {
+    id: 'grad_norm', source: 'metrics', yLabel: 'grad_norm',
+    series: [{ col: 'grad_norm', label: 'grad_norm', color: 'accent' }],
+  },
+  {
+    id: 'sps', source: 'metrics', yLabel: 'steps / s',
+    series: [{ col: 'sps', label: 'steps/s', color: 'accent' }],
+    range: (u, min, max) => [0, max > 0 ? max * 1.1 : 1],
+  },
+];
+
+export const CHART_IDS = CHARTS.map((c) => c.id);
+
+const HEIGHT = 150;
+
+export class ChartSet {
+  // slots: {id: element} where each chart goes.
+  constructor(slots, colors) {
+    this.slots = slots;
+    this.colors = colors;
+    this.data = { metrics: null, episodes: null };
+    this.plots = new Map();
+    this.build();
+    this.resizer = new ResizeObserver(() => this.resize());
+    for (const slot of Object.values(slots)) this.resizer.observe(slot);
+  }
+
+  build() {
+    for (const spec of CHARTS) {
+      const slot = this.slots[spec.id];
+      const plot = new uPlot(options(spec, this.colors, widthOf(slot)), this.chartData(spec), slot);
+      this.plots.set(spec.id, plot);
+    }
+  }
+
+  // Colours changed (light ↔ dark): rebuild the charts, keeping the data.
+  setColors(colors) {
+    this.colors = colors;
+    for (const plot of this.plots.values()) plot.destroy();
+    this.plots.clear();
+    this.build();
+  }
+
+  // metrics: [x, ...METRIC_COLUMNS], episodes: [x, ...EPISODE_COLUMNS], as arrays.
+  update(metrics, episodes) {
+    this.data = { metrics, episodes };
+    for (const spec of CHARTS) this.plots.get(spec.id).setData(this.chartData(spec));
+  }
+
+  // How many points a chart's first series shows (the tests count episodes plotted).
+  pointCount(id) {
+    return this.plots.get(id).data[0].length;
+  }
+
+  chartData(spec) {
+    const cols = this.data[spec.source];
+    const names = spec.source === 'metrics' ? METRIC_COLUMNS : EPISODE_COLUMNS;
+    if (!cols) return [[], ...spec.series.map(() => [])];
+    return [Array.from(cols[0]), ...spec.series.map((s) => withGaps(cols[1 + names.indexOf(s.col)]))];
+  }
+
+  resize() {
+    for (const spec of CHARTS) {
+      const width = widthOf(this.slots[spec.id]);
+      const plot = this.plots.get(spec.id);
+      if (width > 0 && plot.width !== width) plot.setSize({ width, height: HEIGHT });
+    }
+  }
+
+  destroy() {
+    this.resizer.disconnect();
+    for (const plot of this.plots.values()) plot.destroy();
+  }
+}
+
+function widthOf(slot) {
+  return Math.max(200, Math.floor(slot.clientWidth));
+}
+
+// uPlot draws null as a gap; NaN would poison its scale ranges.
+function withGaps(col) {
+  return Array.from(col, (v) => (Number.isFinite(v) ? v : null));
+}
+
+function options(spec, colors, width) {
+  const axis = (label, extra = {}) => ({
+    label,
+    stroke: colors.muted,
+    grid: { stroke: colors.grid, width: 1 },
+    ticks: { stroke: colors.grid, width: 1 },
+    labelSize: 18,
+    size: 58,
+    values: (u, splits) => splits.map(formatNumber),
+    ...extra,
+  });
+  const axes = [axis('env steps', { size: 36 }), axis(spec.yLabel)];
+  const scales = { x: { time: false }, y: spec.range ? { range: spec.range } : {} };
+  if (spec.y2Label) {
+    axes.push(axis(spec.y2Label, { scale: 'v', side: 1, grid: { show: false } }));
+    scales.v = {};
+  }
+  return {
+    width,
+    height: HEIGHT,
+    scales,
+    axes,
+    cursor: { drag: { x: false, y: false }, points: { size: 6 } },
+    legend: { live: true },
+    series: [
+      { label: 'env steps', value: (u, v) => (v == null ? '—' : formatNumber(v)) },
+      ...spec.series.map((s) => ({
+        label: s.label,
+        scale: s.scale ?? 'y',
+        stroke: colors[s.color],
+        width: s.dots ? 0 : 1.5,
+        value: (u, v) => (v == null ? '—' : formatNumber(v)),
+        ...(s.dots ? { paths: () => null, points: { show: true, size: 3, stroke: colors[s.color], fill: colors[s.color] } } : { points: { show: false } }),
+      })),
+    ],
+    hooks: { draw: [(u) => drawRefs(u, spec.refs ?? [], colors)] },
+  };
+}
+
+// Horizontal reference lines (the solved threshold, the entropy maximum).
+function drawRefs(u, refs, colors) {
+  const { ctx, bbox } = u;
+  const dpr = globalThis.devicePixelRatio || 1;
+  for (const ref of refs) {
+    const y = Math.round(u.valToPos(ref.value, 'y', true));
+    if (y < bbox.top || y > bbox.top + bbox.height) continue;
+    ctx.save();
+    ctx.strokeStyle = colors.ref;
+    ctx.fillStyle = colors.ref;
+    ctx.lineWidth = dpr;
+    ctx.setLineDash([5 * dpr, 4 * dpr]);
+    ctx.beginPath();
+    ctx.moveTo(bbox.left, y);
+    ctx.lineTo(bbox.left + bbox.width, y);
+    ctx.stroke();
+    ctx.font = `${11 * dpr}px system-ui, sans-serif`;
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText(ref.label, bbox.left + bbox.width - 4 * dpr, y - 2 * dpr);
+    ctx.restore();
+  }
+}

@@ -1,0 +1,105 @@
+// The settings panel: one labelled control per config field from
+// configFields(), its doc as tooltip, its error next to it.
+
+import { parseFieldValue, formatFieldValue } from '../lib/fields.js';
+
+// Fields the bar above the panel already controls.
+const OWN_CONTROLS = new Set(['seed', 'preset']);
+
+export class SettingsPanel {
+  // container: where the fields go; onInput(): called after every edit.
+  constructor(container, fields, idPrefix, onInput) {
+    this.fields = fields.filter((f) => !OWN_CONTROLS.has(f.name));
+    this.rows = new Map();
+    container.replaceChildren();
+    for (const field of this.fields) {
+      const row = fieldRow(field, `${idPrefix}-${field.name}`);
+      row.input.addEventListener(field.type === 'bool' || field.type === 'choice' ? 'change' : 'input', onInput);
+      container.append(row.el);
+      this.rows.set(field.name, row);
+    }
+  }
+
+  get names() {
+    return this.fields.map((f) => f.name);
+  }
+
+  setValues(config) {
+    for (const [name, row] of this.rows) {
+      if (!(name in config)) continue;
+      if (row.field.type === 'bool') row.input.checked = Boolean(config[name]);
+      else row.input.value = formatFieldValue(row.field, config[name]);
+    }
+  }
+
+  // {values, errors}: what parses, and a message for each field that does not.
+  read() {
+    const values = {};
+    const errors = {};
+    for (const [name, row] of this.rows) {
+      const raw = row.field.type === 'bool' ? row.input.checked : row.input.value;
+      const parsed = parseFieldValue(row.field, raw);
+      if ('error' in parsed) errors[name] = parsed.error;
+      else values[name] = parsed.value;
+    }
+    return { values, errors };
+  }
+
+  showErrors(errors) {
+    for (const [name, row] of this.rows) {
+      const message = errors[name] ?? '';
+      row.err.textContent = message;
+      row.el.classList.toggle('invalid', message !== '');
+      row.input.setAttribute('aria-invalid', String(message !== ''));
+    }
+  }
+
+  markChanged(names) {
+    const changed = new Set(names);
+    for (const [name, row] of this.rows) row.el.classList.toggle('changed', changed.has(name));
+  }
+}
+
+function fieldRow(field, id) {
+  const el = document.createElement('div');
+  el.className = 'field';
+  const label = document.createElement('label');
+  label.htmlFor = id;
+  label.textContent = field.name;
+  let input;
+  if (field.type === 'choice') {
+    input = document.createElement('select');
+    for (const choice of field.choices) input.append(new Option(choice, choice));
+  } else {
+    input = document.createElement('input');
+    if (field.type === 'bool') {
+      input.type = 'checkbox';
+    } else {
+      input.type = 'text';
+      input.inputMode = field.type === 'int' ? 'numeric' : 'decimal';
+      input.autocomplete = 'off';
+      input.spellcheck = false;
+    }
+  }
+  input.id = id;
+  input.name = field.name;
+  const doc = document.createElement('span');
+  doc.className = 'sr-only';
+  doc.id = `${id}-doc`;
+  doc.textContent = field.doc + rangeText(field);
+  const err = document.createElement('span');
+  err.className = 'err';
+  err.id = `${id}-err`;
+  err.setAttribute('aria-live', 'polite');
+  input.setAttribute('aria-describedby', `${doc.id} ${err.id}`);
+  el.title = field.doc + rangeText(field);
+  el.append(label, input, doc, err);
+  return { el, input, err, field };
+}
+
+function rangeText(field) {
+  if (field.min == null && field.max == null) return '';
+  const lo = field.min ?? '−∞';
+  const hi = field.max ?? '∞';
+  return ` (${lo} … ${hi})`;
+}

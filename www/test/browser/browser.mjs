@@ -1,0 +1,52 @@
+// Headless Chromium for the tests and the bench, driven by playwright-core:
+// the system's /usr/bin/chromium (never a downloaded browser), a fresh
+// profile every time, nothing that talks to the network on its own.
+
+import { chromium } from 'playwright-core';
+import { mkdtemp, rm } from 'node:fs/promises';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+
+export const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
+
+const ARGS = [
+  '--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking',
+  '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
+];
+
+// Resolves to {context, close()}; the profile directory is removed on close.
+export async function launch({ width = 1280, height = 800, colorScheme = 'light' } = {}) {
+  const profile = await mkdtemp(join(tmpdir(), 'a2c-chromium-'));
+  const context = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    args: ARGS,
+    headless: true,
+    viewport: { width, height },
+    colorScheme,
+  });
+  return {
+    context,
+    close: async () => {
+      await context.close();
+      await rm(profile, { recursive: true, force: true });
+    },
+  };
+}
+
+// Opens `url` in a new page, recording console errors, page errors and any
+// request that leaves the page's origin.
+export async function openPage(context, url) {
+  const page = await context.newPage();
+  const problems = [];
+  const origin = new URL(url).origin;
+  page.on('console', (msg) => {
+    if (msg.type() === 'error') problems.push(`console error: ${msg.text()}`);
+  });
+  page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
+  page.on('request', (req) => {
+    const u = req.url();
+    if (!u.startsWith(origin) && !u.startsWith('data:') && !u.startsWith('blob:')) problems.push(`request left the origin: ${u}`);
+  });
+  await page.goto(url);
+  return { page, problems };
+}

@@ -1,0 +1,37 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { parseFieldValue, fieldNamedIn, changedFields, formatFieldValue } from '../src/lib/fields.js';
+
+test('parses each field type and names the field on bad input', () => {
+  assert.deepEqual(parseFieldValue({ name: 'n_envs', type: 'int' }, ' 8 '), { value: 8 });
+  assert.match(parseFieldValue({ name: 'n_envs', type: 'int' }, '2.5').error, /^n_envs must be a whole number/);
+  assert.deepEqual(parseFieldValue({ name: 'lr', type: 'float' }, '7e-4'), { value: 7e-4 });
+  assert.match(parseFieldValue({ name: 'lr', type: 'float' }, '').error, /^lr must be a number/);
+  assert.match(parseFieldValue({ name: 'lr', type: 'float' }, 'abc').error, /got "abc"/);
+  assert.deepEqual(parseFieldValue({ name: 'normalize_advantage', type: 'bool' }, false), { value: false });
+  const choice = { name: 'optimizer', type: 'choice', choices: ['adam', 'rmsprop'] };
+  assert.deepEqual(parseFieldValue(choice, 'rmsprop'), { value: 'rmsprop' });
+  assert.match(parseFieldValue(choice, 'sgd').error, /optimizer must be one of "adam", "rmsprop"/);
+});
+
+test('finds the field a message is about, preferring the longest whole name', () => {
+  const names = ['gamma', 'gae_lambda', 'lr', 'n_steps', 'adam_eps', 'rmsprop_eps'];
+  assert.equal(fieldNamedIn('gae_lambda must be in [0, 1], got 2', names), 'gae_lambda');
+  assert.equal(fieldNamedIn('config: rmsprop_eps must be > 0', names), 'rmsprop_eps');
+  assert.equal(fieldNamedIn('n_steps × n_envs is too large', names), 'n_steps');
+  assert.equal(fieldNamedIn('something else went wrong', names), null);
+  // "lr" inside another word is not a mention of lr.
+  assert.equal(fieldNamedIn('already started', names), null);
+});
+
+test('lists changed fields, floats at f32 precision', () => {
+  const fields = [{ name: 'a', type: 'int' }, { name: 'lr', type: 'float' }, { name: 'c', type: 'choice' }];
+  assert.deepEqual(changedFields({ a: 1, lr: 0.0007, c: 'x' }, { a: 1, lr: 0.000699999975040555, c: 'x' }, fields), []);
+  assert.deepEqual(changedFields({ a: 1, lr: 0.0007, c: 'x' }, { a: 2, lr: 0.0008, c: 'x' }, fields), ['a', 'lr']);
+});
+
+test('floats are shown without f32 noise', () => {
+  assert.equal(formatFieldValue({ type: 'float' }, 0.000699999975040555), '0.0007');
+  assert.equal(formatFieldValue({ type: 'float' }, 0.99), '0.99');
+  assert.equal(formatFieldValue({ type: 'int' }, 8), '8');
+});
