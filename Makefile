@@ -7,9 +7,11 @@ SHELL := bash
 .NOTPARALLEL:
 .DEFAULT_GOAL := help
 
-# cargo install puts wasm-pack and wasm-bindgen here; a fresh shell may not
-# have it on PATH yet.
-export PATH := $(or $(CARGO_HOME),$(HOME)/.cargo)/bin:$(PATH)
+# wasm-pack runs the first wasm-opt on PATH: ours (npm's binaryen, see
+# tools/package.json), not Debian's, which breaks the package. cargo install
+# puts wasm-pack and wasm-bindgen in cargo's bin, which a fresh shell may not
+# have on PATH yet.
+export PATH := $(CURDIR)/tools/node_modules/.bin:$(or $(CARGO_HOME),$(HOME)/.cargo)/bin:$(PATH)
 export DEBIAN_FRONTEND := noninteractive
 
 ENSURE := scripts/ensure-tools.sh
@@ -19,7 +21,7 @@ PORT ?= 8000
 # change; its .wasm file stands for the whole package.
 PKG_DIR := www/pkg
 PKG_WASM := $(PKG_DIR)/a2c_playground_bg.wasm
-RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo/config.toml)
+RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo/config.toml) tools/package-lock.json
 
 # The web app's targets exist once www/package.json does.
 WEB_APP := $(wildcard www/package.json)
@@ -51,6 +53,10 @@ npm-packages: $(PKG_WASM)
 $(PKG_WASM): $(RUST_INPUTS) | tools
 	$(HEADER) "Building the wasm package (release) into $(PKG_DIR)/"
 	wasm-pack build --release --target web --out-dir $(PKG_DIR)
+	@# A wasm-opt that mangles the module makes it fail here, at load, rather than in the page.
+	node --input-type=module -e "import {readFileSync} from 'node:fs'; \
+	  const pkg = await import('./$(PKG_DIR)/a2c_playground.js'); \
+	  pkg.initSync({module: readFileSync('$@')}); console.log('  $(PKG_DIR) loads in Node')"
 	@touch $@
 
 play: $(PKG_WASM)

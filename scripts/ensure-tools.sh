@@ -3,7 +3,7 @@
 # `make play` and `make test` work on a fresh Debian machine (as root). Where it
 # cannot install something it stops and says exactly what to install by hand.
 #
-#   scripts/ensure-tools.sh wasm      wasm32 target, wasm-pack, wasm-bindgen-cli, binaryen, node
+#   scripts/ensure-tools.sh wasm      wasm32 target, wasm-pack, wasm-bindgen-cli, node, binaryen (npm)
 #   scripts/ensure-tools.sh browser   Chromium and ChromeDriver (browser tests)
 #   scripts/ensure-tools.sh npm       www/node_modules (npm ci) when missing or stale
 #
@@ -16,9 +16,12 @@ WASM_PACK_VERSION=0.15.1
 NODE_MIN_MAJOR=20
 NODE_MIN_MINOR=19
 WASM_TARGET=wasm32-unknown-unknown
+# Must match tools/package.json.
+BINARYEN_VERSION=132
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-export PATH="${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
+# The same PATH as the Makefile's: our wasm-opt first, then cargo-installed tools.
+export PATH="$ROOT/tools/node_modules/.bin:${CARGO_HOME:-$HOME/.cargo}/bin:$PATH"
 
 say() { printf '  %s\n' "$*"; }
 installing() { printf '  installing %s...\n' "$*"; }
@@ -125,12 +128,32 @@ ensure_wasm_bindgen() {
       "Put ${CARGO_HOME:-$HOME/.cargo}/bin first on PATH or remove the other wasm-bindgen."
 }
 
+# Debian 12's binaryen (108) predates externref: its wasm-opt rewrites
+# wasm-bindgen's externref table into one that no engine accepts, so the
+# package fails at load. npm's binaryen (tools/package.json) is current.
 ensure_binaryen() {
-  if command -v wasm-opt >/dev/null 2>&1; then
-    say "found wasm-opt ($(wasm-opt --version))"
+  npm_ci_if_stale "$ROOT/tools" "binaryen $BINARYEN_VERSION for wasm-opt"
+  local have
+  have="$("$ROOT/tools/node_modules/.bin/wasm-opt" --version)"
+  [[ "$have" == "wasm-opt version $BINARYEN_VERSION "* ]] ||
+    die "tools/node_modules has '$have', expected binaryen $BINARYEN_VERSION; update tools/package.json and its lock file together."
+  say "using $have from tools/node_modules/.bin"
+}
+
+# npm_ci_if_stale DIR WHAT: `npm ci` in DIR unless DIR/node_modules is at
+# least as new as DIR/package-lock.json (npm rewrites node_modules/.package-lock.json
+# on every install, so its time stamp tells).
+npm_ci_if_stale() {
+  local dir=$1 what=$2
+  [ -f "$dir/package-lock.json" ] ||
+    die "${dir#"$ROOT"/}/package-lock.json is missing; npm ci needs it. Run \`npm --prefix ${dir#"$ROOT"/} install\` and commit the lock file."
+  if [ -f "$dir/node_modules/.package-lock.json" ] &&
+    [ ! "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
+    say "found ${dir#"$ROOT"/}/node_modules (up to date with package-lock.json)"
     return
   fi
-  apt_install "binaryen for wasm-opt" binaryen
+  installing "$what (npm ci in ${dir#"$ROOT"/}/)"
+  npm --prefix "$dir" ci --no-audit --no-fund
 }
 
 ensure_node() {
@@ -158,23 +181,12 @@ ensure_browser() {
 }
 
 ensure_npm_packages() {
-  local www="$ROOT/www"
-  if [ ! -f "$www/package.json" ]; then
+  if [ ! -f "$ROOT/www/package.json" ]; then
     say "no www/package.json yet; no Node packages to install"
     return
   fi
-  [ -f "$www/package-lock.json" ] ||
-    die "www/package-lock.json is missing; npm ci needs it. Run \`npm --prefix www install\` and commit the lock file."
   ensure_node
-  # npm writes node_modules/.package-lock.json on every install, so it tells
-  # whether node_modules is older than the lock file.
-  if [ -f "$www/node_modules/.package-lock.json" ] &&
-    [ ! "$www/package-lock.json" -nt "$www/node_modules/.package-lock.json" ]; then
-    say "found www/node_modules (up to date with package-lock.json)"
-    return
-  fi
-  installing "Node packages (npm ci in www/)"
-  npm --prefix "$www" ci --no-audit --no-fund
+  npm_ci_if_stale "$ROOT/www" "the web app's Node packages"
 }
 
 [ $# -gt 0 ] || set -- wasm
@@ -186,9 +198,9 @@ for part in "$@"; do
       ensure_wasm_target
       ensure_wasm_pack
       ensure_wasm_bindgen
-      ensure_binaryen
-      # `wasm-pack test --node` runs the wasm tests in Node.
+      # `wasm-pack test --node` runs the wasm tests in Node, and wasm-opt is a Node program.
       ensure_node
+      ensure_binaryen
       ;;
     browser)
       printf 'Checking the browser for browser tests...\n'
