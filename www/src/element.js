@@ -13,7 +13,7 @@
 import css from './style.css?inline';
 import uplotCss from 'uplot/dist/uPlot.min.css?inline';
 import { TEMPLATE } from './template.js';
-import { ChartSet } from './render/charts.js';
+import { ChartSet, CHART_IDS } from './render/charts.js';
 import { CartPoleView } from './render/cartpole.js';
 import { ScatterView } from './render/scatter.js';
 import { SettingsPanel } from './render/settings.js';
@@ -25,8 +25,10 @@ import { changedFields, parseFieldValue } from './lib/fields.js';
 import { formatNumber } from './lib/format.js';
 import { METRIC_COLUMNS, EPISODE_COLUMNS, TRACE, TRACE_WIDTH, FLAG_TERMINATED, speedRate, PRESETS } from './lib/protocol.js';
 
-// Charts and the scatter redraw at most this often; the cart every frame.
-const CHART_INTERVAL_MS = 100;
+// The charts and the scatter take turns: at most one of them redraws per
+// frame (each canvas that changes costs the compositor a copy), the cart
+// every frame.
+const TURNS = [...CHART_IDS, 'scatter'];
 // How long the "pole fell" / "time limit" marker stays up.
 const MARKER_MS = 1200;
 const SCATTER_POINTS = 2000;
@@ -60,6 +62,9 @@ export class A2cPlayground extends HTMLElement {
     this.scatterRing = new RowRing(SCATTER_WIDTH, SCATTER_POINTS);
     this.player = new TracePlayer(TRACE_WIDTH, TRACE.flag);
     this.frame = (now) => this.onFrame(now);
+    this.stale = new Set(TURNS);
+    this.turn = 0;
+    this.columns = null;
     this.bindControls();
     this.state = freshState();
   }
@@ -71,7 +76,7 @@ export class A2cPlayground extends HTMLElement {
     this.onScheme = () => {
       this.colors = readColors(this);
       this.charts.setColors(this.colors);
-      this.chartsDirty = true;
+      this.invalidate();
     };
     this.scheme.addEventListener('change', this.onScheme);
     this.startWorker();
@@ -131,6 +136,7 @@ export class A2cPlayground extends HTMLElement {
       scatterPoints: this.scatterRing.length,
       formErrors: { ...s.formErrors },
       changed: [...s.changed],
+      config: s.runConfig && { ...s.runConfig },
       cartpole: drawn && { x: drawn.x, theta: drawn.theta, axle: { ...drawn.geometry.axle }, tip: { ...drawn.geometry.tip } },
     };
   }
@@ -190,6 +196,9 @@ export class A2cPlayground extends HTMLElement {
         s.fresh = true;
         this.clearRun();
         this.showConfig(m.config);
+        // The form now shows the run's own config: nothing is pending.
+        s.changed = [];
+        this.settings.markChanged([]);
         this.updateStats();
         break;
       case 'rejected':
@@ -232,7 +241,7 @@ export class A2cPlayground extends HTMLElement {
     const sps = m.metrics[1 + METRIC_COLUMNS.indexOf('sps')];
     if (sps.length > 0) s.sps = sps[sps.length - 1];
     s.batchArrived = true;
-    this.chartsDirty = true;
+    this.invalidate();
   }
 
   clearRun() {
@@ -241,7 +250,7 @@ export class A2cPlayground extends HTMLElement {
     this.scatterRing.clear();
     this.player.clear();
     this.state.sps = NaN;
-    this.chartsDirty = true;
+    this.invalidate();
     this.ui.marker.textContent = '';
   }
 
@@ -256,12 +265,7 @@ export class A2cPlayground extends HTMLElement {
       s.pullOutstanding = true;
       this.post({ type: 'pull' });
     }
-    if (this.chartsDirty && now - s.lastChart >= CHART_INTERVAL_MS) {
-      s.lastChart = now;
-      this.chartsDirty = false;
-      this.charts.update(this.metricSeries.columnsCopy(), this.episodeSeries.columnsCopy());
-      this.drawScatter();
-    }
+    this.drawNextView();
     this.drawEnv(now, dt);
     if (s.batchArrived) {
       s.batchArrived = false;
@@ -270,10 +274,33 @@ export class A2cPlayground extends HTMLElement {
     }
   }
 
+  // The next chart or scatter, in turn, that has new data since it was drawn.
+  drawNextView() {
+    for (let i = 0; i < TURNS.length; i++) {
+      const id = TURNS[(this.turn + i) % TURNS.length];
+      if (!this.stale.has(id)) continue;
+      this.stale.delete(id);
+      this.turn = (this.turn + i + 1) % TURNS.length;
+      if (id === 'scatter') {
+        this.drawScatter();
+      } else {
+        this.columns ??= { metrics: this.metricSeries.columnsCopy(), episodes: this.episodeSeries.columnsCopy() };
+        this.charts.update(id, this.columns.metrics, this.columns.episodes);
+      }
+      return;
+    }
+  }
+
+  // Every view has data it has not drawn yet.
+  invalidate() {
+    this.columns = null;
+    for (const id of TURNS) this.stale.add(id);
+  }
+
   drawScatter() {
     const drawn = this.scatter.draw(this.scatterRing, this.colors);
-    this.ui.ev.textContent = formatEv(drawn.explainedVariance);
-    this.ui.evFell.textContent = formatEv(drawn.explainedVarianceFell);
+    setText(this.ui.ev, formatEv(drawn.explainedVariance));
+    setText(this.ui.evFell, formatEv(drawn.explainedVarianceFell));
   }
 
   drawEnv(now, dt) {
@@ -285,16 +312,16 @@ export class A2cPlayground extends HTMLElement {
       this.ui.marker.className = `marker ${fell ? 'fell' : 'time'}`;
       s.markerUntil = now + MARKER_MS;
     } else if (now > s.markerUntil) {
-      this.ui.marker.textContent = '';
+      setText(this.ui.marker, '');
     }
     if (!row) {
       if (!this.cartpole.last) this.cartpole.draw(0, 0, this.colors);
       return;
     }
     this.cartpole.draw(row[TRACE.x], row[TRACE.theta], this.colors);
-    this.ui.envEpisode.textContent = String(row[TRACE.episode]);
-    this.ui.envReturn.textContent = String(row[TRACE.ret]);
-    this.ui.envValue.textContent = row[TRACE.value].toFixed(2);
+    setText(this.ui.envEpisode, String(row[TRACE.episode]));
+    setText(this.ui.envReturn, String(row[TRACE.ret]));
+    setText(this.ui.envValue, row[TRACE.value].toFixed(2));
     setMeter(this.ui.leftMeter, this.ui.leftBar, this.ui.leftText, row[TRACE.p_left]);
     setMeter(this.ui.rightMeter, this.ui.rightBar, this.ui.rightText, row[TRACE.p_right]);
   }
@@ -302,11 +329,11 @@ export class A2cPlayground extends HTMLElement {
   updateStats() {
     const m = this.state.metrics;
     if (!m) return;
-    this.ui.statStep.textContent = String(m.global_step);
-    this.ui.statUpdates.textContent = String(m.updates);
-    this.ui.statEpisodes.textContent = String(m.episodes);
-    this.ui.statMean.textContent = m.mean_reward == null || Number.isNaN(m.mean_reward) ? '—' : m.mean_reward.toFixed(1);
-    this.ui.statSps.textContent = Number.isFinite(this.state.sps) ? formatNumber(Math.round(this.state.sps)) : '—';
+    setText(this.ui.statStep, String(m.global_step));
+    setText(this.ui.statUpdates, String(m.updates));
+    setText(this.ui.statEpisodes, String(m.episodes));
+    setText(this.ui.statMean, m.mean_reward == null || Number.isNaN(m.mean_reward) ? '—' : m.mean_reward.toFixed(1));
+    setText(this.ui.statSps, Number.isFinite(this.state.sps) ? formatNumber(Math.round(this.state.sps)) : '—');
   }
 
   // --- controls ---------------------------------------------------------------
@@ -465,7 +492,6 @@ function freshState() {
     pullOutstanding: false,
     batchArrived: false,
     lastFrame: null,
-    lastChart: -Infinity,
     markerUntil: 0,
   };
 }
@@ -476,9 +502,17 @@ function readColors(el) {
 }
 
 function setMeter(meter, bar, text, p) {
-  bar.style.transform = `scaleX(${p})`;
-  meter.setAttribute('aria-valuenow', p.toFixed(2));
-  text.textContent = p.toFixed(2);
+  const shown = p.toFixed(2);
+  if (text.textContent === shown) return;
+  bar.style.transform = `scaleX(${shown})`;
+  meter.setAttribute('aria-valuenow', shown);
+  text.textContent = shown;
+}
+
+// Text that changes every frame is only written when it differs, so an
+// unchanged readout costs no style or layout work.
+function setText(el, text) {
+  if (el.textContent !== text) el.textContent = text;
 }
 
 function formatEv(ev) {

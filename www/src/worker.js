@@ -26,7 +26,7 @@ import { Batcher } from './lib/batch.js';
 import { Pacer } from './lib/pace.js';
 import { scatterRows, episodeRewards } from './lib/returns.js';
 import { RollingMean } from './lib/stats.js';
-import { fieldNamedIn } from './lib/fields.js';
+import { fieldNamedIn, normalizeField } from './lib/fields.js';
 import { speedRate, PRESETS, TRACE_WIDTH, TRACE_FROM_TRAINER, TRACE } from './lib/protocol.js';
 
 // Updates run in slices this long before the worker yields to read messages
@@ -92,9 +92,10 @@ function fail(prefix, error) {
 async function load() {
   try {
     await init();
-    fieldNames = configFields().map((f) => f.name);
+    const fields = configFields().map(normalizeField);
+    fieldNames = fields.map((f) => f.name);
     const presets = Object.fromEntries(PRESETS.map((p) => [p, presetConfig(p)]));
-    post({ type: 'loaded', fields: configFields(), presets });
+    post({ type: 'loaded', fields, presets });
   } catch (error) {
     fail('The training code (WebAssembly) could not be loaded', error);
     return;

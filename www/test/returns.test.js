@@ -30,6 +30,25 @@ test('scatter rows split concatenated episodes by their lengths', () => {
   assert.deepEqual(row(4), [1, 22, 1, 8]);
 });
 
+test('long episodes are thinned evenly, keeping their last step', () => {
+  const len = 500;
+  const episodes = {
+    values: Float32Array.from({ length: len }, (_, t) => t),
+    rewards: new Float32Array(len).fill(1),
+    lengths: Uint32Array.from([len]),
+    truncated: Uint8Array.from([1]),
+  };
+  const rows = scatterRows(episodes, 0.99, 1, 100);
+  const steps = [];
+  for (let i = 0; i < rows.length; i += SCATTER_WIDTH) steps.push(rows[i + 1]);
+  assert.equal(steps.length, 100);
+  assert.equal(steps[steps.length - 1], 499);
+  assert.equal(steps[0], 4);
+  assert.ok(steps.every((t, i) => i === 0 || t - steps[i - 1] === 5));
+  // The kept step's G is still the return from that step, not from the thinned list.
+  assert.equal(rows[rows.length - SCATTER_WIDTH], 1);
+});
+
 test('inconsistent takeEpisodes arrays are reported, not misread', () => {
   const bad = { values: new Float32Array(4), rewards: new Float32Array(4), lengths: Uint32Array.from([3]), truncated: new Uint8Array(1) };
   assert.throws(() => scatterRows(bad, 0.9, 0), /lengths add up to 3/);

@@ -2,6 +2,16 @@
 // validator's messages to the field they name. configFields() describes each
 // field as {name, type: "int"|"float"|"bool"|"choice", default, min?, max?, choices?, doc}.
 
+// The package may spell types as JSON Schema does (integer, number, boolean,
+// string with choices); the page works with the contract's four names.
+const TYPE_NAMES = { integer: 'int', number: 'float', boolean: 'bool', string: 'choice' };
+
+export function normalizeField(field) {
+  const type = TYPE_NAMES[field.type] ?? field.type;
+  if (type === 'choice' && !Array.isArray(field.choices)) throw new Error(`config field ${field.name}: type "${field.type}" needs a list of choices`);
+  return { ...field, type };
+}
+
 // Parses what the user typed for one field. Returns {value} or {error}; the
 // ranges are left to validateConfig so there is one source of truth for them.
 export function parseFieldValue(field, raw) {

@@ -20,29 +20,29 @@ export const SCATTER_VALUE = 1;
 export const SCATTER_TRUNCATED = 2;
 export const SCATTER_EPISODE = 3;
 
-// Flat Float32Array of rows [G_t, V(s_t), truncated, episode number] for every
-// step of every episode in `episodes` (takeEpisodes() shape); episodes are
-// numbered from firstEpisode on, in finishing order.
-export function scatterRows(episodes, gamma, firstEpisode) {
+// Flat Float32Array of rows [G_t, V(s_t), truncated, episode number] for the
+// steps of every episode in `episodes` (takeEpisodes() shape); episodes are
+// numbered from firstEpisode on, in finishing order. A long episode gives at
+// most perEpisode evenly spaced steps, always including its last, so the
+// scatter's ~2000 points span many episodes rather than four 500-step ones.
+export function scatterRows(episodes, gamma, firstEpisode, perEpisode = 100) {
   const { values, rewards, lengths, truncated } = episodes;
-  const rows = new Float32Array(values.length * SCATTER_WIDTH);
+  const total = lengths.reduce((sum, len) => sum + len, 0);
+  if (total !== values.length || values.length !== rewards.length) {
+    throw new Error(`takeEpisodes: lengths add up to ${total} but values has ${values.length} and rewards ${rewards.length} entries`);
+  }
+  const rows = [];
   let offset = 0;
   for (let k = 0; k < lengths.length; k++) {
     const len = lengths[k];
     const g = discountedReturns(rewards.subarray(offset, offset + len), gamma);
-    for (let t = 0; t < len; t++) {
-      const r = (offset + t) * SCATTER_WIDTH;
-      rows[r + SCATTER_RETURN] = g[t];
-      rows[r + SCATTER_VALUE] = values[offset + t];
-      rows[r + SCATTER_TRUNCATED] = truncated[k];
-      rows[r + SCATTER_EPISODE] = firstEpisode + k;
-    }
+    const stride = Math.ceil(len / perEpisode);
+    const kept = [];
+    for (let t = len - 1; t >= 0; t -= stride) kept.push(t);
+    for (const t of kept.reverse()) rows.push(g[t], values[offset + t], truncated[k], firstEpisode + k);
     offset += len;
   }
-  if (offset !== values.length || values.length !== rewards.length) {
-    throw new Error(`takeEpisodes: lengths add up to ${offset} but values has ${values.length} and rewards ${rewards.length} entries`);
-  }
-  return rows;
+  return Float32Array.from(rows);
 }
 
 // Each episode's undiscounted reward: what the reward chart plots.

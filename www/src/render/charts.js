@@ -77,10 +77,11 @@ export class ChartSet {
     this.build();
   }
 
-  // metrics: [x, ...METRIC_COLUMNS], episodes: [x, ...EPISODE_COLUMNS], as arrays.
-  update(metrics, episodes) {
+  // Redraws chart `id` with metrics: [x, ...METRIC_COLUMNS] and episodes:
+  // [x, ...EPISODE_COLUMNS]. One chart at a time, so a frame never pays for all.
+  update(id, metrics, episodes) {
     this.data = { metrics, episodes };
-    for (const spec of CHARTS) this.plots.get(spec.id).setData(this.chartData(spec));
+    this.plots.get(id).setData(this.chartData(CHARTS.find((c) => c.id === id)));
   }
 
   // How many points a chart's first series shows (the tests count episodes plotted).

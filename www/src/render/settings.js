@@ -98,6 +98,7 @@ function fieldRow(field, id) {
 }
 
 function rangeText(field) {
+  if (field.accepts) return ` Accepts ${field.accepts}.`;
   if (field.min == null && field.max == null) return '';
   const lo = field.min ?? '−∞';
   const hi = field.max ?? '∞';

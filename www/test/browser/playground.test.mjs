@@ -113,6 +113,30 @@ test('an invalid field shows its error and does not start a run', TIMEOUT, async
   await page.close();
 });
 
+test('Step runs one update; changed settings wait for Reset, and the page says so', TIMEOUT, async () => {
+  const { page } = await open();
+  await button(page, 'step').click();
+  let state = await until(page, (s) => s.metrics.updates === 1, 10_000, 'expected one update after Step');
+  assert.equal(state.metrics.global_step, state.config.n_envs * state.config.n_steps);
+  assert.equal(state.running, false);
+  await page.locator('a2c-playground details.settings summary').click();
+  await page.locator('a2c-playground input[name="n_envs"]').fill('4');
+  state = await until(page, (s) => s.changed.includes('n_envs'), 5_000, 'expected n_envs to count as changed');
+  assert.notEqual(state.config.n_envs, 4, 'the running config is untouched before Reset');
+  assert.match(await page.locator('a2c-playground [data-ref="status"]').textContent(), /n_envs.*Reset/);
+  await button(page, 'reset').click();
+  state = await until(page, (s) => s.config.n_envs === 4, 10_000, 'expected Reset to apply n_envs = 4');
+  assert.deepEqual(state.changed, []);
+  assert.equal(state.metrics.global_step, 0);
+  assert.equal(await page.locator('a2c-playground [data-ref="status"]').textContent(), '');
+  // The random seed button fills in a fresh seed, which is again a pending change.
+  const before = await page.locator('a2c-playground input[data-ref="seed"]').inputValue();
+  await button(page, 'random').click();
+  state = await until(page, (s) => s.changed.includes('seed'), 5_000, 'expected a new random seed to count as changed');
+  assert.notEqual(await page.locator('a2c-playground input[data-ref="seed"]').inputValue(), before);
+  await page.close();
+});
+
 test("the pole's drawn lean has the sign of theta", TIMEOUT, async () => {
   const { page } = await open();
   await button(page, 'train').click();

@@ -1,0 +1,94 @@
+// make bench-web: the playground's targets in headless Chromium, preset
+// "fast" at max speed. Prints numbers; asserts nothing (timing depends on the
+// machine). Targets (issue 4 §5): 100-episode mean ≥ 475 within 3 s of
+// pressing Train, no main-thread task over 50 ms during a 20 s run, ≥ 55
+// frames per second while training, the built site ≤ 300 KB gzipped.
+
+import { readdir, readFile } from 'node:fs/promises';
+import { join } from 'node:path';
+import { gzipSync } from 'node:zlib';
+import { serve, DIST } from '../test/browser/serve.mjs';
+import { launch, openPage } from '../test/browser/browser.mjs';
+
+const RUN_MS = Number(process.env.BENCH_RUN_MS ?? 20_000);
+
+async function siteSize(dir) {
+  let raw = 0, gzipped = 0;
+  const files = [];
+  for (const entry of await readdir(dir, { recursive: true, withFileTypes: true })) {
+    if (!entry.isFile()) continue;
+    const path = join(entry.parentPath ?? entry.path, entry.name);
+    const body = await readFile(path);
+    const gz = gzipSync(body, { level: 9 }).length;
+    raw += body.length;
+    gzipped += gz;
+    files.push({ path: path.slice(dir.length), raw: body.length, gz });
+  }
+  return { raw, gzipped, files };
+}
+
+// Runs in the page before it loads: records long tasks, frames and updates.
+function instrument() {
+  const rec = { longTasks: [], frames: [], updates: [], t0: null };
+  window.benchRecord = rec;
+  new PerformanceObserver((list) => {
+    for (const e of list.getEntries()) rec.longTasks.push({ start: e.startTime, duration: e.duration });
+  }).observe({ type: 'longtask', buffered: true });
+  const frame = (now) => { rec.frames.push(now); requestAnimationFrame(frame); };
+  requestAnimationFrame(frame);
+  document.addEventListener('a2c-update', (e) => rec.updates.push({ t: performance.now(), mean: e.detail.mean_reward, step: e.detail.global_step }));
+}
+
+const server = await serve();
+const browser = await launch({ width: 1280, height: 800 });
+try {
+  const { page, problems } = await openPage(browser.context, 'about:blank');
+  await page.addInitScript(instrument);
+  await page.goto(server.url);
+  await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.loaded, null, { timeout: 30_000 });
+  await page.waitForTimeout(500);
+  await page.evaluate(() => {
+    const el = document.querySelector('a2c-playground');
+    el.setAttribute('speed', 'max');
+    window.benchRecord.t0 = performance.now();
+    el.play();
+  });
+  await page.waitForTimeout(RUN_MS);
+  const r = await page.evaluate((runMs) => {
+    const rec = window.benchRecord;
+    const end = rec.t0 + runMs;
+    const inRun = (t) => t >= rec.t0 && t <= end;
+    const solved = rec.updates.find((u) => u.mean != null && u.mean >= 475);
+    const frames = rec.frames.filter(inRun);
+    let worstGap = 0;
+    for (let i = 1; i < frames.length; i++) worstGap = Math.max(worstGap, frames[i] - frames[i - 1]);
+    const long = rec.longTasks.filter((e) => inRun(e.start));
+    const last = rec.updates.filter((u) => inRun(u.t)).at(-1);
+    return {
+      solvedAfter: solved ? (solved.t - rec.t0) / 1000 : null,
+      solvedStep: solved ? solved.step : null,
+      longTasks: long.length,
+      longestTask: long.reduce((m, e) => Math.max(m, e.duration), 0),
+      longAt: long.map((e) => `${((e.start - rec.t0) / 1000).toFixed(1)} s: ${e.duration.toFixed(0)} ms`),
+      fps: frames.length / (runMs / 1000),
+      worstGap,
+      updates: rec.updates.filter((u) => inRun(u.t)).length,
+      steps: last ? last.step : 0,
+      mean: last ? last.mean : null,
+    };
+  }, RUN_MS);
+  const size = await siteSize(DIST);
+  const kb = (n) => `${(n / 1024).toFixed(1)} KB`;
+  console.log(`playground benchmark: headless Chromium, preset fast, speed max, ${RUN_MS / 1000} s run`);
+  console.log(`  time to 100-episode mean >= 475 : ${r.solvedAfter === null ? `not reached in ${RUN_MS / 1000} s (mean ${r.mean?.toFixed?.(1) ?? '—'})` : `${r.solvedAfter.toFixed(2)} s (at env step ${r.solvedStep})`}   target <= 3 s`);
+  console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms; at ${r.longAt.join(', ')})` : ''}   target 0`);
+  console.log(`  frames per second while training: ${r.fps.toFixed(1)} (worst gap between frames ${r.worstGap.toFixed(0)} ms)   target >= 55`);
+  console.log(`  a2c-update events               : ${r.updates} (${(r.updates / (RUN_MS / 1000)).toFixed(1)} per s)`);
+  console.log(`  env steps trained               : ${r.steps} (${Math.round(r.steps / (RUN_MS / 1000))} per s)`);
+  console.log(`  built site (www/dist)           : ${kb(size.gzipped)} gzipped, ${kb(size.raw)} raw   target <= 300 KB gzipped`);
+  for (const f of size.files.sort((a, b) => b.gz - a.gz)) console.log(`      ${f.path.padEnd(44)} ${kb(f.gz).padStart(10)} gzipped`);
+  if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);
+} finally {
+  await browser.close();
+  await server.close();
+}
