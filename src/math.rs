@@ -15,8 +15,55 @@ pub fn ln_f32(x: f32) -> f32 {
     libm::logf(x)
 }
 
+/// tanh without a libm call: every network with `activation: "tanh"` runs
+/// it on each hidden unit of each sample, and libm's `tanhf` (a branchy
+/// `expm1f`) was half of the `sb3` preset's time. This one is branch-free, so
+/// the loops over it vectorise; it is within 4 ulp of the true tanh (tests/math.rs).
+///
+/// |x| < 0.55: the odd Taylor series to x¹⁹ (the next term is < 3e-9·|x|).
+/// Otherwise 1 − 2/(e^{2|x|} + 1), with |x| capped at 10, where tanh rounds to 1.
 pub fn tanh_f32(x: f32) -> f32 {
-    libm::tanhf(x)
+    const SERIES: [f32; 9] = [
+        -1.0 / 3.0,
+        2.0 / 15.0,
+        -17.0 / 315.0,
+        62.0 / 2835.0,
+        -1382.0 / 155_925.0,
+        21_844.0 / 6_081_075.0,
+        -929_569.0 / 638_512_875.0,
+        6_404_582.0 / 10_854_718_875.0,
+        -443_861_162.0 / 1_856_156_927_625.0,
+    ];
+    let a = x.abs();
+    let a = if a > 10.0 { 10.0 } else { a };
+    let a2 = a * a;
+    let mut poly = 0.0f32;
+    for c in SERIES.iter().rev() {
+        poly = a2 * (c + poly);
+    }
+    let series = a + a * poly;
+    let rational = 1.0 - 2.0 / (exp_small_f32(2.0 * a) + 1.0);
+    let t = if a < 0.55 { series } else { rational };
+    // NaN stays NaN, so a diverging network is still caught.
+    if x.is_nan() { x } else { t.copysign(x) }
+}
+
+/// e^y for 0 ≤ y ≤ 20 (tanh's range), branch-free: y = k·ln 2 + r with
+/// |r| ≤ ln 2 / 2, e^r by its Taylor series to r⁷ (remainder < 6e-9), times 2^k.
+fn exp_small_f32(y: f32) -> f32 {
+    const LOG2_E: f32 = std::f32::consts::LOG2_E;
+    // ln 2 split so that k·LN2_HI is exact for the k that occur here.
+    const LN2_HI: f32 = 0.693_145_751_953_125;
+    const LN2_LO: f32 = 1.428_606_765_330_187e-6;
+    // Adding and removing 1.5·2^23 rounds to the nearest integer without a libm call.
+    const ROUND: f32 = 12_582_912.0;
+    let k = (y * LOG2_E + ROUND) - ROUND;
+    let r = (y - k * LN2_HI) - k * LN2_LO;
+    let p = 1.0
+        + r * (1.0
+            + r * (1.0 / 2.0
+                + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
+    p * f32::from_bits(((k as i32 + 127) as u32) << 23)
 }
 
 pub fn sqrt_f32(x: f32) -> f32 {

@@ -97,18 +97,30 @@ fn matmul_exact() {
 #[test]
 fn kernels_match_the_textbook_loop_bit_for_bit() {
     let mut rng = Rng::new(2, 0);
-    let (mm, k, n) = (37, 19, 11);
-    let a = random(&mut rng, mm, k);
-    let b = random(&mut rng, k, n);
-    let mut out = vec![0.0; mm * n];
-    kernels::matmul(a.as_slice(), mm, k, b.as_slice(), n, &mut out);
-    for r in 0..mm {
-        for c in 0..n {
-            let mut s = 0.0f32;
-            for p in 0..k {
-                s += a[(r, p)] * b[(p, c)];
-            }
-            assert_eq!(out[c * mm + r].to_bits(), s.to_bits());
+    for (mm, k, n) in [(37, 19, 11), (8, 4, 4), (1, 64, 40), (2, 9, 3)] {
+        let a = random(&mut rng, mm, k);
+        let b = random(&mut rng, k, n);
+        let g = random(&mut rng, mm, n);
+        // Σ_p in ascending order from zero, as the triple loop sums.
+        let textbook = |f: &dyn Fn(usize) -> f32, len: usize| (0..len).fold(0.0f32, |s, p| s + f(p));
+        let mut out = vec![0.0; mm * n];
+        kernels::matmul(a.as_slice(), mm, k, b.as_slice(), n, &mut out);
+        for (r, c) in (0..mm).flat_map(|r| (0..n).map(move |c| (r, c))) {
+            let want = textbook(&|p| a[(r, p)] * b[(p, c)], k);
+            assert_eq!(out[c * mm + r].to_bits(), want.to_bits(), "A·B");
+        }
+        // The gradient forms add into what is there: start from 1.
+        let mut da = vec![1.0; mm * k];
+        kernels::add_a_bt(g.as_slice(), mm, n, b.as_slice(), k, &mut da);
+        for (r, p) in (0..mm).flat_map(|r| (0..k).map(move |p| (r, p))) {
+            let want = 1.0 + textbook(&|j| g[(r, j)] * b[(p, j)], n);
+            assert_eq!(da[p * mm + r].to_bits(), want.to_bits(), "G·Bᵀ");
+        }
+        let mut db = vec![1.0; k * n];
+        kernels::add_at_b(a.as_slice(), mm, k, g.as_slice(), n, &mut db, &mut Vec::new());
+        for (p, j) in (0..k).flat_map(|p| (0..n).map(move |j| (p, j))) {
+            let want = 1.0 + textbook(&|r| a[(r, p)] * g[(r, j)], mm);
+            assert_eq!(db[j * k + p].to_bits(), want.to_bits(), "Aᵀ·G");
         }
     }
 }

@@ -64,7 +64,7 @@ fn network_fingerprint(architecture: Architecture) -> u64 {
 #[test]
 fn network_fingerprints_are_the_same_on_every_target() {
     let got = [Architecture::Shared, Architecture::Separate, Architecture::Hybrid].map(network_fingerprint);
-    assert_eq!(got, [0x7144baaf15f873cb, 0xd4728ce214d23a1a, 0x7680b359a149317], "network fingerprints: {got:#x?}");
+    assert_eq!(got, [0xe81c9dafe0f00734, 0xfec91e9bb9e7cd94, 0xc2c421f11751b283], "network fingerprints: {got:#x?}");
 }
 
 /// Every metric but fps of the first 50 updates.
@@ -89,5 +89,5 @@ fn trainer_fingerprint(preset: &str) -> u64 {
 #[test]
 fn trainer_fingerprints_are_the_same_on_every_target() {
     let got = ["seed", "sb3", "fast"].map(trainer_fingerprint);
-    assert_eq!(got, [0x1c1231505d9c2cb9, 0x9056f5225c6a9d2a, 0x9056f5225c6a9d2a], "trainer fingerprints: {got:#x?}");
+    assert_eq!(got, [0xe8fa24d45927fb4b, 0xc8fb909644b5a1eb, 0xc8fb909644b5a1eb], "trainer fingerprints: {got:#x?}");
 }

@@ -7,12 +7,11 @@
 //! - weight grad `G·Xᵀ`    [`add_a_bt`]
 //! - input grad `Wᵀ·G`     [`add_at_b`]
 //!
-//! The first two are register-blocked "axpy" kernels: an 8-row strip of one
+//! All three are one register-blocked "axpy" kernel: an 8-row strip of one
 //! column of the left matrix is scaled into NR accumulators; every output
 //! element is still the plain sum over the inner index in ascending order,
-//! exactly what the textbook triple loop computes. The third is a dot product
-//! with eight fixed lanes reduced in a fixed tree, which also gives the same
-//! bits on every target.
+//! exactly what the textbook triple loop computes, on every target. (The
+//! third transposes `W` first, so that its strips are contiguous too.)
 
 /// Rows per register block (two 128-bit vectors of f32).
 const MR: usize = 8;
@@ -118,36 +117,17 @@ pub fn add_a_bt(a: &[f32], m: usize, n: usize, b: &[f32], k: usize, out: &mut [f
 }
 
 /// `out += aᵀ · b` with `a` m×k, `b` m×n, `out` k×n (the input gradient `Wᵀ·G`).
-pub fn add_at_b(a: &[f32], m: usize, k: usize, b: &[f32], n: usize, out: &mut [f32]) {
+/// `a` is first transposed into `scratch`, so this too is the axpy kernel,
+/// summing over the m rows of `a` in ascending order.
+pub fn add_at_b(a: &[f32], m: usize, k: usize, b: &[f32], n: usize, out: &mut [f32], scratch: &mut Vec<f32>) {
     debug_assert_eq!(a.len(), m * k);
-    debug_assert_eq!(b.len(), m * n);
-    debug_assert_eq!(out.len(), k * n);
-    for j in 0..n {
-        let b_col = &b[j * m..(j + 1) * m];
-        let out_col = &mut out[j * k..(j + 1) * k];
-        for (p, o) in out_col.iter_mut().enumerate() {
-            *o += dot(&a[p * m..(p + 1) * m], b_col);
+    scratch.clear();
+    scratch.resize(k * m, 0.0);
+    // aᵀ is k×m: its column r is row r of a.
+    for (p, a_col) in a.chunks_exact(m).enumerate() {
+        for (r, &v) in a_col.iter().enumerate() {
+            scratch[r * k + p] = v;
         }
     }
-}
-
-/// A dot product in eight lanes: lane `l` sums the elements `l, l+8, l+16, …`
-/// in order, the lanes meet in a fixed tree, then the tail is added in order.
-pub fn dot(x: &[f32], y: &[f32]) -> f32 {
-    debug_assert_eq!(x.len(), y.len());
-    let mut lanes = [0.0f32; 8];
-    let xs = x.chunks_exact(8);
-    let ys = y.chunks_exact(8);
-    let (x_tail, y_tail) = (xs.remainder(), ys.remainder());
-    for (xc, yc) in xs.zip(ys) {
-        for l in 0..8 {
-            lanes[l] += xc[l] * yc[l];
-        }
-    }
-    let mut sum = ((lanes[0] + lanes[1]) + (lanes[2] + lanes[3]))
-        + ((lanes[4] + lanes[5]) + (lanes[6] + lanes[7]));
-    for (a, b) in x_tail.iter().zip(y_tail) {
-        sum += a * b;
-    }
-    sum
+    axpy_gemm(scratch, k, m, b, 1, m, out, n, true);
 }

@@ -64,6 +64,8 @@ fn shape_to(m: &mut Matrix, r: usize, c: usize) {
 pub struct Tape {
     nodes: Vec<Node>,
     len: usize,
+    /// Room for a transposed weight in the input-gradient product.
+    scratch: Vec<f32>,
 }
 
 /// A recording in progress: the tape plus read access to the parameters.
@@ -157,6 +159,7 @@ impl Tape {
                 }
                 if wants(b) {
                     let mut gb = self.take_grad(params, b);
+                    let mut scratch = std::mem::take(&mut self.scratch);
                     kernels::add_at_b(
                         self.value(params, a).as_slice(),
                         m,
@@ -164,7 +167,9 @@ impl Tape {
                         g.as_slice(),
                         n,
                         gb.as_mut_slice(),
+                        &mut scratch,
                     );
+                    self.scratch = scratch;
                     self.put_grad(params, b, gb);
                 }
             }
