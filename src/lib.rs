@@ -1,7 +1,15 @@
 //! a2c-playground: Advantage Actor-Critic on CartPole-v1 with its own autodiff.
+//!
+//! Layers, each building only on those above it: the error type, math and the
+//! seeded generator; the autodiff; the networks and their distribution; the
+//! optimisers; the environment; the learner; and the JS API.
 pub mod error;
-pub mod rng;
 pub mod math;
-pub mod env;
+pub mod rng;
+pub mod autodiff;
+pub mod nn;
+pub mod categorical;
 pub mod optim;
+pub mod env;
 pub mod a2c;
+pub mod wasm;
