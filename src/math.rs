@@ -18,10 +18,12 @@ pub fn ln_f32(x: f32) -> f32 {
 /// tanh without a libm call: every network with `activation: "tanh"` runs
 /// it on each hidden unit of each sample, and libm's `tanhf` (a branchy
 /// `expm1f`) was half of the `sb3` preset's time. This one is branch-free, so
-/// the loops over it vectorise; it is within 4 ulp of the true tanh (tests/math.rs).
+/// the loops over it vectorise (it is always inlined: wasm builds otherwise
+/// call it per element); it is within 4 ulp of the true tanh (tests/math.rs).
 ///
 /// |x| < 0.55: the odd Taylor series to x¹⁹ (the next term is < 3e-9·|x|).
 /// Otherwise 1 − 2/(e^{2|x|} + 1), with |x| capped at 10, where tanh rounds to 1.
+#[inline(always)]
 pub fn tanh_f32(x: f32) -> f32 {
     const SERIES: [f32; 9] = [
         -1.0 / 3.0,
@@ -50,6 +52,7 @@ pub fn tanh_f32(x: f32) -> f32 {
 
 /// e^y for 0 ≤ y ≤ 20 (tanh's range), branch-free: y = k·ln 2 + r with
 /// |r| ≤ ln 2 / 2, e^r by its Taylor series to r⁷ (remainder < 6e-9), times 2^k.
+#[inline(always)]
 fn exp_small_f32(y: f32) -> f32 {
     const LOG2_E: f32 = std::f32::consts::LOG2_E;
     // ln 2 split so that k·LN2_HI is exact for the k that occur here.
