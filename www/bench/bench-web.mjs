@@ -7,6 +7,7 @@
 import { readdir, readFile } from 'node:fs/promises';
 import { join } from 'node:path';
 import { gzipSync } from 'node:zlib';
+import { cpus, loadavg } from 'node:os';
 import { serve, DIST } from '../test/browser/serve.mjs';
 import { launch, openPage } from '../test/browser/browser.mjs';
 
@@ -39,14 +40,49 @@ function instrument() {
   document.addEventListener('a2c-update', (e) => rec.updates.push({ t: performance.now(), mean: e.detail.mean_reward, step: e.detail.global_step }));
 }
 
+// The main thread's tasks over 50 ms in a Chrome trace, with the CPU time
+// each actually used: on a shared machine a task can take 50 ms of wall time
+// while the thread waits for a core, which is the machine's doing, not the page's.
+function longMainTasks(events) {
+  // The page's renderer is the busiest one (a browser also keeps idle ones).
+  const mains = events.filter((e) => e.name === 'thread_name' && e.args.name === 'CrRendererMain');
+  const busyness = (m) => events.filter((e) => e.pid === m.pid && e.tid === m.tid).length;
+  const main = mains.sort((a, b) => busyness(b) - busyness(a))[0];
+  if (!main) return [];
+  const long = events
+    .filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X' && e.dur > 50_000)
+    .sort((a, b) => a.ts - b.ts || b.dur - a.dur);
+  // Outermost events only: a task's nested events are part of it.
+  const tasks = [];
+  for (const e of long) {
+    const outer = tasks.at(-1);
+    if (outer && e.ts + e.dur <= outer.ts + outer.dur) continue;
+    tasks.push(e);
+  }
+  return tasks.map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
+}
+
+async function startTrace(context, page) {
+  const cdp = await context.newCDPSession(page);
+  const events = [];
+  cdp.on('Tracing.dataCollected', (d) => events.push(...d.value));
+  const complete = new Promise((ok) => cdp.on('Tracing.tracingComplete', ok));
+  await cdp.send('Tracing.start', { categories: 'toplevel,__metadata', transferMode: 'ReportEvents' });
+  return async () => {
+    await cdp.send('Tracing.end');
+    await complete;
+    return events;
+  };
+}
+
+const loadBefore = loadavg()[0];
 const server = await serve();
 const browser = await launch({ width: 1280, height: 800 });
 try {
-  const { page, problems } = await openPage(browser.context, 'about:blank');
-  await page.addInitScript(instrument);
-  await page.goto(server.url);
+  const { page, problems } = await openPage(browser.context, server.url, { init: instrument });
   await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.loaded, null, { timeout: 30_000 });
   await page.waitForTimeout(500);
+  const stopTrace = await startTrace(browser.context, page);
   await page.evaluate(() => {
     const el = document.querySelector('a2c-playground');
     el.setAttribute('speed', 'max');
@@ -54,6 +90,7 @@ try {
     el.play();
   });
   await page.waitForTimeout(RUN_MS);
+  const traced = longMainTasks(await stopTrace());
   const r = await page.evaluate((runMs) => {
     const rec = window.benchRecord;
     const end = rec.t0 + runMs;
@@ -75,6 +112,8 @@ try {
       updates: rec.updates.filter((u) => inRun(u.t)).length,
       steps: last ? last.step : 0,
       mean: last ? last.mean : null,
+      // Env steps trained by each whole second, to tell warm-up from steady speed.
+      stepsBy: [1, 2, 3, 5, 10].map((sec) => rec.updates.filter((u) => u.t - rec.t0 <= sec * 1000).at(-1)?.step ?? 0),
     };
   }, RUN_MS);
   const size = await siteSize(DIST);
@@ -82,9 +121,12 @@ try {
   console.log(`playground benchmark: headless Chromium, preset fast, speed max, ${RUN_MS / 1000} s run`);
   console.log(`  time to 100-episode mean >= 475 : ${r.solvedAfter === null ? `not reached in ${RUN_MS / 1000} s (mean ${r.mean?.toFixed?.(1) ?? '—'})` : `${r.solvedAfter.toFixed(2)} s (at env step ${r.solvedStep})`}   target <= 3 s`);
   console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms; at ${r.longAt.join(', ')})` : ''}   target 0`);
+  const busy = traced.filter((t) => t.cpu > 50);
+  console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time${traced.length ? ` (CPU ms per task: ${traced.map((t) => t.cpu.toFixed(0)).join(', ')})` : ''}; load average ${loadBefore.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
   console.log(`  frames per second while training: ${r.fps.toFixed(1)} (worst gap between frames ${r.worstGap.toFixed(0)} ms)   target >= 55`);
   console.log(`  a2c-update events               : ${r.updates} (${(r.updates / (RUN_MS / 1000)).toFixed(1)} per s)`);
   console.log(`  env steps trained               : ${r.steps} (${Math.round(r.steps / (RUN_MS / 1000))} per s)`);
+  console.log(`  env steps done after 1/2/3/5/10 s : ${r.stepsBy.join(' / ')}`);
   console.log(`  built site (www/dist)           : ${kb(size.gzipped)} gzipped, ${kb(size.raw)} raw   target <= 300 KB gzipped`);
   for (const f of size.files.sort((a, b) => b.gz - a.gz)) console.log(`      ${f.path.padEnd(44)} ${kb(f.gz).padStart(10)} gzipped`);
   if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);

@@ -92,8 +92,9 @@ export class A2cPlayground extends HTMLElement {
   }
 
   attributeChangedCallback(name, old, value) {
+    // Speed applies at once; the worker queues it until it has loaded.
+    if (name === 'speed' && this.worker) this.setSpeed(value ?? 'max');
     if (!this.state.loaded) return;
-    if (name === 'speed') this.setSpeed(value ?? 'max');
     if (name === 'preset' && value !== null) this.choosePreset(value);
     if (name === 'seed' && value !== null) {
       this.ui.seed.value = value;

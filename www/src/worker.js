@@ -33,7 +33,7 @@ import { speedRate, PRESETS, TRACE_WIDTH, TRACE_FROM_TRAINER, TRACE } from './li
 // (a pause must take effect promptly) and to post a batch.
 const SLICE_MS = 10;
 // Window over which steps per second are measured.
-const SPS_WINDOW_MS = 500;
+const SPS_WINDOW_MS = 250;
 const LEARNER_METRICS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'global_step', 'updates', 'episodes', 'mean_reward', 'mean_length', 'fps'];
 
 const batcher = new Batcher();
@@ -54,7 +54,8 @@ function freshRunState() {
     gamma: trainer ? trainer.config().gamma : 0.99,
     nSteps: trainer ? trainer.config().n_steps : 1,
     globalStep: 0,
-    sps: { t: 0, steps: 0, value: 0 },
+    // NaN until a whole window has been measured: a gap, not a false zero.
+    sps: { t: 0, steps: 0, value: NaN },
   };
 }
 
@@ -190,7 +191,8 @@ function setRunning(on) {
   post({ type: 'running', running });
   if (running) {
     pacer.restart(performance.now());
-    run.sps = { t: performance.now(), steps: run.globalStep, value: run.sps.value };
+    // A pause is not counted: the window starts again when training does.
+    run.sps = { t: performance.now(), steps: run.globalStep, value: NaN };
     schedule();
   } else {
     clearTimeout(timer);
@@ -268,8 +270,10 @@ function recordEpisodes(metrics) {
   run.episodesSeen = metrics.episodes;
 }
 
+// Env steps per second of wall-clock training time; a single Step has none.
 function measureSps(globalStep) {
   run.globalStep = globalStep;
+  if (!running) return NaN;
   const s = run.sps;
   const now = performance.now();
   if (now - s.t >= SPS_WINDOW_MS) {

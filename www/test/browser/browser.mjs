@@ -34,9 +34,11 @@ export async function launch({ width = 1280, height = 800, colorScheme = 'light'
 }
 
 // Opens `url` in a new page, recording console errors, page errors and any
-// request that leaves the page's origin.
-export async function openPage(context, url) {
+// request that leaves the page's origin. `init` runs in the page before its
+// own scripts (page.addInitScript).
+export async function openPage(context, url, { init } = {}) {
   const page = await context.newPage();
+  if (init) await page.addInitScript(init);
   const problems = [];
   const origin = new URL(url).origin;
   page.on('console', (msg) => {

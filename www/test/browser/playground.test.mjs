@@ -53,6 +53,19 @@ test('loads with no console errors and no request leaving the origin', TIMEOUT, 
   await page.close();
 });
 
+test('works from a sub-path of any static server', TIMEOUT, async () => {
+  const nested = await serve(undefined, { prefix: '/course/a2c/' });
+  try {
+    const { page, problems } = await open(nested.url);
+    await button(page, 'step').click();
+    await until(page, (s) => s.metrics.updates === 1, 10_000, 'expected one update from the sub-path site');
+    assert.deepEqual(problems, []);
+    await page.close();
+  } finally {
+    await nested.close();
+  }
+});
+
 test('Train: 50 episodes plotted within 20 s, mean reward rising, scatter filled', TIMEOUT, async () => {
   const { page, problems } = await open();
   await button(page, 'train').click();

@@ -23,15 +23,20 @@ const TYPES = {
 // A2C_DIST serves another build (e.g. one made with a different base).
 export const DIST = process.env.A2C_DIST ?? fileURLToPath(new URL('../../dist/', import.meta.url));
 
-// Serves `root`; resolves to {url, close()} once listening.
-export async function serve(root = DIST, port = 0) {
+// Serves `root` under the URL path `prefix` (e.g. "/course/a2c/", to check
+// that the site works from a sub-path); resolves to {url, close()}.
+export async function serve(root = DIST, { port = 0, prefix = '/' } = {}) {
   const base = resolve(root);
   await stat(join(base, 'index.html')).catch(() => {
     throw new Error(`${join(base, 'index.html')} is missing: build the site first (npm run build)`);
   });
   const server = createServer(async (req, res) => {
     const path = decodeURIComponent(new URL(req.url, 'http://x').pathname);
-    let file = normalize(join(base, path));
+    if (!path.startsWith(prefix)) {
+      res.writeHead(404, { 'content-type': 'text/plain' }).end(`not found: ${path}`);
+      return;
+    }
+    let file = normalize(join(base, path.slice(prefix.length)));
     if (file !== base && !file.startsWith(base + sep)) {
       res.writeHead(403).end('forbidden');
       return;
@@ -46,11 +51,11 @@ export async function serve(root = DIST, port = 0) {
     }
   });
   await new Promise((ok, fail) => server.once('error', fail).listen(port, '127.0.0.1', ok));
-  const url = `http://127.0.0.1:${server.address().port}/`;
+  const url = `http://127.0.0.1:${server.address().port}${prefix}`;
   return { url, close: () => new Promise((ok) => server.close(ok)) };
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
-  const { url } = await serve(process.argv[2] ?? DIST, Number(process.argv[3] ?? 0));
+  const { url } = await serve(process.argv[2] ?? DIST, { port: Number(process.argv[3] ?? 0) });
   console.log(`serving ${process.argv[2] ?? DIST} at ${url} (Ctrl-C stops it)`);
 }
