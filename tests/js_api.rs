@@ -1,0 +1,134 @@
+//! The JS API as JS sees it: return shapes, and every bad input thrown as a
+//! JS `Error` naming the argument. Runs under `wasm-pack test --node` only.
+#![cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use a2c_playground::wasm::{config_fields, preset_config, random_seed, validate_config, CartPole, Network, Trainer};
+use js_sys::{Array, Float32Array, Float64Array, Object, Reflect};
+use wasm_bindgen::{JsCast, JsValue};
+
+fn obj(json: &str) -> JsValue {
+    js_sys::JSON::parse(json).unwrap()
+}
+
+fn get(v: &JsValue, key: &str) -> JsValue {
+    Reflect::get(v, &JsValue::from_str(key)).unwrap()
+}
+
+/// The thrown value is a JS Error whose message contains `want`.
+fn assert_js_error<T>(r: Result<T, JsValue>, want: &str) {
+    let e = r.err().unwrap_or_else(|| panic!("expected an Error containing «{want}»"));
+    let e: js_sys::Error = e.dyn_into().expect("a JS Error object");
+    let msg = String::from(e.message());
+    assert!(msg.contains(want), "expected «{want}» in «{msg}»");
+}
+
+#[test]
+fn cartpole_api() {
+    let mut env = CartPole::new(JsValue::from(3)).unwrap();
+    assert_js_error(env.step(JsValue::from(0)), "reset");
+    let obs = env.reset();
+    assert_eq!(obs.length(), 4);
+    let step = env.step(JsValue::from(1)).unwrap();
+    assert_eq!(get(&step, "obs").dyn_into::<Float32Array>().unwrap().length(), 4);
+    assert_eq!(get(&step, "reward").as_f64(), Some(1.0));
+    assert_eq!(get(&step, "terminated").as_bool(), Some(false));
+    assert_eq!(get(&step, "truncated").as_bool(), Some(false));
+    assert_eq!(env.state().length(), 4);
+    assert_js_error(env.step(JsValue::from(2)), "action");
+    assert_js_error(env.step(JsValue::from_str("left")), "action");
+    // setState: a Float64Array or an array; a new episode from exactly that state.
+    env.set_state(Float64Array::from(&[0.1, 0.0, -0.05, 0.0][..]).into()).unwrap();
+    assert_eq!(env.state().to_vec(), vec![0.1, 0.0, -0.05, 0.0]);
+    env.set_state(obj("[0, 0, 0, 0]")).unwrap();
+    assert_js_error(env.set_state(obj("[0, 0, 0]")), "state");
+    assert_js_error(env.set_state(obj("[0, 0, \"x\", 0]")), "state[2]");
+    assert_js_error(env.set_state(JsValue::from(5)), "state");
+    for bad in [JsValue::from(-1), JsValue::from(1.5), JsValue::from_str("7"), JsValue::UNDEFINED] {
+        assert_js_error(CartPole::new(bad), "seed");
+    }
+}
+
+#[test]
+fn network_api() {
+    let mut net = Network::new(obj(r#"{"architecture": "hybrid", "seed": 1}"#)).unwrap();
+    let out = net.forward(Float32Array::from(&[0.0f32; 8][..]).into()).unwrap();
+    assert_eq!(get(&out, "probs").dyn_into::<Float32Array>().unwrap().length(), 4);
+    assert_eq!(get(&out, "values").dyn_into::<Float32Array>().unwrap().length(), 2);
+    assert!(net.forward(obj("[0.1, 0.2, 0.3, 0.4]")).is_ok());
+    assert_js_error(net.forward(Float32Array::from(&[0.0f32; 5][..]).into()), "obs");
+    assert_js_error(net.forward(JsValue::from_str("obs")), "obs");
+    let weights = net.weights();
+    assert!(weights.contains("shared_encoder.0.weight"));
+    assert_js_error(net.load_weights(JsValue::from_str("{}")), "missing parameter");
+    assert_js_error(net.load_weights(JsValue::from(3)), "weights");
+    net.load_weights(JsValue::from_str(&weights)).unwrap();
+    assert_js_error(Network::new(obj(r#"{"architecture": "deep"}"#)), "architecture");
+    assert_js_error(Network::new(obj(r#"{"lr": 0.1}"#)), "lr");
+    assert_js_error(Network::new(obj("[1]")), "config");
+}
+
+#[test]
+fn trainer_api() {
+    let mut t = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2}"#)).unwrap();
+    let m = t.update().unwrap();
+    for key in ["policy_loss", "value_loss", "entropy", "grad_norm", "total_loss", "global_step", "updates", "episodes", "mean_reward", "mean_length", "fps"] {
+        assert!(Reflect::has(&m, &JsValue::from_str(key)).unwrap(), "metrics lack {key}");
+    }
+    assert_eq!(get(&m, "updates").as_f64(), Some(1.0));
+    let m = t.train(JsValue::from(2000)).unwrap();
+    assert!(get(&m, "global_step").as_f64().unwrap() >= 2040.0);
+    assert_eq!(t.episode_rewards().length() as f64, get(&m, "episodes").as_f64().unwrap());
+    assert_eq!(t.env0_trace().length(), 5 * 8);
+    let eps = t.take_episodes();
+    let lengths: Vec<u32> = get(&eps, "lengths").dyn_into::<js_sys::Uint32Array>().unwrap().to_vec();
+    let values = get(&eps, "values").dyn_into::<Float32Array>().unwrap();
+    assert_eq!(values.length(), lengths.iter().sum::<u32>());
+    assert_eq!(get(&t.config(), "architecture").as_string().as_deref(), Some("separate"));
+    assert_eq!(t.env_state(JsValue::from(0)).unwrap().length(), 4);
+    assert_js_error(t.env_state(JsValue::from(8)), "env index");
+    assert_js_error(t.train(JsValue::from(-5)), "env_steps");
+    assert_js_error(t.train(JsValue::from_str("many")), "env_steps");
+    assert_js_error(t.update_from_batch(JsValue::from(1)), "batch");
+    let batch = obj(r#"{"obs": [0,0,0,0, 0.1,0,0,0], "actions": [0, 1], "advantages": [1, -1], "returns": [1, 2]}"#);
+    assert!(t.update_from_batch(batch).is_ok());
+    let bad = obj(r#"{"obs": [0,0,0,0], "actions": [3], "advantages": [1], "returns": [1]}"#);
+    assert_js_error(t.update_from_batch(bad), "actions[0]");
+    let no_returns = obj(r#"{"obs": [0,0,0,0], "actions": [1], "advantages": [1]}"#);
+    assert_js_error(t.update_from_batch(no_returns), "returns");
+    assert!(t.forward(obj("[0, 0, 0, 0]")).is_ok());
+    t.reset().unwrap();
+    assert_eq!(get(&t.metrics(), "updates").as_f64(), Some(0.0));
+}
+
+#[test]
+fn config_errors_reach_js_with_the_field_named() {
+    assert_js_error(Trainer::new(obj(r#"{"gae_lamda": 0.9}"#)), "did you mean \"gae_lambda\"");
+    assert_js_error(Trainer::new(obj(r#"{"gamma": 1.5}"#)), "gamma");
+    assert_js_error(Trainer::new(obj(r#"{"preset": "slow"}"#)), "preset");
+    assert_js_error(Trainer::new(obj(r#"{"n_envs": 2.5}"#)), "n_envs");
+    assert_js_error(Trainer::new(JsValue::from_str("fast")), "config");
+    // undefined means every default.
+    assert!(Trainer::new(JsValue::UNDEFINED).is_ok());
+    assert_js_error(validate_config(obj(r#"{"optimizer": "sgd"}"#)), "optimizer");
+    let full = validate_config(obj(r#"{"preset": "sb3", "lr": 0.001}"#)).unwrap();
+    assert_eq!(get(&full, "lr").as_f64(), Some(0.001));
+    assert_eq!(get(&full, "optimizer").as_string().as_deref(), Some("rmsprop"));
+    assert_js_error(preset_config(JsValue::from_str("nope")), "preset");
+    assert_eq!(get(&preset_config(JsValue::from_str("seed")).unwrap(), "hidden_dim").as_f64(), Some(256.0));
+}
+
+#[test]
+fn config_fields_and_random_seeds() {
+    let fields: Array = config_fields().dyn_into().unwrap();
+    let names: Vec<String> = fields.iter().map(|f| get(&f, "name").as_string().unwrap()).collect();
+    for key in ["n_envs", "n_steps", "gamma", "gae_lambda", "value_coef", "entropy_coef", "max_grad_norm", "lr", "optimizer", "seed"] {
+        assert!(names.iter().any(|n| n == key), "configFields lacks {key}");
+    }
+    for f in fields.iter() {
+        assert!(get(&f, "doc").as_string().is_some_and(|d| !d.is_empty()));
+        assert!(Object::keys(f.unchecked_ref::<Object>()).length() >= 3);
+    }
+    let (a, b) = (random_seed().unwrap(), random_seed().unwrap());
+    assert!(a != b && a.fract() == 0.0 && a < 9_007_199_254_740_992.0);
+}
