@@ -2,7 +2,9 @@
 // in a worker (worker.js); this element only draws, once per animation frame.
 //
 // Attributes: preset ("fast" | "seed" | "sb3"), seed (integer), speed ("1" |
-// "10" | "100" | "max", default "max"), autoplay (present = train on load).
+// "10" | "100" | "max", default "max"), autoplay (present = train on load;
+// read once, when the element connects). Preset and seed changes go into the
+// form and apply on Reset, like the user's edits.
 // Methods: play(), pause(), reset(), step() (one update).
 // Property: metrics (the latest metrics object, in the learner's names).
 // Events: a2c-update (detail = metrics, at most once per frame),
@@ -46,7 +48,7 @@ function styleSheet() {
 }
 
 export class A2cPlayground extends HTMLElement {
-  static observedAttributes = ['preset', 'seed', 'speed', 'autoplay'];
+  static observedAttributes = ['preset', 'seed', 'speed'];
 
   constructor() {
     super();

@@ -126,6 +126,19 @@ test('an invalid field shows its error and does not start a run', TIMEOUT, async
   await page.close();
 });
 
+test('real time steps env 0 at about 50 steps per second', TIMEOUT, async () => {
+  const { page } = await open();
+  await page.locator('a2c-playground select[data-ref="speed"]').selectOption('1');
+  await button(page, 'train').click();
+  const start = await until(page, (s) => s.metrics.updates > 0, 10_000, 'expected training to start');
+  await page.waitForTimeout(4000);
+  const end = await debugState(page);
+  const rate = ((end.metrics.updates - start.metrics.updates) * end.config.n_steps) / 4;
+  // CartPole's tau = 0.02 s makes real time 50 steps/s; the margin is for a busy machine.
+  assert.ok(rate > 35 && rate < 65, `env 0 ran ${rate.toFixed(1)} steps/s at real time`);
+  await page.close();
+});
+
 test('Step runs one update; changed settings wait for Reset, and the page says so', TIMEOUT, async () => {
   const { page } = await open();
   await button(page, 'step').click();
@@ -203,6 +216,23 @@ test('a2c-update fires at most once per animation frame', TIMEOUT, async () => {
   });
   assert.ok(counts.updates > 10, `updates arrived: ${JSON.stringify(counts)}`);
   assert.ok(counts.updates <= counts.frames + 1, `no more updates than frames: ${JSON.stringify(counts)}`);
+  await page.close();
+});
+
+test('an element added with autoplay trains by itself, beside the first', TIMEOUT, async () => {
+  const { page, problems } = await open();
+  await page.evaluate(() => {
+    const el = document.createElement('a2c-playground');
+    el.id = 'second';
+    el.setAttribute('autoplay', '');
+    el.setAttribute('seed', '7');
+    document.body.append(el);
+  });
+  await page.waitForFunction(() => document.querySelector('#second').debugState.metrics?.global_step > 0, null, { timeout: 20_000 });
+  const [first, second] = await page.evaluate(() => [...document.querySelectorAll('a2c-playground')].map((el) => el.debugState));
+  assert.equal(first.metrics.global_step, 0, 'the first element was not started');
+  assert.equal(second.config.seed, 7);
+  assert.deepEqual(problems, []);
   await page.close();
 });
 
