@@ -38,7 +38,6 @@ version_of() {
   "$1" --version 2>/dev/null | grep -oE '[0-9]+\.[0-9]+\.[0-9]+' | head -n 1 || true
 }
 
-APT_UPDATED=0
 # apt_install WHAT PACKAGE...
 apt_install() {
   local what=$1
@@ -47,11 +46,8 @@ apt_install() {
   command -v apt-get >/dev/null 2>&1 ||
     die "no apt-get, so cannot install $what. Install by hand with your system's package manager: $*"
   installing "$what (apt-get)"
-  if [ "$APT_UPDATED" -eq 0 ]; then
-    say "apt-get update"
-    DEBIAN_FRONTEND=noninteractive apt-get update -qq
-    APT_UPDATED=1
-  fi
+  # A fresh machine's package lists are empty or stale.
+  DEBIAN_FRONTEND=noninteractive apt-get update -qq
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "$@" </dev/null
 }
 
