@@ -44,3 +44,14 @@ test('field types spelled as JSON Schema map to the contract names', () => {
   assert.equal(normalizeField({ name: 'lr', type: 'float' }).type, 'float');
   assert.throws(() => normalizeField({ name: 'label', type: 'string' }), /label.*choices/);
 });
+
+test('a nullable field is off (null) when empty, and null is not 0', () => {
+  const field = { name: 'actor_lr', type: 'float', nullable: true };
+  assert.deepEqual(parseFieldValue(field, ''), { value: null });
+  assert.deepEqual(parseFieldValue(field, ' off '), { value: null });
+  assert.deepEqual(parseFieldValue(field, '0.001'), { value: 0.001 });
+  assert.match(parseFieldValue({ name: 'lr', type: 'float' }, '').error, /^lr must be a number/);
+  assert.equal(formatFieldValue(field, null), '');
+  assert.deepEqual(changedFields({ actor_lr: null }, { actor_lr: 0 }, [field]), ['actor_lr']);
+  assert.deepEqual(changedFields({ actor_lr: null }, { actor_lr: null }, [field]), []);
+});

@@ -1,6 +1,7 @@
 // Turning the settings form into a config object and attributing the
 // validator's messages to the field they name. configFields() describes each
-// field as {name, type: "int"|"float"|"bool"|"choice", default, min?, max?, choices?, doc}.
+// field as {name, type: "int"|"float"|"bool"|"choice", default, min?, max?,
+// choices?, nullable?, doc}.
 
 // The package may spell types as JSON Schema does (integer, number, boolean,
 // string with choices); the page works with the contract's four names.
@@ -26,6 +27,8 @@ export function parseFieldValue(field, raw) {
     return { error: `${name} must be one of ${field.choices.map((c) => `"${c}"`).join(', ')}, got "${raw}"` };
   }
   const text = String(raw).trim();
+  // A nullable field (e.g. an optional schedule) is off when left empty.
+  if (field.nullable && (text === '' || text === 'null' || text === 'off')) return { value: null };
   if (type === 'int') {
     if (!/^[+-]?\d+$/.test(text)) return { error: `${name} must be a whole number, got "${text}"` };
     return { value: Number(text) };
@@ -52,12 +55,13 @@ export function fieldNamedIn(message, names) {
 // two config objects. Floats are compared at f32 precision, which is what the
 // learner keeps: 0.0007 typed in equals the 0.000699999975 it reports.
 export function changedFields(a, b, fields) {
-  const same = (field, x, y) => (field.type === 'float' ? Math.fround(x) === Math.fround(y) : x === y);
+  const same = (field, x, y) => (field.type === 'float' && x !== null && y !== null ? Math.fround(x) === Math.fround(y) : x === y);
   return fields.filter((f) => !same(f, a[f.name], b[f.name])).map((f) => f.name);
 }
 
 // How a field's value is shown in its input: floats without f32 noise.
 export function formatFieldValue(field, value) {
+  if (value === null || value === undefined) return '';
   if (field.type === 'float') return String(Number(Number(value).toPrecision(7)));
   return String(value);
 }

@@ -79,6 +79,7 @@ function fieldRow(field, id) {
       input.inputMode = field.type === 'int' ? 'numeric' : 'decimal';
       input.autocomplete = 'off';
       input.spellcheck = false;
+      if (field.nullable) input.placeholder = 'off';
     }
   }
   input.id = id;
