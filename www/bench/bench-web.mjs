@@ -120,9 +120,9 @@ try {
   const kb = (n) => `${(n / 1024).toFixed(1)} KB`;
   console.log(`playground benchmark: headless Chromium, preset fast, speed max, ${RUN_MS / 1000} s run`);
   console.log(`  time to 100-episode mean >= 475 : ${r.solvedAfter === null ? `not reached in ${RUN_MS / 1000} s (mean ${r.mean?.toFixed?.(1) ?? '—'})` : `${r.solvedAfter.toFixed(2)} s (at env step ${r.solvedStep})`}   target <= 3 s`);
-  console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms; at ${r.longAt.join(', ')})` : ''}   target 0`);
+  console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms; at ${r.longAt.slice(0, 8).join(', ')}${r.longAt.length > 8 ? ', …' : ''})` : ''}   target 0`);
   const busy = traced.filter((t) => t.cpu > 50);
-  console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time${traced.length ? ` (CPU ms per task: ${traced.map((t) => t.cpu.toFixed(0)).join(', ')})` : ''}; load average ${loadBefore.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
+  console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time${traced.length ? ` (most CPU any of them used: ${Math.max(...traced.map((t) => t.cpu)).toFixed(0)} ms)` : ''}; load average ${loadBefore.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
   console.log(`  frames per second while training: ${r.fps.toFixed(1)} (worst gap between frames ${r.worstGap.toFixed(0)} ms)   target >= 55`);
   console.log(`  a2c-update events               : ${r.updates} (${(r.updates / (RUN_MS / 1000)).toFixed(1)} per s)`);
   console.log(`  env steps trained               : ${r.steps} (${Math.round(r.steps / (RUN_MS / 1000))} per s)`);
