@@ -79,8 +79,11 @@ fn trainer_fingerprint(preset: &str) -> u64 {
         for n in [m.global_step, m.updates, m.episodes] {
             h.word(n);
         }
-        for mean in [m.mean_reward, m.mean_length] {
-            h.word(mean.map_or(u64::MAX, f64::to_bits));
+        for x in [m.mean_reward, m.mean_length, m.explained_variance, m.grad_cosine, Some(m.entropy_coef)] {
+            h.word(x.map_or(u64::MAX, f64::to_bits));
+        }
+        for (_, norm) in &m.layer_grad_norms {
+            h.word(norm.to_bits() as u64);
         }
     }
     h.0
@@ -89,5 +92,5 @@ fn trainer_fingerprint(preset: &str) -> u64 {
 #[test]
 fn trainer_fingerprints_are_the_same_on_every_target() {
     let got = ["seed", "sb3", "fast"].map(trainer_fingerprint);
-    assert_eq!(got, [0xe8fa24d45927fb4b, 0xc8fb909644b5a1eb, 0xc8fb909644b5a1eb], "trainer fingerprints: {got:#x?}");
+    assert_eq!(got, [0x9ae8865c32ad4cbf, 0xf8d2b46fcbbf7fee, 0xf8d2b46fcbbf7fee], "trainer fingerprints: {got:#x?}");
 }

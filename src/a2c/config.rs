@@ -113,6 +113,14 @@ pub struct Config {
     pub normalize_advantage: bool,
     /// With `false` the trainer passes `done` as `terminated` to GAE.
     pub bootstrap_truncated: bool,
+    pub actor_lr: Option<f64>,
+    pub critic_lr: Option<f64>,
+    pub critic_updates: usize,
+    pub target_tau: Option<f64>,
+    pub entropy_coef_final: Option<f64>,
+    pub entropy_decay_steps: u64,
+    pub diagnostics_every: u64,
+    pub a3c_workers: usize,
     /// The network keys (and `seed`), flat in JSON like every other key.
     #[serde(flatten)]
     pub network: NetworkConfig,
@@ -135,6 +143,8 @@ pub enum Kind {
     Bool,
     /// One of the listed strings.
     Choice(&'static [&'static str]),
+    /// `null` (the setting is off) or a value of the inner kind.
+    Optional(&'static Kind),
 }
 
 /// One key of the configuration, as the page and the error messages show it.
@@ -216,6 +226,22 @@ const FIELDS: &[Field] = &[
         "Rescale each batch's advantages to mean 0 and standard deviation 1, as the tutorial does."),
     field("bootstrap_truncated", Kind::Bool, false,
         "At the 500-step time limit, bootstrap from V of the final observation; off treats it as a failure, as the tutorial does."),
+    field("actor_lr", Kind::Optional(&unit(true)), false,
+        "When set, the actor's own parameters learn at this rate instead of lr (shared ones stay at lr)."),
+    field("critic_lr", Kind::Optional(&unit(true)), false,
+        "When set, the critic's own parameters learn at this rate instead of lr (shared ones stay at lr)."),
+    field("critic_updates", Kind::Int { min: 1, max: 100 }, false,
+        "k > 1: each update takes k optimiser steps on c1·L_V, then one on L_π − c2·H, on the same batch."),
+    field("target_tau", Kind::Optional(&unit(true)), false,
+        "When set, V(s_{t+1}) in GAE comes from a target copy of the critic, soft-updated by τ after each update."),
+    field("entropy_coef_final", Kind::Optional(&non_negative(false)), false,
+        "When set, the entropy coefficient goes linearly from entropy_coef to this over entropy_decay_steps env steps."),
+    field("entropy_decay_steps", Kind::Int { min: 0, max: MAX_SEED }, false,
+        "Env steps over which the entropy coefficient decays to entropy_coef_final."),
+    field("diagnostics_every", Kind::Int { min: 1, max: 1_000_000 }, false,
+        "Updates between measurements of grad_cosine, which costs two extra backward passes."),
+    field("a3c_workers", Kind::Int { min: 0, max: 64 }, false,
+        "0 is A2C; w > 0 simulates A3C: w workers, each with its own n_envs envs, whose gradients arrive up to w − 1 updates stale."),
     field("architecture", Kind::Choice(Architecture::NAMES), true,
         "shared trunk with two heads, separate actor and critic networks, or hybrid (shared encoder, separate layers)."),
     field("hidden_dim", WIDTH, true,
@@ -247,8 +273,8 @@ pub fn fields() -> &'static [Field] {
 
 /// [`fields`] as JSON for the page: for each key its `name`, `type`
 /// ("integer", "number", "boolean" or "string"), `default`, `accepts` (the
-/// range in words), `min`/`max` (and `min_exclusive`) or `choices`, `network`
-/// and `doc`.
+/// range in words), `min`/`max` (and `min_exclusive`) or `choices`,
+/// `nullable` (null turns the setting off), `network` and `doc`.
 pub fn fields_json() -> Value {
     let defaults = Config::default().to_json_value();
     let describe = |f: &Field| {
@@ -256,7 +282,12 @@ pub fn fields_json() -> Value {
         m.insert("name".into(), f.name.into());
         m.insert("default".into(), defaults[f.name].clone());
         m.insert("accepts".into(), f.kind.describe().into());
-        let type_name = match f.kind {
+        let (kind, nullable) = match f.kind {
+            Kind::Optional(inner) => (*inner, true),
+            kind => (kind, false),
+        };
+        m.insert("nullable".into(), nullable.into());
+        let type_name = match kind {
             Kind::Int { min, max } => {
                 m.insert("min".into(), min.into());
                 m.insert("max".into(), max.into());
@@ -277,6 +308,7 @@ pub fn fields_json() -> Value {
                 m.insert("choices".into(), names.to_vec().into());
                 "string"
             }
+            Kind::Optional(_) => unreachable!("options do not nest"),
         };
         m.insert("type".into(), type_name.into());
         m.insert("network".into(), f.network.into());
@@ -323,6 +355,14 @@ impl Default for Config {
             rmsprop_eps: 1e-5,
             normalize_advantage: true,
             bootstrap_truncated: true,
+            actor_lr: None,
+            critic_lr: None,
+            critic_updates: 1,
+            target_tau: None,
+            entropy_coef_final: None,
+            entropy_decay_steps: 0,
+            diagnostics_every: 10,
+            a3c_workers: 0,
             network: NetworkConfig::default(),
         }
     }
@@ -412,6 +452,12 @@ impl Config {
     /// for a `Config` built in Rust rather than parsed.
     pub fn validate(&self) -> Result<()> {
         check_all(&self.to_json_map(), |_| true)?;
+        if self.a3c_workers > 0 && self.critic_updates > 1 {
+            return Err(Error::new(format!(
+                "critic_updates must be 1 when a3c_workers > 0 (each simulated worker sends one gradient), got {}",
+                self.critic_updates
+            )));
+        }
         let batch = self.n_envs.saturating_mul(self.n_steps);
         if batch > MAX_BATCH {
             return Err(Error::new(format!(
@@ -508,12 +554,19 @@ impl Kind {
             }
             Kind::Bool => "true or false".to_string(),
             Kind::Choice(names) => one_of(names),
+            Kind::Optional(inner) => format!("null (off) or {}", inner.describe()),
         }
     }
 
     /// The value in canonical form (an integer given as `8.0` becomes `8`),
     /// or an error naming the key, what it accepts and what it got.
     fn check(&self, name: &str, value: &Value) -> Result<Value> {
+        if let Kind::Optional(inner) = self {
+            return match value {
+                Value::Null => Ok(Value::Null),
+                v => inner.check(name, v).map_err(|_| self.error(name, value)),
+            };
+        }
         let checked = match *self {
             Kind::Int { min, max } => {
                 let n = value.as_u64().or_else(|| {
@@ -533,17 +586,17 @@ impl Kind {
                 .as_str()
                 .filter(|s| names.contains(s))
                 .map(Value::from),
+            Kind::Optional(_) => unreachable!("handled above"),
         };
-        checked.ok_or_else(|| {
-            let hint = match (self, value) {
-                (Kind::Choice(names), Value::String(s)) => suggestion(s, names.iter().copied()),
-                _ => String::new(),
-            };
-            Error::new(format!(
-                "{name} must be {}, got {value}{hint}",
-                self.describe()
-            ))
-        })
+        checked.ok_or_else(|| self.error(name, value))
+    }
+
+    fn error(&self, name: &str, value: &Value) -> Error {
+        let hint = match (self, value) {
+            (Kind::Choice(names), Value::String(s)) => suggestion(s, names.iter().copied()),
+            _ => String::new(),
+        };
+        Error::new(format!("{name} must be {}, got {value}{hint}", self.describe()))
     }
 
     fn float_in_range(&self, x: f64) -> bool {

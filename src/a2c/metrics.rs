@@ -21,6 +21,17 @@ pub struct Metrics {
     pub mean_length: Option<f64>,
     /// Env steps per second of time spent training (pauses do not count).
     pub fps: f64,
+    /// The entropy coefficient this update used (it follows the schedule, if any).
+    pub entropy_coef: f64,
+    /// 1 − Var(R − V)/Var(R) over the update's batch; none when the returns do not vary.
+    pub explained_variance: Option<f64>,
+    /// Cosine between the gradients of the policy part and of the value part
+    /// of the loss on the shared parameters, from the latest measurement;
+    /// none for separate networks.
+    pub grad_cosine: Option<f64>,
+    /// The gradient norm of each layer (weight and bias) before clipping.
+    /// In the JSON object only: the CSV's columns do not depend on the architecture.
+    pub layer_grad_norms: Vec<(String, f32)>,
 }
 
 /// A metric's value, for the JSON object and the CSV row.
@@ -33,7 +44,7 @@ enum Number {
 
 impl Metrics {
     /// The names, in CSV column order.
-    pub const NAMES: [&'static str; 11] = [
+    pub const NAMES: [&'static str; 14] = [
         "global_step",
         "updates",
         "episodes",
@@ -45,9 +56,12 @@ impl Metrics {
         "grad_norm",
         "total_loss",
         "fps",
+        "entropy_coef",
+        "explained_variance",
+        "grad_cosine",
     ];
 
-    fn numbers(&self) -> [Number; 11] {
+    fn numbers(&self) -> [Number; 14] {
         let opt = |v: Option<f64>| v.map_or(Number::Missing, Number::F64);
         [
             Number::Int(self.global_step),
@@ -61,6 +75,9 @@ impl Metrics {
             Number::F32(self.grad_norm),
             Number::F32(self.total_loss),
             Number::F64(self.fps),
+            Number::F64(self.entropy_coef),
+            opt(self.explained_variance),
+            opt(self.grad_cosine),
         ]
     }
 
@@ -76,6 +93,8 @@ impl Metrics {
             };
             map.insert(name.to_string(), v);
         }
+        let layers = self.layer_grad_norms.iter().map(|(n, g)| (n.clone(), Value::from(*g as f64)));
+        map.insert("layer_grad_norms".to_string(), Value::Object(layers.collect()));
         Value::Object(map)
     }
 

@@ -7,7 +7,7 @@ use crate::env::VecEnv;
 use crate::error::Result;
 use crate::math;
 use crate::nn::{ActorCritic, N_ACTIONS, OBS_DIM};
-use crate::rng::Rng;
+use crate::rng::{streams, Rng};
 use std::collections::VecDeque;
 
 /// Preallocated `[n_steps × n_envs]` buffers: step `t` of env `e` at `t·n_envs + e`.
@@ -130,13 +130,13 @@ pub struct Collector {
 }
 
 impl Collector {
+    /// `n_envs` envs seeded `seed, seed + 1, …`; actions sampled from the seed's action stream.
     pub fn new(n_envs: usize, n_steps: usize, seed: u64, bootstrap_truncated: bool) -> Result<Self> {
         let mut envs = VecEnv::new(n_envs, seed)?;
         envs.reset();
         Ok(Collector {
             envs,
-            // Stream 2 of the seed samples actions (stream 1 initialises the network).
-            rng: Rng::new(seed, 2),
+            rng: Rng::new(seed, streams::ACTIONS),
             tape: Tape::new(),
             bootstrap_truncated,
             observers: Observers::new(n_envs, n_steps),
@@ -147,10 +147,12 @@ impl Collector {
 
     /// Runs π in every env for `buf.n_steps` steps, filling the buffer
     /// (advantages and returns excepted) and calling `on_episode` for every
-    /// episode that ends.
+    /// episode that ends. With a `target` network, every V(s_{t+1}) is the
+    /// target's; otherwise it is `net`'s, read off the next step's forward pass.
     pub fn collect(
         &mut self,
         net: &ActorCritic,
+        target: Option<&ActorCritic>,
         buf: &mut RolloutBuffer,
         mut on_episode: impl FnMut(EpisodeEnd),
     ) -> Result<()> {
@@ -203,9 +205,12 @@ impl Collector {
                 (true, true) => 1.0,
                 (true, false) => 2.0,
             };
-            if any_truncated {
-                // A time-out bootstraps from V of the episode's final observation,
-                // never of the reset one the env now shows.
+            // A time-out bootstraps from V of the episode's final observation,
+            // never of the reset one the env now shows.
+            if let Some(target) = target {
+                self.values_of(target, true);
+                buf.next_values[rows].copy_from_slice(&self.scratch_values);
+            } else if any_truncated {
                 self.values_of(net, true);
                 for e in 0..n {
                     let i = t * n + e;
@@ -214,6 +219,9 @@ impl Collector {
                     }
                 }
             }
+        }
+        if target.is_some() {
+            return Ok(());
         }
         // V(s_{t+1}) of a step that did not end its episode is V of the next step's observation.
         for i in 0..(buf.n_steps - 1) * n {
