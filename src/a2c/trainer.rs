@@ -137,6 +137,11 @@ impl Trainer {
         &self.metrics
     }
 
+    /// The optimiser, for reading its per-parameter step counts.
+    pub fn optimizer(&self) -> &Optimizer {
+        &self.optimizer
+    }
+
     /// The reward of every finished episode, in the order they finished.
     pub fn episode_rewards(&self) -> &[f32] {
         &self.episode_rewards
