@@ -4,6 +4,7 @@
 //! seeded generator; the autodiff; the networks and their distribution; the
 //! optimisers; the environment; the learner; and the JS API.
 pub mod error;
+pub mod snapshot;
 pub mod math;
 pub mod rng;
 pub mod autodiff;

@@ -14,6 +14,8 @@
 //! `sqrt` is std's: IEEE 754 makes it correctly rounded on every target, and
 //! it compiles to one instruction, where libm's is a software routine in wasm.
 use crate::autodiff::{ParamId, Params};
+use crate::error::Result;
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// PyTorch's default Adam betas.
 const ADAM_BETA1: f64 = 0.9;
@@ -263,5 +265,43 @@ impl RmsProp {
             let avg = sq.sqrt() + eps;
             *p += neg_lr * g / avg;
         }
+    }
+}
+
+impl Snapshot for Optimizer {
+    fn save(&self, w: &mut Writer) {
+        match self {
+            Optimizer::Adam(adam) => adam.state.iter().for_each(|s| {
+                w.u64(s.step);
+                w.f64(s.beta1_power);
+                w.f64(s.beta2_power);
+                w.f32s(&s.exp_avg);
+                w.f32s(&s.exp_avg_sq);
+            }),
+            Optimizer::RmsProp(rms) => rms.state.iter().for_each(|s| {
+                w.u64(s.step);
+                w.f32s(&s.square_avg);
+            }),
+        }
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        match self {
+            Optimizer::Adam(adam) => {
+                for s in &mut adam.state {
+                    s.step = r.u64()?;
+                    s.beta1_power = r.f64()?;
+                    s.beta2_power = r.f64()?;
+                    r.f32s_into(&mut s.exp_avg)?;
+                    r.f32s_into(&mut s.exp_avg_sq)?;
+                }
+            }
+            Optimizer::RmsProp(rms) => {
+                for s in &mut rms.state {
+                    s.step = r.u64()?;
+                    r.f32s_into(&mut s.square_avg)?;
+                }
+            }
+        }
+        Ok(())
     }
 }

@@ -4,6 +4,7 @@ use crate::error::{Error, Result};
 use crate::math;
 use rand_pcg::rand_core::Rng as _;
 use rand_pcg::Pcg64;
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// The streams of [`Rng::new`], one per consumer of a user's seed, kept in
 /// one list so that no two consumers draw the same numbers.
@@ -81,4 +82,15 @@ fn splitmix64(state: &mut u64) -> u64 {
     z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
     z ^ (z >> 31)
+}
+
+impl Snapshot for Rng {
+    fn save(&self, w: &mut Writer) {
+        w.str(&serde_json::to_string(&self.0).expect("a PCG state is two integers"));
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        self.0 = serde_json::from_str(&r.str()?)
+            .map_err(|_| Error::new("checkpoint: a random generator's state is damaged"))?;
+        Ok(())
+    }
 }

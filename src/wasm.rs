@@ -236,6 +236,21 @@ impl Trainer {
         self.trainer.load_weights_json(&text).map_err(js_error)
     }
 
+    /// The whole run as JSON (config, seed, step count and every state needed
+    /// to resume bit for bit), for `Trainer.fromCheckpoint`.
+    pub fn checkpoint(&self) -> String {
+        self.trainer.checkpoint_json()
+    }
+
+    /// A trainer that resumes a checkpoint exactly; a bad file throws and changes nothing.
+    #[wasm_bindgen(js_name = fromCheckpoint)]
+    pub fn from_checkpoint(json: JsValue) -> JsResult<Trainer> {
+        let text = json
+            .as_string()
+            .ok_or_else(|| err(format!("checkpoint: expected a JSON string, got {}", describe(&json))))?;
+        Ok(Trainer { trainer: RustTrainer::from_checkpoint_json(&text).map_err(js_error)?, tape: Tape::new() })
+    }
+
     /// Starts afresh with the same config.
     pub fn reset(&mut self) -> JsResult<()> {
         self.trainer.reset().map_err(js_error)

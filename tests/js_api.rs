@@ -97,6 +97,11 @@ fn trainer_api() {
     let no_returns = obj(r#"{"obs": [0,0,0,0], "actions": [1], "advantages": [1]}"#);
     assert_js_error(t.update_from_batch(no_returns), "returns");
     assert!(t.forward(obj("[0, 0, 0, 0]")).is_ok());
+    let mut resumed = Trainer::from_checkpoint(JsValue::from_str(&t.checkpoint())).unwrap();
+    let (a, b) = (t.update().unwrap(), resumed.update().unwrap());
+    assert_eq!(get(&a, "total_loss").as_f64(), get(&b, "total_loss").as_f64());
+    assert_js_error(Trainer::from_checkpoint(JsValue::from_str("{}")), "checkpoint");
+    assert_js_error(Trainer::from_checkpoint(JsValue::from(1)), "checkpoint");
     t.reset().unwrap();
     assert_eq!(get(&t.metrics(), "updates").as_f64(), Some(0.0));
 }

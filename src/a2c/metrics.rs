@@ -1,6 +1,8 @@
 //! What the learner reports after each update, under the tutorial's names.
 use serde_json::{Map, Value};
 use std::collections::VecDeque;
+use crate::error::Result;
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// How many finished episodes `mean_reward` and `mean_length` average over.
 pub const RECENT_EPISODES: usize = 100;
@@ -146,5 +148,57 @@ impl RecentEpisodes {
         let reward: f64 = self.episodes.iter().map(|e| e.0 as f64).sum();
         let length: f64 = self.episodes.iter().map(|e| e.1 as f64).sum();
         (Some(reward / n), Some(length / n))
+    }
+}
+
+impl Snapshot for Metrics {
+    fn save(&self, w: &mut Writer) {
+        for x in [self.policy_loss, self.value_loss, self.entropy, self.grad_norm, self.total_loss] {
+            w.f32(x);
+        }
+        for n in [self.global_step, self.updates, self.episodes] {
+            w.u64(n);
+        }
+        for x in [self.mean_reward, self.mean_length, self.explained_variance, self.grad_cosine] {
+            w.opt_f64(x);
+        }
+        w.f64(self.fps);
+        w.f64(self.entropy_coef);
+        w.u64(self.layer_grad_norms.len() as u64);
+        for (name, norm) in &self.layer_grad_norms {
+            w.str(name);
+            w.f32(*norm);
+        }
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        for x in [&mut self.policy_loss, &mut self.value_loss, &mut self.entropy, &mut self.grad_norm, &mut self.total_loss] {
+            *x = r.f32()?;
+        }
+        for n in [&mut self.global_step, &mut self.updates, &mut self.episodes] {
+            *n = r.u64()?;
+        }
+        for x in [&mut self.mean_reward, &mut self.mean_length, &mut self.explained_variance, &mut self.grad_cosine] {
+            *x = r.opt_f64()?;
+        }
+        self.fps = r.f64()?;
+        self.entropy_coef = r.f64()?;
+        let n = r.len(None, 1 << 16)?;
+        self.layer_grad_norms = (0..n).map(|_| Ok((r.str()?, r.f32()?))).collect::<Result<_>>()?;
+        Ok(())
+    }
+}
+
+impl Snapshot for RecentEpisodes {
+    fn save(&self, w: &mut Writer) {
+        w.u64(self.episodes.len() as u64);
+        for &(reward, length) in &self.episodes {
+            w.f32(reward);
+            w.u64(length as u64);
+        }
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        let n = r.len(None, RECENT_EPISODES)?;
+        self.episodes = (0..n).map(|_| Ok((r.f32()?, r.u64()?.min(u32::MAX as u64) as u32))).collect::<Result<_>>()?;
+        Ok(())
     }
 }

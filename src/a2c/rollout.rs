@@ -9,6 +9,7 @@ use crate::math;
 use crate::nn::{ActorCritic, N_ACTIONS, OBS_DIM};
 use crate::rng::{streams, Rng};
 use std::collections::VecDeque;
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// Preallocated `[n_steps × n_envs]` buffers: step `t` of env `e` at `t·n_envs + e`.
 #[derive(Clone, Debug)]
@@ -247,5 +248,48 @@ impl Collector {
         let x = g.input(OBS_DIM, n, obs);
         let (_, values) = net.record(&mut g, x);
         self.scratch_values.copy_from_slice(g.value(values).as_slice());
+    }
+}
+
+impl Snapshot for FinishedEpisode {
+    fn save(&self, w: &mut Writer) {
+        w.f32s(&self.values);
+        w.f32s(&self.rewards);
+        w.bool(self.truncated);
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        self.values = r.f32s()?;
+        self.rewards = r.f32s()?;
+        self.truncated = r.bool()?;
+        Ok(())
+    }
+}
+
+/// Envs, the action sampler, and what the page is shown, so that a resumed
+/// run also shows the episodes that were under way.
+impl Snapshot for Collector {
+    fn save(&self, w: &mut Writer) {
+        self.envs.save(w);
+        self.rng.save(w);
+        w.f32s(&self.observers.env0_trace);
+        self.observers.running.iter().for_each(|e| e.save(w));
+        w.u64(self.observers.finished.len() as u64);
+        self.observers.finished.iter().for_each(|e| e.save(w));
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        self.envs.load(r)?;
+        self.rng.load(r)?;
+        r.f32s_into(&mut self.observers.env0_trace)?;
+        for e in &mut self.observers.running {
+            e.load(r)?;
+        }
+        let n = r.len(None, KEPT_EPISODES)?;
+        self.observers.finished = (0..n)
+            .map(|_| {
+                let mut e = FinishedEpisode::default();
+                e.load(r).map(|_| e)
+            })
+            .collect::<Result<_>>()?;
+        Ok(())
     }
 }

@@ -1,6 +1,8 @@
 //! Parameters live outside the tape: the tape reads them by id and adds into
 //! their gradients, so a forward pass never copies a weight matrix.
 use super::Matrix;
+use crate::error::Result;
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// Index of a parameter in a [`Params`] store.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -81,5 +83,18 @@ impl Params {
     /// Total number of scalars.
     pub fn numel(&self) -> usize {
         self.values.iter().map(|v| v.len()).sum()
+    }
+}
+
+/// The values only: gradients are recomputed from zero by every update.
+impl Snapshot for Params {
+    fn save(&self, w: &mut Writer) {
+        self.values.iter().for_each(|v| w.f32s(v.as_slice()));
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        for v in &mut self.values {
+            r.f32s_into(v.as_mut_slice())?;
+        }
+        Ok(())
     }
 }

@@ -4,6 +4,7 @@
 use crate::error::{Error, Result};
 use crate::math;
 use crate::rng::{streams, Rng};
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// Length of an observation: cart position, cart velocity, pole angle, pole angular velocity.
 pub const OBS_DIM: usize = 4;
@@ -151,5 +152,23 @@ impl CartPole {
 
     fn obs(&self) -> [f32; OBS_DIM] {
         self.state.map(|v| v as f32)
+    }
+}
+
+impl Snapshot for CartPole {
+    fn save(&self, w: &mut Writer) {
+        self.state.iter().for_each(|&s| w.f64(s));
+        self.rng.save(w);
+        w.u64(self.elapsed_steps as u64);
+        w.bool(self.running);
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        for s in &mut self.state {
+            *s = r.f64()?;
+        }
+        self.rng.load(r)?;
+        self.elapsed_steps = r.u64()?.min(MAX_EPISODE_STEPS as u64) as u32;
+        self.running = r.bool()?;
+        Ok(())
     }
 }

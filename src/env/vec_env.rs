@@ -4,6 +4,7 @@
 //! `Matrix::from_column_slice(OBS_DIM, n, vec_env.observations())`.
 use super::cartpole::{CartPole, OBS_DIM};
 use crate::error::{Error, Result};
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 #[derive(Clone, Debug)]
 pub struct VecEnv {
@@ -151,5 +152,39 @@ impl VecEnv {
                 self.envs.len()
             ))
         })
+    }
+}
+
+impl Snapshot for VecEnv {
+    fn save(&self, w: &mut Writer) {
+        self.envs.iter().for_each(|e| e.save(w));
+        for xs in [&self.observations, &self.final_observations, &self.rewards, &self.running_returns, &self.episode_returns] {
+            w.f32s(xs);
+        }
+        w.bools(&self.terminated);
+        w.bools(&self.truncated);
+        self.episode_lengths.iter().for_each(|&l| w.u64(l as u64));
+        w.bool(self.started);
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        for e in &mut self.envs {
+            e.load(r)?;
+        }
+        for xs in [
+            &mut self.observations,
+            &mut self.final_observations,
+            &mut self.rewards,
+            &mut self.running_returns,
+            &mut self.episode_returns,
+        ] {
+            r.f32s_into(xs)?;
+        }
+        r.bools_into(&mut self.terminated)?;
+        r.bools_into(&mut self.truncated)?;
+        for l in &mut self.episode_lengths {
+            *l = r.u64()?.min(u32::MAX as u64) as u32;
+        }
+        self.started = r.bool()?;
+        Ok(())
     }
 }
