@@ -29,7 +29,7 @@ WEB_APP := $(wildcard www/package.json)
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
 
-.PHONY: help play test test-native test-wasm test-web dist bench bench-web clean \
+.PHONY: help play test test-native test-wasm test-example test-web dist bench bench-web clean \
 	tools browser-tools npm-packages
 
 help:
@@ -69,7 +69,7 @@ else
 	python3 -m http.server --directory www $(PORT)
 endif
 
-test: test-native test-wasm $(if $(WEB_APP),test-web)
+test: test-native test-wasm test-example $(if $(WEB_APP),test-web)
 
 test-native: | tools
 	$(HEADER) "Native tests: cargo test"
@@ -78,6 +78,10 @@ test-native: | tools
 test-wasm: | tools
 	$(HEADER) "The same tests compiled to wasm, run in Node: wasm-pack test --node"
 	wasm-pack test --node
+
+test-example: $(PKG_WASM)
+	$(HEADER) "The README's Node example: node examples/node.mjs"
+	node examples/node.mjs
 
 test-web: dist browser-tools
 	$(HEADER) "Web app unit tests (Node's test runner): npm --prefix www test"
