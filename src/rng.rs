@@ -2,7 +2,7 @@
 //! gives the same sequence on every target, unlike `SmallRng`/`StdRng`.
 use crate::error::{Error, Result};
 use crate::math;
-use rand_pcg::rand_core::Rng as _;
+use rand::Rng as _;
 use rand_pcg::Pcg64;
 use crate::snapshot::{Reader, Snapshot, Writer};
 
