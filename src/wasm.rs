@@ -50,7 +50,7 @@ fn describe(v: &JsValue) -> String {
     } else if let Some(s) = v.as_string() {
         format!("the string {s:?}")
     } else {
-        String::from(js_sys::JSON::stringify(v).map(String::from).unwrap_or_else(|_| "a value".into()))
+        js_sys::JSON::stringify(v).map(String::from).unwrap_or_else(|_| "a value".into())
     }
 }
 
@@ -61,7 +61,8 @@ fn seed_of(v: &JsValue, name: &str) -> JsResult<u64> {
     }
 }
 
-/// A Float32Array, Float64Array or array of numbers, as f32s.
+/// Numbers from any typed array, an array of numbers, or an array of arrays
+/// of numbers (one level, as `[[x, x_dot, theta, theta_dot], …]`).
 fn numbers(v: &JsValue, name: &str) -> JsResult<Vec<f64>> {
     if let Some(a) = v.dyn_ref::<Float32Array>() {
         return Ok(a.to_vec().into_iter().map(f64::from).collect());
@@ -69,15 +70,25 @@ fn numbers(v: &JsValue, name: &str) -> JsResult<Vec<f64>> {
     if let Some(a) = v.dyn_ref::<Float64Array>() {
         return Ok(a.to_vec());
     }
-    if Array::is_array(v) {
-        let a = Array::from(v);
-        return a
-            .iter()
-            .enumerate()
-            .map(|(i, x)| x.as_f64().ok_or_else(|| err(format!("{name}[{i}]: expected a number, got {}", describe(&x)))))
-            .collect();
+    if !(Array::is_array(v) || js_sys::ArrayBuffer::is_view(v)) {
+        return Err(err(format!(
+            "{name}: expected a typed array (Float32Array, Int32Array, …) or an array of numbers, got {}",
+            describe(v)
+        )));
     }
-    Err(err(format!("{name}: expected a Float32Array or an array of numbers, got {}", describe(v))))
+    let mut out = Vec::new();
+    for (i, x) in Array::from(v).iter().enumerate() {
+        if let Some(n) = x.as_f64() {
+            out.push(n);
+        } else if Array::is_array(&x) {
+            for (j, y) in Array::from(&x).iter().enumerate() {
+                out.push(y.as_f64().ok_or_else(|| err(format!("{name}[{i}][{j}]: expected a number, got {}", describe(&y))))?);
+            }
+        } else {
+            return Err(err(format!("{name}[{i}]: expected a number, got {}", describe(&x))));
+        }
+    }
+    Ok(out)
 }
 
 fn f32s(v: &JsValue, name: &str) -> JsResult<Vec<f32>> {

@@ -92,6 +92,13 @@ fn trainer_api() {
     assert_js_error(t.update_from_batch(JsValue::from(1)), "batch");
     let batch = obj(r#"{"obs": [0,0,0,0, 0.1,0,0,0], "actions": [0, 1], "advantages": [1, -1], "returns": [1, 2]}"#);
     assert!(t.update_from_batch(batch).is_ok());
+    // Any typed array, and observations as rows, work too.
+    let typed = Object::new();
+    Reflect::set(&typed, &"obs".into(), &obj("[[0,0,0,0], [0.1,0,0,0]]")).unwrap();
+    Reflect::set(&typed, &"actions".into(), &js_sys::Int32Array::from(&[0, 1][..])).unwrap();
+    Reflect::set(&typed, &"advantages".into(), &js_sys::Uint8Array::from(&[1u8, 0][..])).unwrap();
+    Reflect::set(&typed, &"returns".into(), &obj("[1, 2]")).unwrap();
+    assert!(t.update_from_batch(typed.into()).is_ok());
     let bad = obj(r#"{"obs": [0,0,0,0], "actions": [3], "advantages": [1], "returns": [1]}"#);
     assert_js_error(t.update_from_batch(bad), "actions[0]");
     let no_returns = obj(r#"{"obs": [0,0,0,0], "actions": [1], "advantages": [1]}"#);

@@ -289,7 +289,9 @@ impl Trainer {
         let entropy_term = g.scale(entropy, -c2);
         let policy_part = g.add(policy_loss, entropy_term);
         let value_part = g.scale(value_loss, c1);
-        let total = g.add(policy_part, value_part);
+        // Summed in the tutorial's order, (L_π + c1·L_V) − c2·H, so total_loss has PyTorch's last bit.
+        let pi_plus_v = g.add(policy_loss, value_part);
+        let total = g.add(pi_plus_v, entropy_term);
         let scalar = |v| g.value(v)[(0, 0)];
         let losses = Losses {
             policy_loss: scalar(policy_loss),
