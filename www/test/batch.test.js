@@ -18,6 +18,7 @@ test('one message carries every update since the last, as transferable arrays', 
   for (let u = 1; u <= 3; u++) b.addMetrics(metrics(40 * u), 1000 * u);
   b.addEpisode(80, 12, 12);
   b.addEpisode(120, 30, 21);
+  b.addCompareEpisode(120, 9, 9);
   b.addScatter(new Float32Array(5 * SCATTER_WIDTH));
   b.addTrace(new Float32Array(2 * TRACE_WIDTH));
   const { message, transfer } = b.take();
@@ -27,11 +28,12 @@ test('one message carries every update since the last, as transferable arrays', 
   assert.deepEqual([...cols[METRIC_COLUMNS.indexOf('value_loss')]], [80, 160, 240]);
   assert.deepEqual([...cols[METRIC_COLUMNS.indexOf('sps')]], [1000, 2000, 3000]);
   assert.deepEqual(message.episodes.map((a) => [...a]), [[80, 120], [12, 30], [12, 21]]);
+  assert.deepEqual(message.compare.map((a) => [...a]), [[120], [9], [9]]);
   assert.equal(message.scatter.length, 5 * SCATTER_WIDTH);
   assert.equal(message.trace.length, 2 * TRACE_WIDTH);
   assert.equal(message.latest.global_step, 120);
   // Every typed array travels by transfer, none by copy.
-  const arrays = [...message.metrics, ...message.episodes, message.scatter, message.trace];
+  const arrays = [...message.metrics, ...message.episodes, ...message.compare, message.scatter, message.trace];
   assert.equal(transfer.length, arrays.length);
   for (const a of arrays) assert.ok(transfer.includes(a.buffer));
   // The transfer really works (structuredClone detaches transferred buffers).
@@ -68,4 +70,14 @@ test('null metrics (no episode yet) become NaN, not zero', () => {
   b.addMetrics({ ...metrics(40), entropy: null }, 1);
   const col = b.take().message.metrics[1 + METRIC_COLUMNS.indexOf('entropy')];
   assert.ok(Number.isNaN(col[0]));
+});
+
+test('trace rows alone (watching the policy) make a batch without metrics', () => {
+  const b = new Batcher();
+  b.addTrace(new Float32Array(TRACE_WIDTH));
+  assert.equal(b.hasData(), true);
+  const { message } = b.take();
+  assert.equal(message.latest, null);
+  assert.equal(message.trace.length, TRACE_WIDTH);
+  assert.equal(message.metrics[0].length, 0);
 });

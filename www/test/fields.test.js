@@ -24,15 +24,18 @@ test('finds the field a message is about, preferring the longest whole name', ()
   assert.equal(fieldNamedIn('already started', names), null);
 });
 
-test('lists changed fields, floats at f32 precision', () => {
+test('lists changed fields; floats are doubles, compared exactly', () => {
   const fields = [{ name: 'a', type: 'int' }, { name: 'lr', type: 'float' }, { name: 'c', type: 'choice' }];
-  assert.deepEqual(changedFields({ a: 1, lr: 0.0007, c: 'x' }, { a: 1, lr: 0.000699999975040555, c: 'x' }, fields), []);
-  assert.deepEqual(changedFields({ a: 1, lr: 0.0007, c: 'x' }, { a: 2, lr: 0.0008, c: 'x' }, fields), ['a', 'lr']);
+  assert.deepEqual(changedFields({ a: 1, lr: 0.0007, c: 'x' }, { a: 1, lr: 0.0007, c: 'x' }, fields), []);
+  assert.deepEqual(changedFields({ a: 1, lr: 0.0007, c: 'x' }, { a: 2, lr: 0.000699999975040555, c: 'x' }, fields), ['a', 'lr']);
 });
 
-test('floats are shown without f32 noise', () => {
-  assert.equal(formatFieldValue({ type: 'float' }, 0.000699999975040555), '0.0007');
-  assert.equal(formatFieldValue({ type: 'float' }, 0.99), '0.99');
+test('a float shown in the form reads back as the same double', () => {
+  const field = { name: 'lr', type: 'float' };
+  for (const v of [0.0007, 0.99, 0.1 + 0.2, 1 / 3, 1e-8, 0.000699999975040555]) {
+    assert.equal(parseFieldValue(field, formatFieldValue(field, v)).value, v);
+  }
+  assert.equal(formatFieldValue(field, 0.99), '0.99');
   assert.equal(formatFieldValue({ type: 'int' }, 8), '8');
 });
 

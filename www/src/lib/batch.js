@@ -11,6 +11,8 @@ export class Batcher {
   constructor({ seriesCapacity = 512, scatterCapacity = 2000, traceCapacity = 1024 } = {}) {
     this.metrics = new MinMaxSeries(METRIC_COLUMNS.length, seriesCapacity);
     this.episodes = new MinMaxSeries(EPISODE_COLUMNS.length, seriesCapacity);
+    // The episodes of a second run trained beside the first (A2C vs A3C).
+    this.compare = new MinMaxSeries(EPISODE_COLUMNS.length, seriesCapacity);
     this.scatter = new RowRing(SCATTER_WIDTH, scatterCapacity);
     this.trace = new RowRing(TRACE_WIDTH, traceCapacity);
     this.row = new Float64Array(METRIC_COLUMNS.length);
@@ -20,6 +22,7 @@ export class Batcher {
   clear() {
     this.metrics.clear();
     this.episodes.clear();
+    this.compare.clear();
     this.scatter.clear();
     this.trace.clear();
     this.latest = null;
@@ -39,6 +42,10 @@ export class Batcher {
     this.episodes.push(globalStep, [reward, mean100]);
   }
 
+  addCompareEpisode(globalStep, reward, mean100) {
+    this.compare.push(globalStep, [reward, mean100]);
+  }
+
   addScatter(rows) {
     this.scatter.pushRows(rows);
   }
@@ -47,27 +54,30 @@ export class Batcher {
     this.trace.pushRows(rows);
   }
 
+  // New metrics, or trace rows alone (watching the policy learns nothing).
   hasData() {
-    return this.latest !== null;
+    return this.latest !== null || this.trace.length > 0;
   }
 
   // The batch message and its transfer list; the batcher starts over empty.
   take() {
     const metrics = this.metrics.columnsCopy();
     const episodes = this.episodes.columnsCopy();
+    const compare = this.compare.columnsCopy();
     const scatter = this.scatter.toArray();
     const trace = this.trace.toArray();
     const message = {
       type: 'batch',
       metrics,
       episodes,
+      compare,
       scatter,
       trace,
       // Rows that fell out of the rings before this batch, so the page knows it skipped.
       traceSkipped: this.trace.pushed - this.trace.length,
-      latest: { ...this.latest },
+      latest: this.latest && { ...this.latest },
     };
-    const transfer = [...metrics, ...episodes, scatter, trace].map((a) => a.buffer);
+    const transfer = [...metrics, ...episodes, ...compare, scatter, trace].map((a) => a.buffer);
     this.clear();
     return { message, transfer };
   }

@@ -52,16 +52,16 @@ export function fieldNamedIn(message, names) {
 }
 
 // Names of the fields (configFields() entries) whose values differ between
-// two config objects. Floats are compared at f32 precision, which is what the
-// learner keeps: 0.0007 typed in equals the 0.000699999975 it reports.
+// two config objects. The learner keeps float settings as doubles and reports
+// them unchanged, so equal means exactly equal.
 export function changedFields(a, b, fields) {
-  const same = (field, x, y) => (field.type === 'float' && x !== null && y !== null ? Math.fround(x) === Math.fround(y) : x === y);
-  return fields.filter((f) => !same(f, a[f.name], b[f.name])).map((f) => f.name);
+  return fields.filter((f) => a[f.name] !== b[f.name]).map((f) => f.name);
 }
 
-// How a field's value is shown in its input: floats without f32 noise.
+// How a field's value is shown in its input: the shortest text that reads
+// back as the same double, so a form that is not edited reproduces its run
+// bit for bit.
 export function formatFieldValue(field, value) {
   if (value === null || value === undefined) return '';
-  if (field.type === 'float') return String(Number(Number(value).toPrecision(7)));
   return String(value);
 }

@@ -3,7 +3,7 @@
 
 // Metric columns after x = global_step, in the learner's names; `sps` is env
 // steps per second measured by the worker over wall-clock training time.
-export const METRIC_COLUMNS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'sps'];
+export const METRIC_COLUMNS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'sps', 'explained_variance', 'grad_cosine', 'entropy_coef'];
 
 // Episode columns after x = global_step at the update the episode ended in.
 export const EPISODE_COLUMNS = ['reward', 'mean100'];
@@ -27,4 +27,12 @@ export function speedRate(speed) {
   return SPEEDS[key];
 }
 
-export const PRESETS = ['fast', 'seed', 'sb3'];
+// Presets the menu offers, in this order, when the trainer knows them: the
+// three base ones, then the failure modes of the tutorial and their remedies
+// (issue 5). Names in presetNotes() are added after these.
+export const KNOWN_PRESETS = [
+  'fast', 'seed', 'sb3', 'online',
+  'entropy-collapse', 'entropy-collapse-fixed',
+  'critic-too-slow', 'critic-too-slow-fixed',
+  'coupling-instability', 'coupling-instability-fixed',
+];

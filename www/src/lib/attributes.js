@@ -1,0 +1,79 @@
+// The element's attributes, embed.html's URL parameters and a share link's
+// hash all name settings the same way: config fields by their own names
+// (entropy_coef="0.05"), plus a few of the element's own. This turns such
+// name → text pairs into values and error messages, before the validator
+// (in the worker) has the last word.
+
+import { parseFieldValue } from './fields.js';
+
+// What the `charts` attribute can list, and what `hide` can hide besides fields.
+export const CHARTS = ['cartpole', 'reward', 'losses', 'entropy', 'grad_norm', 'sps', 'scatter', 'diagnostics', 'compare'];
+export const PANELS = [...CHARTS, 'controls', 'stats', 'policy', 'notes', 'share', 'settings'];
+export const CONTROLS = ['full', 'minimal', 'none'];
+
+// HTML's own attributes never contain "_", config fields mostly do: such a
+// name is passed to the validator, which names it and suggests the field meant.
+export function isConfigName(name, fieldNames) {
+  return fieldNames.includes(name) || name.includes('_');
+}
+
+// pairs: [name, text] (attributes or URL parameters); fields: configFields().
+// Returns {config, errors}: config holds preset, seed and each config field
+// that parsed (unknown names keep their text for the validator to reject);
+// errors: {name: message} for text that did not parse.
+export function configFromPairs(pairs, fields) {
+  const byName = new Map(fields.map((f) => [f.name, f]));
+  const config = {};
+  const errors = {};
+  for (const [name, text] of pairs) {
+    if (name === 'preset') {
+      config.preset = text;
+      continue;
+    }
+    if (!isConfigName(name, [...byName.keys()])) continue;
+    const field = byName.get(name);
+    if (!field) {
+      config[name] = text;
+      continue;
+    }
+    const parsed = parseFieldValue(field, field.type === 'bool' ? text.trim() : text);
+    if ('error' in parsed) errors[name] = parsed.error;
+    else config[name] = parsed.value;
+  }
+  return { config, errors };
+}
+
+// A comma list of names from `allowed`. Returns {names: Set} or {error}.
+export function parseList(text, allowed, what) {
+  const names = text.split(',').map((s) => s.trim()).filter((s) => s !== '');
+  const wrong = names.filter((n) => !allowed.includes(n));
+  if (wrong.length > 0) {
+    return { error: `${what}: ${wrong.map((n) => `"${n}"`).join(', ')} ${wrong.length > 1 ? 'are' : 'is'} not one of ${allowed.join(', ')}` };
+  }
+  return { names: new Set(names) };
+}
+
+// The parts of the element to hide for its controls, charts and hide
+// attributes (null when absent). Returns {panels: Set, fields: Set, errors:
+// [message]}. The minimal level keeps the bar, trimmed to Train and Reset by
+// the stylesheet, since without it nothing could start a run.
+export function layoutFrom({ controls, charts, hide }, fieldNames) {
+  const panels = new Set();
+  const fields = new Set();
+  const errors = [];
+  const level = controls ?? 'full';
+  if (!CONTROLS.includes(level)) errors.push(`controls must be one of ${CONTROLS.map((c) => `"${c}"`).join(', ')}, got "${controls}"`);
+  if (level === 'minimal') for (const p of ['settings', 'share', 'policy']) panels.add(p);
+  if (level === 'none') for (const p of ['controls', 'settings', 'share', 'policy']) panels.add(p);
+  if (charts != null) {
+    const shown = parseList(charts, CHARTS, 'charts');
+    if (shown.error) errors.push(shown.error);
+    else for (const c of CHARTS) if (!shown.names.has(c)) panels.add(c);
+  }
+  if (hide != null) {
+    const hidden = parseList(hide, [...PANELS, ...fieldNames], 'hide (config fields or panels)');
+    if (hidden.error) errors.push(hidden.error);
+    else for (const name of hidden.names) (PANELS.includes(name) ? panels : fields).add(name);
+  }
+  return { panels, fields, errors };
+}

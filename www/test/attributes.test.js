@@ -1,0 +1,56 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { configFromPairs, isConfigName, parseList, layoutFrom, CHARTS } from '../src/lib/attributes.js';
+
+const FIELDS = [
+  { name: 'n_envs', type: 'int' },
+  { name: 'entropy_coef', type: 'float' },
+  { name: 'actor_lr', type: 'float', nullable: true },
+  { name: 'normalize_advantage', type: 'bool' },
+  { name: 'optimizer', type: 'choice', choices: ['adam', 'rmsprop'] },
+  { name: 'seed', type: 'int' },
+];
+
+test('attribute text becomes config values of each field type', () => {
+  const { config, errors } = configFromPairs([
+    ['preset', 'seed'], ['seed', '3'], ['entropy_coef', '0.05'], ['actor_lr', 'off'],
+    ['normalize_advantage', 'false'], ['optimizer', 'rmsprop'], ['class', 'wide'], ['id', 'a'],
+  ], FIELDS);
+  assert.deepEqual(errors, {});
+  assert.deepEqual(config, { preset: 'seed', seed: 3, entropy_coef: 0.05, actor_lr: null, normalize_advantage: false, optimizer: 'rmsprop' });
+});
+
+test('text that does not parse is an error naming the field; a misspelt field goes on to the validator', () => {
+  const { config, errors } = configFromPairs([['n_envs', 'eight'], ['normalize_advantage', 'yes'], ['entropy_cof', '0.1']], FIELDS);
+  assert.match(errors.n_envs, /^n_envs must be a whole number, got "eight"/);
+  assert.match(errors.normalize_advantage, /^normalize_advantage must be true or false/);
+  assert.deepEqual(config, { entropy_cof: '0.1' });
+});
+
+test('only field names and names with an underscore count as config', () => {
+  const names = FIELDS.map((f) => f.name);
+  assert.ok(isConfigName('n_envs', names));
+  assert.ok(isConfigName('gama_x', names));
+  assert.ok(!isConfigName('style', names));
+  assert.ok(!isConfigName('data-x', names));
+});
+
+test('comma lists accept known names and name the unknown ones', () => {
+  assert.deepEqual([...parseList(' reward, scatter ,', CHARTS, 'charts').names], ['reward', 'scatter']);
+  assert.match(parseList('reward,rewards,x', CHARTS, 'charts').error, /^charts: "rewards", "x" are not one of cartpole, reward/);
+});
+
+test('controls, charts and hide choose what is hidden', () => {
+  const names = FIELDS.map((f) => f.name);
+  const none = layoutFrom({ controls: 'none', charts: 'reward,cartpole', hide: 'stats,n_envs' }, names);
+  assert.deepEqual(none.errors, []);
+  for (const p of ['controls', 'settings', 'share', 'policy', 'losses', 'scatter', 'diagnostics', 'stats']) assert.ok(none.panels.has(p), p);
+  assert.ok(!none.panels.has('reward') && !none.panels.has('cartpole'));
+  assert.deepEqual([...none.fields], ['n_envs']);
+  const full = layoutFrom({ controls: null, charts: null, hide: null }, names);
+  assert.equal(full.panels.size + full.fields.size, 0);
+  const bad = layoutFrom({ controls: 'some', charts: 'pie', hide: 'nothing' }, names);
+  assert.equal(bad.errors.length, 3);
+  assert.match(bad.errors[0], /^controls must be one of "full", "minimal", "none", got "some"/);
+  assert.match(bad.errors[2], /^hide \(config fields or panels\): "nothing" is not one of/);
+});

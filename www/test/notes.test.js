@@ -1,0 +1,24 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { normalizeNote } from '../src/lib/notes.js';
+
+test('a flat note (the JS API contract) keeps its fields', () => {
+  const note = { name: 'entropy-collapse', title: 'Entropy collapse', symptom: 's', cause: 'c', remedy: 'r', remedy_preset: 'entropy-collapse-fixed' };
+  assert.deepEqual(normalizeNote(note), { ...note, summary: null });
+});
+
+test("a nested lesson: only the failure preset offers its remedy", () => {
+  const lesson = { symptom: 's', cause: 'c', remedy: 'r', failure_preset: 'critic-too-slow', remedy_preset: 'critic-too-slow-fixed' };
+  const failure = normalizeNote({ name: 'critic-too-slow', title: 'Critic too slow', summary: 'sum', lesson });
+  assert.equal(failure.remedy_preset, 'critic-too-slow-fixed');
+  assert.equal(failure.symptom, 's');
+  assert.equal(failure.summary, 'sum');
+  const remedy = normalizeNote({ name: 'critic-too-slow-fixed', title: 'Remedied', summary: 'sum', lesson });
+  assert.equal(remedy.remedy_preset, null);
+  assert.equal(remedy.cause, 'c');
+});
+
+test('a general preset has a title and maybe a summary, no failure text', () => {
+  assert.deepEqual(normalizeNote({ name: 'fast', title: 'Fast', summary: '', lesson: null }),
+    { name: 'fast', title: 'Fast', summary: null, symptom: null, cause: null, remedy: null, remedy_preset: null });
+});
