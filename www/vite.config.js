@@ -1,13 +1,52 @@
 import { defineConfig } from 'vite';
+import { readdir, readFile } from 'node:fs/promises';
+import { fileURLToPath } from 'node:url';
+
+const here = (path) => fileURLToPath(new URL(path, import.meta.url));
+
+// The embeddable element: one module at a fixed, unhashed name next to
+// index.html, which finds its worker and wasm by URLs relative to itself.
+const ELEMENT = 'a2c-playground';
+
+// www/examples/ is copied into dist/examples/ byte for byte: a lesson page
+// shows a course author exactly what to write, a <script> pointing at
+// ../a2c-playground.js, so it must not be rewritten by the bundler. In the
+// dev server that URL is the element's source.
+function examples() {
+  return {
+    name: 'a2c-examples',
+    async generateBundle() {
+      for (const name of await readdir(here('examples'))) {
+        this.emitFile({ type: 'asset', fileName: `examples/${name}`, source: await readFile(here(`examples/${name}`)) });
+      }
+    },
+    configureServer(server) {
+      server.middlewares.use((req, res, next) => {
+        if (req.url === `/${ELEMENT}.js`) req.url = '/src/element.js';
+        next();
+      });
+    },
+  };
+}
 
 // base './' makes every URL in the built site relative, so www/dist works from
 // any static server and any sub-path.
 export default defineConfig({
   base: './',
+  plugins: [examples()],
   build: {
     outDir: 'dist',
     emptyOutDir: true,
     target: 'es2022',
+    // The polyfill is for browsers without modulepreload, none of which run
+    // the element's module workers anyway.
+    modulePreload: { polyfill: false },
+    rollupOptions: {
+      input: { index: here('index.html'), embed: here('embed.html'), [ELEMENT]: here('src/element.js') },
+      output: {
+        entryFileNames: (chunk) => (chunk.name === ELEMENT ? `${ELEMENT}.js` : 'assets/[name]-[hash].js'),
+      },
+    },
   },
   worker: {
     format: 'es',

@@ -1,14 +1,15 @@
 // The static markup of one <a2c-playground>. Ids are unique within its
-// shadow root, so several elements on a page never clash.
+// shadow root, so several elements on a page never clash. data-panel names
+// what the charts and hide attributes can hide (lib/attributes.js).
 
 export const TEMPLATE = `
-<div class="bar" role="toolbar" aria-label="Training controls">
+<div class="bar" role="toolbar" aria-label="Training controls" data-panel="controls">
   <div class="group">
     <button type="button" class="primary" data-ref="train" disabled>Train</button>
-    <button type="button" data-ref="step" disabled title="Run one update: n_steps steps in each env, then one gradient step">Step</button>
+    <button type="button" class="full-only" data-ref="step" disabled title="Run one update: n_steps steps in each env, then one gradient step">Step</button>
     <button type="button" data-ref="reset" disabled title="Start a fresh run with the settings shown">Reset</button>
   </div>
-  <div class="group">
+  <div class="group full-only">
     <label for="speed">Speed</label>
     <select id="speed" data-ref="speed" title="Real time is 50 env steps per second (CartPole's tau = 0.02 s); max trains flat out">
       <option value="1">real time</option>
@@ -17,17 +18,15 @@ export const TEMPLATE = `
       <option value="max">max</option>
     </select>
   </div>
-  <div class="group">
+  <div class="group full-only">
     <label for="seed">Seed</label>
     <input id="seed" data-ref="seed" type="text" inputmode="numeric" autocomplete="off" spellcheck="false" aria-describedby="seed-err">
     <button type="button" data-ref="random" disabled title="Draw a fresh random seed">random</button>
   </div>
-  <div class="group">
+  <div class="group full-only">
     <label for="preset">Preset</label>
-    <select id="preset" data-ref="preset" aria-describedby="preset-err" title="A named set of settings: fast (quick to learn), seed (the tutorial's), sb3 (Stable-Baselines3's A2C defaults)">
+    <select id="preset" data-ref="preset" aria-describedby="preset-err" title="A named set of settings: fast (quick to learn), seed (the tutorial's), sb3 (Stable-Baselines3's A2C defaults), and the tutorial's failure modes with their remedies">
       <option value="fast">fast</option>
-      <option value="seed">seed</option>
-      <option value="sb3">sb3</option>
     </select>
   </div>
   <span class="err form-error" id="seed-err" data-ref="seedErr" aria-live="polite"></span>
@@ -35,7 +34,17 @@ export const TEMPLATE = `
 </div>
 <p class="status" data-ref="status" role="status">Loading the trainer…</p>
 <div class="error" data-ref="error" role="alert" hidden></div>
-<ul class="stats" aria-label="Run statistics">
+<div data-panel="notes"><section class="note" data-ref="note" aria-labelledby="note-title" hidden>
+  <h2 id="note-title" data-ref="noteTitle"></h2>
+  <p data-ref="noteSummary"></p>
+  <dl data-ref="noteLesson">
+    <dt>What you see</dt><dd data-ref="noteSymptom"></dd>
+    <dt>Why it happens</dt><dd data-ref="noteCause"></dd>
+    <dt>The remedy</dt><dd data-ref="noteRemedy"></dd>
+  </dl>
+  <button type="button" class="controls-only" data-ref="applyRemedy" hidden>Apply the remedy</button>
+</section></div>
+<ul class="stats" aria-label="Run statistics" data-panel="stats">
   <li><span>env steps</span><b data-ref="statStep">0</b></li>
   <li><span>updates</span><b data-ref="statUpdates">0</b></li>
   <li><span>episodes</span><b data-ref="statEpisodes">0</b></li>
@@ -44,9 +53,9 @@ export const TEMPLATE = `
 </ul>
 <div class="grid">
   <div class="left">
-    <section aria-labelledby="cart-title">
-      <h2 id="cart-title">Env 0</h2>
-      <canvas class="cartpole" data-ref="cartpole" role="img" aria-label="The cart and pole of environment 0, drawn from its state"></canvas>
+    <section aria-labelledby="cart-title" data-panel="cartpole">
+      <h2 id="cart-title" data-ref="cartTitle">Env 0</h2>
+      <canvas class="cartpole" data-ref="cartpole" tabindex="-1" role="img" aria-label="The cart and pole of environment 0, drawn from its state"></canvas>
       <div class="env-line">
         <span>episode <b data-ref="envEpisode">—</b></span>
         <span>return <b data-ref="envReturn">—</b></span>
@@ -61,8 +70,20 @@ export const TEMPLATE = `
         <div class="bar-track" role="meter" aria-label="probability of pushing right" aria-valuemin="0" aria-valuemax="1" data-ref="rightMeter"><div class="bar-fill" data-ref="rightBar"></div></div>
         <b data-ref="rightText">—</b>
       </div>
+      <div class="policy" data-panel="policy" role="group" aria-label="Play with the policy">
+        <button type="button" data-ref="watch" disabled title="Run the current policy in real time, without learning">Watch</button>
+        <label class="sr-only" for="greedy">How the policy acts</label>
+        <select id="greedy" data-ref="greedy" title="greedy: always the likelier action; sampled: drawn from π, as in training">
+          <option value="greedy">greedy</option>
+          <option value="sampled">sampled</option>
+        </select>
+        <button type="button" data-ref="playYourself" disabled title="Push the cart yourself with the arrow keys">Play yourself</button>
+        <button type="button" data-ref="stopPolicy" hidden>Back to training</button>
+        <p class="hint" data-ref="policyHint">Watch the policy or play yourself; while either runs, click the pole to push it.</p>
+        <p class="score" data-ref="score" aria-live="polite"></p>
+      </div>
     </section>
-    <section aria-labelledby="scatter-title">
+    <section aria-labelledby="scatter-title" data-panel="scatter">
       <h2 id="scatter-title">Critic: predicted value vs return obtained</h2>
       <canvas class="scatter" data-ref="scatter" role="img" aria-label="Scatter of V(s_t) against the discounted return G_t over recently finished episodes"></canvas>
       <div class="legend">
@@ -73,16 +94,59 @@ export const TEMPLATE = `
       </div>
       <p class="hint">explained variance <b data-ref="ev">—</b> (pole-fell episodes <b data-ref="evFell">—</b>)</p>
     </section>
+    <section aria-labelledby="diag-title" data-panel="diagnostics">
+      <h2 id="diag-title">Diagnostics</h2>
+      <ul class="stats diag">
+        <li><span>explained variance</span><b data-ref="diagEv">—</b></li>
+        <li><span>grad_cosine</span><b data-ref="diagCosine">—</b></li>
+        <li><span>entropy_coef</span><b data-ref="diagCoef">—</b></li>
+      </ul>
+      <div class="chart"><h3>Explained variance of each batch and gradient cosine</h3><div data-chart="ev_cosine"></div></div>
+      <p class="hint" data-ref="cosineHint">grad_cosine compares the policy part's gradient with the value part's on the parameters they share: near 1 they pull the same way, near −1 against each other.</p>
+      <div class="chart"><h3>Entropy coefficient</h3><div data-chart="entropy_coef"></div></div>
+      <p class="hint" data-ref="schedule"></p>
+      <h3>Gradient norm of each layer (last update, log scale)</h3>
+      <div class="layers" data-ref="layers"></div>
+    </section>
   </div>
   <section class="charts" aria-label="Training curves">
-    <div class="chart"><h3>Episode reward</h3><div data-chart="reward"></div></div>
-    <div class="chart"><h3>Losses</h3><div data-chart="losses"></div></div>
-    <div class="chart"><h3>Policy entropy</h3><div data-chart="entropy"></div></div>
-    <div class="chart"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div></div>
-    <div class="chart"><h3>Env steps per second</h3><div data-chart="sps"></div></div>
+    <div class="chart" data-panel="reward"><h3>Episode reward</h3><div data-chart="reward"></div></div>
+    <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div></div>
+    <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div></div>
+    <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div></div>
+    <div class="chart" data-panel="sps"><h3>Env steps per second</h3><div data-chart="sps"></div></div>
+    <div class="chart" data-panel="compare">
+      <h3>A2C vs A3C at equal env steps</h3>
+      <div class="compare-bar controls-only">
+        <input type="checkbox" id="compare-on" data-ref="compareOn">
+        <label for="compare-on">train an A3C run beside this one, with</label>
+        <label class="sr-only" for="compare-workers">A3C workers</label>
+        <input type="text" inputmode="numeric" id="compare-workers" data-ref="compareWorkers" value="4" aria-describedby="compare-err">
+        <span>workers (starts both afresh)</span>
+        <span class="err" id="compare-err" data-ref="compareErr" aria-live="polite"></span>
+      </div>
+      <div data-chart="compare"></div>
+      <p class="hint" data-ref="compareHint">A3C's workers each compute a gradient on parameters copied when they started, so each gradient is up to workers − 1 updates stale; A2C's are always fresh.</p>
+    </div>
   </section>
 </div>
-<details class="settings" data-ref="settings">
+<details class="share" data-panel="share">
+  <summary>Share and save</summary>
+  <div class="share-bar">
+    <button type="button" data-ref="copyLink" disabled title="A link that reproduces this run bit for bit: its settings and seed">Copy link</button>
+    <button type="button" data-ref="saveWeights" disabled title="The network's weights as PyTorch-state_dict-shaped JSON">Save weights</button>
+    <button type="button" data-ref="loadWeights" disabled title="Load weights saved from a run with the same network settings">Load weights…</button>
+    <button type="button" data-ref="saveRun" disabled title="Settings, seed, step count and every state needed to resume exactly">Save run</button>
+    <button type="button" data-ref="loadRun" disabled title="Resume a saved run exactly where it was saved">Load run…</button>
+    <button type="button" data-ref="saveCsv" disabled title="Every update's metrics, one column per metric">Metrics CSV</button>
+    <input type="file" accept=".json,application/json" data-ref="weightsFile" hidden>
+    <input type="file" accept=".json,application/json" data-ref="runFile" hidden>
+  </div>
+  <label class="sr-only" for="link">Link to this run</label>
+  <input type="text" id="link" class="link" data-ref="link" readonly hidden>
+  <p class="hint" data-ref="shareStatus" role="status"></p>
+</details>
+<details class="settings" data-ref="settings" data-panel="settings">
   <summary>Settings <span class="hint" data-ref="settingsHint">(apply on Reset)</span></summary>
   <div class="fields" data-ref="fields"></div>
   <p class="form-error" data-ref="formErr" aria-live="polite"></p>

@@ -4,6 +4,8 @@
 
 import uPlot from 'uplot';
 import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../lib/protocol.js';
+
+const MEAN = 1 + EPISODE_COLUMNS.indexOf('mean100');
 import { formatNumber } from '../lib/format.js';
 
 // A policy over two actions has at most ln 2 nats of entropy.
@@ -43,6 +45,33 @@ const CHARTS = [
     series: [{ col: 'sps', label: 'steps/s', color: 'accent' }],
     range: (u, min, max) => [0, max > 0 ? max * 1.1 : 1],
   },
+  // Both are measured only on some updates (grad_cosine every
+  // diagnostics_every), hence the lines across the gaps. Below −1 the
+  // explained variance only says "much worse than the mean", so the axis stops there.
+  {
+    id: 'ev_cosine', source: 'metrics', yLabel: 'EV, cosine',
+    series: [
+      { col: 'explained_variance', label: 'explained variance', color: 'accent', spanGaps: true },
+      { col: 'grad_cosine', label: 'grad_cosine', color: 'second', spanGaps: true },
+    ],
+    refs: [{ value: 0, label: '0' }],
+    range: () => [-1, 1],
+  },
+  {
+    id: 'entropy_coef', source: 'metrics', yLabel: 'entropy_coef',
+    series: [{ col: 'entropy_coef', label: 'entropy_coef', color: 'accent' }],
+    range: (u, min, max) => [0, max > 0 ? max * 1.1 : 0.01],
+  },
+  // The A2C run and the A3C run trained beside it, at equal env steps.
+  {
+    id: 'compare', source: 'compare', yLabel: 'reward (100-ep. mean)',
+    series: [
+      { label: 'A2C', color: 'accent', spanGaps: true },
+      { label: 'A3C', color: 'second', spanGaps: true },
+    ],
+    refs: [{ value: SOLVED, label: 'solved (475)' }],
+    range: (u, min, max) => [0, Math.max(510, max)],
+  },
 ];
 
 export const CHART_IDS = CHARTS.map((c) => c.id);
@@ -54,7 +83,7 @@ export class ChartSet {
   constructor(slots, colors) {
     this.slots = slots;
     this.colors = colors;
-    this.data = { metrics: null, episodes: null };
+    this.data = {};
     this.plots = new Map();
     this.build();
     this.resizer = new ResizeObserver(() => this.resize());
@@ -77,10 +106,11 @@ export class ChartSet {
     this.build();
   }
 
-  // Redraws chart `id` with metrics: [x, ...METRIC_COLUMNS] and episodes:
-  // [x, ...EPISODE_COLUMNS]. One chart at a time, so a frame never pays for all.
-  update(id, metrics, episodes) {
-    this.data = { metrics, episodes };
+  // Redraws chart `id` from data {metrics: [x, ...METRIC_COLUMNS], episodes:
+  // [x, ...EPISODE_COLUMNS], compare: {a2c, a3c} episode columns of the two
+  // compared runs}. One chart at a time, so a frame never pays for all.
+  update(id, data) {
+    this.data = data;
     this.plots.get(id).setData(this.chartData(CHARTS.find((c) => c.id === id)));
   }
 
@@ -90,6 +120,7 @@ export class ChartSet {
   }
 
   chartData(spec) {
+    if (spec.source === 'compare') return compareData(this.data.compare);
     const cols = this.data[spec.source];
     const names = spec.source === 'metrics' ? METRIC_COLUMNS : EPISODE_COLUMNS;
     if (!cols) return [[], ...spec.series.map(() => [])];
@@ -108,6 +139,17 @@ export class ChartSet {
     this.resizer.disconnect();
     for (const plot of this.plots.values()) plot.destroy();
   }
+}
+
+// Two runs' episodes end at different env steps; uPlot.join puts both
+// means on one x axis, with nulls where a run has no point.
+function compareData(runs) {
+  const pick = (cols) => (cols ? [Array.from(cols[0]), withGaps(cols[MEAN])] : [[], []]);
+  const a2c = pick(runs?.a2c);
+  const a3c = pick(runs?.a3c);
+  if (a2c[0].length > 0 && a3c[0].length > 0) return uPlot.join([a2c, a3c]);
+  const none = (x) => x.map(() => null);
+  return a2c[0].length > 0 ? [...a2c, none(a2c[0])] : [a3c[0], none(a3c[0]), a3c[1]];
 }
 
 function widthOf(slot) {
@@ -150,6 +192,7 @@ function options(spec, colors, width) {
         scale: s.scale ?? 'y',
         stroke: colors[s.color],
         width: s.dots ? 0 : 1.5,
+        spanGaps: Boolean(s.spanGaps),
         value: (u, v) => (v == null ? '—' : formatNumber(v)),
         ...(s.dots ? { paths: () => null, points: { show: true, size: 3, stroke: colors[s.color], fill: colors[s.color] } } : { points: { show: false } }),
       })),

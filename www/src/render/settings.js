@@ -24,12 +24,23 @@ export class SettingsPanel {
     return this.fields.map((f) => f.name);
   }
 
+  // Text that did not parse (from an attribute or a link) is shown as typed,
+  // so the field's error is next to it; a checkbox keeps its state.
   setValues(config) {
     for (const [name, row] of this.rows) {
       if (!(name in config)) continue;
-      if (row.field.type === 'bool') row.input.checked = Boolean(config[name]);
-      else row.input.value = formatFieldValue(row.field, config[name]);
+      const value = config[name];
+      if (row.field.type === 'bool') {
+        if (typeof value === 'boolean') row.input.checked = value;
+      } else {
+        row.input.value = typeof value === 'string' ? value : formatFieldValue(row.field, value);
+      }
     }
+  }
+
+  // Fields the host page chose to hide (the hide attribute).
+  setHidden(names) {
+    for (const [name, row] of this.rows) row.el.hidden = names.has(name);
   }
 
   // {values, errors}: what parses, and a message for each field that does not.

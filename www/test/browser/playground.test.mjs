@@ -227,6 +227,8 @@ test('an element added with autoplay trains by itself, beside the first', TIMEOU
     el.setAttribute('autoplay', '');
     el.setAttribute('seed', '7');
     document.body.append(el);
+    // Below the first element it would be off screen, and so paused.
+    el.scrollIntoView();
   });
   await page.waitForFunction(() => document.querySelector('#second').debugState.metrics?.global_step > 0, null, { timeout: 20_000 });
   const [first, second] = await page.evaluate(() => [...document.querySelectorAll('a2c-playground')].map((el) => el.debugState));

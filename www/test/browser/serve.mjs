@@ -24,8 +24,11 @@ const TYPES = {
 export const DIST = process.env.A2C_DIST ?? fileURLToPath(new URL('../../dist/', import.meta.url));
 
 // Serves `root` under the URL path `prefix` (e.g. "/course/a2c/", to check
-// that the site works from a sub-path); resolves to {url, close()}.
-export async function serve(root = DIST, { port = 0, prefix = '/' } = {}) {
+// that the site works from a sub-path); resolves to {url, close()}. headers
+// are added to every response (e.g. a Content-Security-Policy); types
+// overrides content types by extension (e.g. {'.wasm': 'application/octet-stream'},
+// as a misconfigured server sends it).
+export async function serve(root = DIST, { port = 0, prefix = '/', headers = {}, types = {} } = {}) {
   const base = resolve(root);
   await stat(join(base, 'index.html')).catch(() => {
     throw new Error(`${join(base, 'index.html')} is missing: build the site first (npm run build)`);
@@ -44,7 +47,8 @@ export async function serve(root = DIST, { port = 0, prefix = '/' } = {}) {
     try {
       if ((await stat(file)).isDirectory()) file = join(file, 'index.html');
       const body = await readFile(file);
-      res.writeHead(200, { 'content-type': TYPES[extname(file)] ?? 'application/octet-stream', 'cache-control': 'no-store' });
+      const type = types[extname(file)] ?? TYPES[extname(file)] ?? 'application/octet-stream';
+      res.writeHead(200, { 'content-type': type, 'cache-control': 'no-store', ...headers });
       res.end(body);
     } catch {
       res.writeHead(404, { 'content-type': 'text/plain' }).end(`not found: ${path}`);
