@@ -21,14 +21,3 @@ pub fn sample(log_probs: &[f32], rng: &mut Rng) -> usize {
 pub fn entropy(log_probs: &[f32]) -> f32 {
     -log_probs.iter().map(|&lp| math::exp_f32(lp) * lp).sum::<f32>()
 }
-
-/// The most probable action (the first among equals).
-pub fn greedy(log_probs: &[f32]) -> usize {
-    let mut best = 0;
-    for (i, &lp) in log_probs.iter().enumerate() {
-        if lp > log_probs[best] {
-            best = i;
-        }
-    }
-    best
-}

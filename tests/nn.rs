@@ -128,7 +128,6 @@ fn categorical_stays_finite_for_large_logits() {
     a2c_playground::autodiff::log_softmax_column(&[500.0, -500.0], &mut logp);
     assert_eq!(logp, [0.0, -1000.0]);
     assert_eq!(categorical::entropy(&logp), 0.0);
-    assert_eq!(categorical::greedy(&logp), 0);
     let mut rng = Rng::new(0, 0);
     assert!((0..100).all(|_| categorical::sample(&logp, &mut rng) == 0));
     // Uniform: entropy ln 2, and sampling hits both actions about equally.
