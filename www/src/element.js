@@ -233,6 +233,7 @@ export class A2cPlayground extends HTMLElement {
       changed: [...s.changed],
       config: s.runConfig && { ...s.runConfig },
       compare: s.runCompare,
+      compareMetrics: s.compareMetrics,
       presets: Object.keys(s.presets),
       note: this.ui.note.hidden ? null : this.ui.noteTitle.textContent,
       hidden: this.panels.filter((p) => p.hidden).map((p) => p.dataset.panel),
@@ -301,6 +302,7 @@ export class A2cPlayground extends HTMLElement {
         s.runCompare = m.compare ? s.requestedCompare : null;
         s.runA3c = m.compare ? (m.config.a3c_workers > 0 ? 'main' : 'compare') : null;
         s.metrics = m.metrics;
+        s.compareMetrics = null;
         s.fresh = true;
         this.clearRun();
         this.showConfig(m.config);
@@ -377,6 +379,7 @@ export class A2cPlayground extends HTMLElement {
       s.fresh = false;
       s.metrics = m.latest;
     }
+    if (m.compareLatest) s.compareMetrics = m.compareLatest;
     this.metricSeries.pushColumns(m.metrics[0], m.metrics.slice(1));
     this.episodeSeries.pushColumns(m.episodes[0], m.episodes.slice(1));
     this.compareSeries.pushColumns(m.compare[0], m.compare.slice(1));
@@ -437,7 +440,7 @@ export class A2cPlayground extends HTMLElement {
     const s = this.state;
     const present = pairs.filter(([, text]) => text !== null);
     const removed = pairs.filter(([, text]) => text === null).map(([name]) => name);
-    const { config } = configFromPairs(present, s.fields);
+    const config = configFromPairs(present, s.fields);
     const compare = present.find(([name]) => name === 'compare');
     if (compare || removed.includes('compare')) this.setCompare(compare ? compare[1] : null, false);
     let seedText = present.find(([name]) => name === 'seed')?.[1];
@@ -630,6 +633,13 @@ export class A2cPlayground extends HTMLElement {
     setText(this.ui.statMean, m.mean_reward == null || Number.isNaN(m.mean_reward) ? '—' : m.mean_reward.toFixed(1));
     setText(this.ui.statSps, Number.isFinite(s.sps) ? formatNumber(Math.round(s.sps)) : '—');
     this.updateDiagnostics(m);
+    if (s.runA3c && s.compareMetrics) {
+      const [a2c, a3c] = s.runA3c === 'main' ? [s.compareMetrics, m] : [m, s.compareMetrics];
+      const mean = (x) => (x.mean_reward == null ? '—' : x.mean_reward.toFixed(1));
+      setText(this.ui.compareNow, `100-episode mean: A2C ${mean(a2c)} after ${formatNumber(a2c.global_step)} env steps, A3C ${mean(a3c)} after ${formatNumber(a3c.global_step)}.`);
+    } else {
+      setText(this.ui.compareNow, '');
+    }
   }
 
   updateDiagnostics(m) {
@@ -842,18 +852,20 @@ export class A2cPlayground extends HTMLElement {
     const seed = parseFieldValue(SEED_FIELD, this.ui.seed.value);
     if ('error' in seed) errors.seed = seed.error;
     s.formConfig = { preset: this.ui.preset.value, ...values, seed: seed.value };
+    // What parses goes to the validator even when some field does not, so
+    // every wrong field shows its message at once.
+    s.syntaxErrors = errors;
     s.validateId += 1;
-    if (Object.keys(errors).length > 0) {
-      this.onValidated({ errors, config: null });
-    } else {
-      s.checking = true;
-      this.post({ type: 'validate', id: s.validateId, config: s.formConfig });
-    }
+    s.checking = true;
+    const checkable = Object.fromEntries(Object.entries(s.formConfig).filter(([, v]) => v !== undefined));
+    this.post({ type: 'validate', id: s.validateId, config: checkable });
     this.updateControls();
   }
 
-  onValidated({ errors, config }) {
+  onValidated(result) {
     const s = this.state;
+    const errors = { ...result.errors, ...s.syntaxErrors };
+    const config = Object.keys(s.syntaxErrors).length === 0 ? result.config : null;
     s.checking = false;
     s.formErrors = errors;
     this.settings.showErrors(errors);
@@ -948,11 +960,13 @@ function freshState() {
     runPreset: null,
     runCompare: null,
     runA3c: null,
+    compareMetrics: null,
     requestedPreset: null,
     requestedCompare: null,
     compare: null,
     formConfig: null,
     formErrors: {},
+    syntaxErrors: {},
     changed: [],
     checking: false,
     pending: [],

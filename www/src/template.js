@@ -126,6 +126,7 @@ export const TEMPLATE = `
         <span class="err" id="compare-err" data-ref="compareErr" aria-live="polite"></span>
       </div>
       <div data-chart="compare"></div>
+      <p class="hint" data-ref="compareNow"></p>
       <p class="hint" data-ref="compareHint">A3C's workers each compute a gradient on parameters copied when they started, so each gradient is up to workers − 1 updates stale; A2C's are always fresh.</p>
     </div>
   </section>

@@ -343,6 +343,7 @@ function runUpdate() {
   while (companion && companion.metrics.global_step < metrics.global_step) {
     companion.metrics = companion.trainer.update();
     recordEpisodes(companion, (step, reward, mean) => batcher.addCompareEpisode(step, reward, mean), false);
+    batcher.addCompareMetrics(companion.metrics);
   }
 }
 

@@ -12,19 +12,16 @@ const FIELDS = [
 ];
 
 test('attribute text becomes config values of each field type', () => {
-  const { config, errors } = configFromPairs([
+  const config = configFromPairs([
     ['preset', 'seed'], ['seed', '3'], ['entropy_coef', '0.05'], ['actor_lr', 'off'],
     ['normalize_advantage', 'false'], ['optimizer', 'rmsprop'], ['class', 'wide'], ['id', 'a'],
   ], FIELDS);
-  assert.deepEqual(errors, {});
   assert.deepEqual(config, { preset: 'seed', seed: 3, entropy_coef: 0.05, actor_lr: null, normalize_advantage: false, optimizer: 'rmsprop' });
 });
 
-test('text that does not parse is an error naming the field; a misspelt field goes on to the validator', () => {
-  const { config, errors } = configFromPairs([['n_envs', 'eight'], ['normalize_advantage', 'yes'], ['entropy_cof', '0.1']], FIELDS);
-  assert.match(errors.n_envs, /^n_envs must be a whole number, got "eight"/);
-  assert.match(errors.normalize_advantage, /^normalize_advantage must be true or false/);
-  assert.deepEqual(config, { entropy_cof: '0.1' });
+test('text that does not parse, and a misspelt field, stay text for the validator to reject', () => {
+  const config = configFromPairs([['n_envs', 'eight'], ['normalize_advantage', 'yes'], ['entropy_cof', '0.1'], ['n_envs_x', '2']], FIELDS);
+  assert.deepEqual(config, { n_envs: 'eight', normalize_advantage: 'yes', entropy_cof: '0.1', n_envs_x: '2' });
 });
 
 test('only field names and names with an underscore count as config', () => {

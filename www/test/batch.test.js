@@ -19,6 +19,7 @@ test('one message carries every update since the last, as transferable arrays', 
   b.addEpisode(80, 12, 12);
   b.addEpisode(120, 30, 21);
   b.addCompareEpisode(120, 9, 9);
+  b.addCompareMetrics({ ...metrics(120), mean_reward: 9 });
   b.addScatter(new Float32Array(5 * SCATTER_WIDTH));
   b.addTrace(new Float32Array(2 * TRACE_WIDTH));
   const { message, transfer } = b.take();
@@ -29,6 +30,7 @@ test('one message carries every update since the last, as transferable arrays', 
   assert.deepEqual([...cols[METRIC_COLUMNS.indexOf('sps')]], [1000, 2000, 3000]);
   assert.deepEqual(message.episodes.map((a) => [...a]), [[80, 120], [12, 30], [12, 21]]);
   assert.deepEqual(message.compare.map((a) => [...a]), [[120], [9], [9]]);
+  assert.equal(message.compareLatest.mean_reward, 9);
   assert.equal(message.scatter.length, 5 * SCATTER_WIDTH);
   assert.equal(message.trace.length, 2 * TRACE_WIDTH);
   assert.equal(message.latest.global_step, 120);

@@ -24,8 +24,7 @@ test('a link names the preset, the seed and only what differs from the preset', 
 test('decoding a link gives back the exact doubles, nulls and booleans', () => {
   const config = { ...PRESET, gamma: 0.1 + 0.2, lr: 1 / 3, normalize_advantage: false, optimizer: 'rmsprop', seed: 2 ** 53 - 1 };
   const pairs = decodePairs(`#${encodeRun(config, 'seed', PRESET, FIELDS)}`);
-  const { config: back, errors } = configFromPairs(pairs, FIELDS);
-  assert.deepEqual(errors, {});
+  const back = configFromPairs(pairs, FIELDS);
   assert.deepEqual(back, { preset: 'seed', seed: 2 ** 53 - 1, gamma: 0.1 + 0.2, lr: 1 / 3, normalize_advantage: false, optimizer: 'rmsprop' });
   assert.deepEqual(decodePairs('?a=1&b=x%20y'), [['a', '1'], ['b', 'x y']]);
 });

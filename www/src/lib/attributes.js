@@ -18,13 +18,12 @@ export function isConfigName(name, fieldNames) {
 }
 
 // pairs: [name, text] (attributes or URL parameters); fields: configFields().
-// Returns {config, errors}: config holds preset, seed and each config field
-// that parsed (unknown names keep their text for the validator to reject);
-// errors: {name: message} for text that did not parse.
+// Returns the config they give: preset, seed and each config field, parsed
+// where the text parses. Text that does not parse, and names that are no
+// field, stay text, for the validator to reject with its own message.
 export function configFromPairs(pairs, fields) {
   const byName = new Map(fields.map((f) => [f.name, f]));
   const config = {};
-  const errors = {};
   for (const [name, text] of pairs) {
     if (name === 'preset') {
       config.preset = text;
@@ -32,15 +31,10 @@ export function configFromPairs(pairs, fields) {
     }
     if (!isConfigName(name, [...byName.keys()])) continue;
     const field = byName.get(name);
-    if (!field) {
-      config[name] = text;
-      continue;
-    }
-    const parsed = parseFieldValue(field, field.type === 'bool' ? text.trim() : text);
-    if ('error' in parsed) errors[name] = parsed.error;
-    else config[name] = parsed.value;
+    const parsed = field ? parseFieldValue(field, field.type === 'bool' ? text.trim() : text) : { error: null };
+    config[name] = 'error' in parsed ? text : parsed.value;
   }
-  return { config, errors };
+  return config;
 }
 
 // A comma list of names from `allowed`. Returns {names: Set} or {error}.

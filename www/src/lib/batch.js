@@ -17,6 +17,7 @@ export class Batcher {
     this.trace = new RowRing(TRACE_WIDTH, traceCapacity);
     this.row = new Float64Array(METRIC_COLUMNS.length);
     this.latest = null;
+    this.compareLatest = null;
   }
 
   clear() {
@@ -26,6 +27,7 @@ export class Batcher {
     this.scatter.clear();
     this.trace.clear();
     this.latest = null;
+    this.compareLatest = null;
   }
 
   // One update's metrics object (the learner's names) plus the measured sps.
@@ -44,6 +46,11 @@ export class Batcher {
 
   addCompareEpisode(globalStep, reward, mean100) {
     this.compare.push(globalStep, [reward, mean100]);
+  }
+
+  // The compared run's latest metrics object.
+  addCompareMetrics(metrics) {
+    this.compareLatest = metrics;
   }
 
   addScatter(rows) {
@@ -76,6 +83,7 @@ export class Batcher {
       // Rows that fell out of the rings before this batch, so the page knows it skipped.
       traceSkipped: this.trace.pushed - this.trace.length,
       latest: this.latest && { ...this.latest },
+      compareLatest: this.compareLatest && { ...this.compareLatest },
     };
     const transfer = [...metrics, ...episodes, ...compare, scatter, trace].map((a) => a.buffer);
     this.clear();

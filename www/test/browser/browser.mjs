@@ -3,6 +3,7 @@
 // profile every time, nothing that talks to the network on its own.
 
 import { chromium } from 'playwright-core';
+import assert from 'node:assert/strict';
 import { mkdtemp, rm } from 'node:fs/promises';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
@@ -51,4 +52,21 @@ export async function openPage(context, url, { init } = {}) {
   });
   await page.goto(url);
   return { page, problems };
+}
+
+// The debugState of the element `selector` picks (the first <a2c-playground> by default).
+export function stateOf(page, selector = 'a2c-playground') {
+  return page.evaluate((sel) => document.querySelector(sel).debugState, selector);
+}
+
+// Polls stateOf until predicate(state) holds; fails saying `what` was expected.
+export async function until(page, predicate, timeoutMs, what, selector = 'a2c-playground') {
+  const end = Date.now() + timeoutMs;
+  let state;
+  while (Date.now() < end) {
+    state = await stateOf(page, selector);
+    if (predicate(state)) return state;
+    await page.waitForTimeout(200);
+  }
+  assert.fail(`${what} within ${timeoutMs / 1000} s; last state: ${JSON.stringify({ ...state, metrics: state?.metrics })}`);
 }

@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { serve } from './serve.mjs';
-import { launch, openPage } from './browser.mjs';
+import { launch, openPage, stateOf, until } from './browser.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 90_000 };
@@ -29,24 +29,12 @@ async function open(url = server.url, context = browser.context) {
   return opened;
 }
 
-const debugState = (page) => page.evaluate(() => document.querySelector('a2c-playground').debugState);
 const button = (page, ref) => page.locator(`a2c-playground button[data-ref="${ref}"]`);
-
-async function until(page, predicate, timeoutMs, what) {
-  const end = Date.now() + timeoutMs;
-  let state;
-  while (Date.now() < end) {
-    state = await debugState(page);
-    if (predicate(state)) return state;
-    await page.waitForTimeout(200);
-  }
-  assert.fail(`${what} within ${timeoutMs / 1000} s; last state: ${JSON.stringify({ ...state, metrics: state?.metrics })}`);
-}
 
 test('loads with no console errors and no request leaving the origin', TIMEOUT, async () => {
   const { page, problems } = await open();
   await page.waitForTimeout(1000);
-  const state = await debugState(page);
+  const state = await stateOf(page);
   assert.equal(state.error, null);
   assert.equal(state.metrics.global_step, 0);
   assert.deepEqual(problems, []);
@@ -92,9 +80,9 @@ test('Pause stops global_step', TIMEOUT, async () => {
   await until(page, (s) => !s.running, 5_000, 'expected the run to pause');
   // A batch already on its way may still land; after that nothing moves.
   await page.waitForTimeout(300);
-  const paused = (await debugState(page)).metrics.global_step;
+  const paused = (await stateOf(page)).metrics.global_step;
   await page.waitForTimeout(1500);
-  assert.equal((await debugState(page)).metrics.global_step, paused);
+  assert.equal((await stateOf(page)).metrics.global_step, paused);
   assert.equal(await button(page, 'train').textContent(), 'Train');
   await page.close();
 });
@@ -112,7 +100,7 @@ test('an invalid field shows its error and does not start a run', TIMEOUT, async
   // The methods refuse too.
   await page.evaluate(() => document.querySelector('a2c-playground').play());
   await page.waitForTimeout(1000);
-  const state = await debugState(page);
+  const state = await stateOf(page);
   assert.equal(state.running, false);
   assert.equal(state.metrics.global_step, 0);
   assert.ok('n_envs' in state.formErrors);
@@ -132,7 +120,7 @@ test('real time steps env 0 at about 50 steps per second', TIMEOUT, async () => 
   await button(page, 'train').click();
   const start = await until(page, (s) => s.metrics.updates > 0, 10_000, 'expected training to start');
   await page.waitForTimeout(4000);
-  const end = await debugState(page);
+  const end = await stateOf(page);
   const rate = ((end.metrics.updates - start.metrics.updates) * end.config.n_steps) / 4;
   // CartPole's tau = 0.02 s makes real time 50 steps/s; the margin is for a busy machine.
   assert.ok(rate > 35 && rate < 65, `env 0 ran ${rate.toFixed(1)} steps/s at real time`);
@@ -169,7 +157,7 @@ test("the pole's drawn lean has the sign of theta", TIMEOUT, async () => {
   await until(page, (s) => s.metrics.episodes >= 5, 20_000, 'expected a few episodes');
   await button(page, 'train').click();
   // The live drawing: the tip is right of the axle exactly when theta > 0.
-  const drawn = (await debugState(page)).cartpole;
+  const drawn = (await stateOf(page)).cartpole;
   assert.ok(drawn, 'a state was drawn');
   if (drawn.theta !== 0) assert.equal(Math.sign(drawn.tip.x - drawn.axle.x), Math.sign(drawn.theta), JSON.stringify(drawn));
   // The pixels: draw ±0.2 rad and find where the pole's colour is, above the axle.

@@ -1,0 +1,310 @@
+// Embedding, sharing and saving (issue 6), in headless Chromium against the
+// built site (www/dist): the lesson page, the strict CSP, links that replay a
+// run, attribute errors, export and import.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { readFileSync } from 'node:fs';
+import { serve } from './serve.mjs';
+import { launch, openPage, stateOf, until } from './browser.mjs';
+
+const TIMEOUT = { timeout: 90_000 };
+const STRICT_CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self'";
+const LESSON = 'examples/lesson.html';
+const FIGURES = ['#fig1', '#fig2', '#fig3'];
+
+// The validator itself, in Node: the messages the page must pass on unchanged.
+const pkg = await import('../../pkg/a2c_playground.js');
+pkg.initSync({ module: readFileSync(new URL('../../pkg/a2c_playground_bg.wasm', import.meta.url)) });
+function validatorMessage(config) {
+  try {
+    pkg.validateConfig(config);
+  } catch (error) {
+    return error.message;
+  }
+  assert.fail(`expected ${JSON.stringify(config)} to be rejected`);
+}
+
+let server;
+let browser;
+let tall;
+
+before(async () => {
+  server = await serve();
+  browser = await launch();
+  // Tall enough for the lesson's three figures to be on screen at once.
+  tall = await launch({ width: 1280, height: 6000 });
+});
+
+after(async () => {
+  await tall?.close();
+  await browser?.close();
+  await server?.close();
+});
+
+// Every <a2c-playground> on the page gets an id (#fig1, #fig2, ...) so the
+// tests can name them; a2c-error details are collected in window.a2cErrors,
+// Content-Security-Policy violations in window.violations.
+function tagFigures() {
+  window.a2cErrors = [];
+  window.violations = [];
+  document.addEventListener('a2c-error', (e) => window.a2cErrors.push(e.detail));
+  document.addEventListener('securitypolicyviolation', (e) => window.violations.push(`${e.violatedDirective} ${e.blockedURI}`));
+  document.addEventListener('DOMContentLoaded', () => {
+    document.querySelectorAll('a2c-playground').forEach((el, i) => { el.id ||= `fig${i + 1}`; });
+  });
+}
+
+async function open(url, context = browser.context, count = 1) {
+  const opened = await openPage(context, url, { init: tagFigures });
+  await opened.page.waitForFunction((n) => {
+    const els = [...document.querySelectorAll('a2c-playground')];
+    return els.length >= n && els.every((el) => el.debugState.loaded && el.debugState.config);
+  }, count, { timeout: 20_000 });
+  return opened;
+}
+
+const steps = (state) => state.metrics.global_step;
+
+// Runs n updates through the element's own Step and waits for them.
+async function stepN(page, n, selector = 'a2c-playground') {
+  const start = (await stateOf(page, selector)).metrics.updates;
+  await page.evaluate(([sel, k]) => { for (let i = 0; i < k; i++) document.querySelector(sel).step(); }, [selector, n]);
+  return until(page, (s) => s.metrics.updates === start + n, 20_000, `expected ${n} more updates`, selector);
+}
+
+// Metrics that must match bit for bit between two runs (fps is wall-clock).
+function exact(metrics) {
+  const { fps, ...rest } = metrics;
+  return rest;
+}
+
+test('the lesson page: three figures train independently, and nothing leaves the origin', TIMEOUT, async () => {
+  const { page, problems } = await open(server.url + LESSON, tall.context, 3);
+  const started = await Promise.all(FIGURES.map((sel) => until(page, (s) => s.running && steps(s) > 0, 20_000, `expected ${sel} to train by itself`, sel)));
+  // Each figure runs its own settings: the tutorial's, the failure, the remedy.
+  assert.deepEqual(started.map((s) => s.config.seed), [3, 1, 1]);
+  assert.equal(started[0].config.architecture, 'shared');
+  assert.notDeepEqual(started[1].config, started[2].config);
+  // Pausing one leaves the other two training.
+  await page.evaluate(() => document.querySelector('#fig1').pause());
+  await until(page, (s) => !s.running, 5_000, 'expected #fig1 to pause', '#fig1');
+  await page.waitForTimeout(300);
+  const paused = await Promise.all(FIGURES.map((sel) => stateOf(page, sel)));
+  await page.waitForTimeout(1500);
+  const later = await Promise.all(FIGURES.map((sel) => stateOf(page, sel)));
+  assert.equal(steps(later[0]), steps(paused[0]), 'the paused figure stays put');
+  assert.ok(steps(later[1]) > steps(paused[1]) && steps(later[2]) > steps(paused[2]), 'the others go on');
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a figure scrolled out of view pauses, and resumes when seen again', TIMEOUT, async () => {
+  const { page } = await open(server.url + LESSON, browser.context, 3);
+  await until(page, (s) => steps(s) > 0 && !s.suspended, 20_000, 'expected the first figure to train', '#fig1');
+  await page.evaluate(() => document.querySelector('#fig3').scrollIntoView());
+  await until(page, (s) => s.suspended, 5_000, 'expected the first figure to be suspended off screen', '#fig1');
+  await page.waitForTimeout(300);
+  const hidden = steps(await stateOf(page, '#fig1'));
+  await until(page, (s) => steps(s) > 0, 20_000, 'expected the figure scrolled to to train', '#fig3');
+  await page.waitForTimeout(1500);
+  const off = await stateOf(page, '#fig1');
+  assert.equal(steps(off), hidden, 'no training off screen');
+  assert.equal(off.running, true, 'the figure still means to train');
+  await page.evaluate(() => document.querySelector('#fig1').scrollIntoView());
+  await until(page, (s) => !s.suspended && steps(s) > hidden, 10_000, 'expected the first figure to resume', '#fig1');
+  await page.close();
+});
+
+test('under the strict CSP, with the wasm sent as application/octet-stream, the lesson still trains', TIMEOUT, async () => {
+  const strict = await serve(undefined, { headers: { 'content-security-policy': STRICT_CSP }, types: { '.wasm': 'application/octet-stream' } });
+  try {
+    const { page, problems } = await open(strict.url + LESSON, tall.context, 3);
+    for (const sel of FIGURES) await until(page, (s) => steps(s) > 0, 20_000, `expected ${sel} to train under the CSP`, sel);
+    assert.deepEqual(await page.evaluate(() => window.violations), []);
+    assert.deepEqual(problems, []);
+    await page.close();
+  } finally {
+    await strict.close();
+  }
+});
+
+test('where WebAssembly may not run, the figure says so in words', TIMEOUT, async () => {
+  const noWasm = await serve(undefined, { headers: { 'content-security-policy': "default-src 'self'; script-src 'self'; style-src 'self'" } });
+  try {
+    const page = await browser.context.newPage();
+    await page.addInitScript(tagFigures);
+    await page.goto(noWasm.url);
+    await page.waitForFunction(() => window.a2cErrors.length > 0, null, { timeout: 20_000 });
+    const shown = await page.locator('a2c-playground .error').textContent();
+    assert.match(shown, /WebAssembly/);
+    assert.match(shown, /wasm-unsafe-eval/);
+    await page.close();
+  } finally {
+    await noWasm.close();
+  }
+});
+
+test('a copied link reproduces the same metrics after 50 updates', TIMEOUT, async () => {
+  const { page, problems } = await open(server.url);
+  await page.locator('a2c-playground input[data-ref="seed"]').fill('5');
+  await page.locator('a2c-playground details.settings summary').click();
+  await page.locator('a2c-playground input[name="n_envs"]').fill('4');
+  // A double whose shortest text is long: the link must carry every digit.
+  await page.locator('a2c-playground input[name="lr"]').fill(String(1e-3 / 3));
+  await until(page, (s) => s.changed.includes('n_envs') && s.changed.includes('lr'), 5_000, 'expected the edits to count as changed');
+  await page.locator('a2c-playground button[data-ref="reset"]').click();
+  await until(page, (s) => s.config.seed === 5 && s.config.n_envs === 4, 10_000, 'expected Reset to apply the edits');
+  const first = await stepN(page, 50);
+  await page.locator('a2c-playground details.share summary').click();
+  await page.locator('a2c-playground button[data-ref="copyLink"]').click();
+  const link = await page.locator('a2c-playground input[data-ref="link"]').inputValue();
+  assert.match(link, /#preset=fast&seed=5&/);
+  assert.equal(link, await page.evaluate(() => location.href), 'the address bar holds the same run');
+  const other = await browser.context.newPage();
+  await other.goto(link);
+  await other.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.config, null, { timeout: 20_000 });
+  const replayed = await stepN(other, 50);
+  assert.deepEqual(replayed.config, first.config);
+  assert.equal(replayed.config.lr, 1e-3 / 3);
+  assert.deepEqual(exact(replayed.metrics), exact(first.metrics));
+  assert.deepEqual(problems, []);
+  await other.close();
+  await page.close();
+});
+
+test('attribute errors surface as a2c-error with the validator\'s message', TIMEOUT, async () => {
+  // embed.html hands its URL parameters to the element as attributes.
+  const page = await browser.context.newPage();
+  await page.addInitScript(tagFigures);
+  await page.goto(`${server.url}embed.html?preset=seed&entropy_coef=-1&n_envs=eight&entropy_cof=0.1`);
+  const expected = [
+    validatorMessage({ preset: 'seed', entropy_coef: -1 }),
+    validatorMessage({ preset: 'seed', n_envs: 'eight' }),
+    validatorMessage({ preset: 'seed', entropy_cof: '0.1' }),
+  ];
+  await page.waitForFunction((n) => window.a2cErrors.length >= n, expected.length, { timeout: 20_000 });
+  assert.deepEqual((await page.evaluate(() => window.a2cErrors)).sort(), [...expected].sort());
+  let state = await stateOf(page);
+  assert.equal(state.config, null, 'no run starts from invalid attributes');
+  assert.ok('entropy_coef' in state.formErrors && 'n_envs' in state.formErrors);
+  // Fixing the attributes lets the form start; a later bad change is reported too.
+  await page.evaluate(() => {
+    const el = document.querySelector('a2c-playground');
+    el.setAttribute('entropy_coef', '0.05');
+    el.setAttribute('n_envs', '4');
+    el.removeAttribute('entropy_cof');
+  });
+  await until(page, (s) => Object.keys(s.formErrors).length === 0, 5_000, 'expected the fixed attributes to clear the form errors');
+  await page.evaluate(() => { window.a2cErrors = []; document.querySelector('a2c-playground').setAttribute('gamma', '2'); });
+  await page.waitForFunction(() => window.a2cErrors.length > 0, null, { timeout: 5_000 });
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), [validatorMessage({ preset: 'seed', gamma: 2 })]);
+  await page.evaluate(() => { window.a2cErrors = []; document.querySelector('a2c-playground').setAttribute('hide', 'stats,nothing'); });
+  await page.waitForFunction(() => window.a2cErrors.length > 0, null, { timeout: 5_000 });
+  assert.match((await page.evaluate(() => window.a2cErrors))[0], /^hide .*"nothing" is not one of/);
+  await page.evaluate(() => document.querySelector('a2c-playground').removeAttribute('gamma'));
+  await page.locator('a2c-playground button[data-ref="train"]').click();
+  state = await until(page, (s) => s.config !== null && steps(s) > 0, 10_000, 'expected a run with the fixed settings');
+  assert.equal(state.config.entropy_coef, 0.05);
+  assert.equal(state.config.n_envs, 4);
+  await page.close();
+});
+
+test('embed.html takes its settings as URL parameters; controls, charts and hide choose what shows', TIMEOUT, async () => {
+  const { page, problems } = await open(`${server.url}embed.html?preset=seed&seed=3&controls=none&charts=reward,cartpole&hide=stats`);
+  let state = await stateOf(page);
+  assert.equal(state.config.seed, 3);
+  assert.equal(state.config.hidden_dim, 256, "the tutorial's network");
+  for (const panel of ['controls', 'settings', 'share', 'policy', 'stats', 'losses', 'scatter', 'diagnostics']) assert.ok(state.hidden.includes(panel), `${panel} is hidden`);
+  assert.ok(!state.hidden.includes('reward') && !state.hidden.includes('cartpole'));
+  assert.equal(await page.locator('a2c-playground button[data-ref="train"]').isVisible(), false);
+  // A later change takes effect like the form's.
+  await page.evaluate(() => document.querySelector('a2c-playground').setAttribute('charts', 'losses'));
+  state = await until(page, (s) => s.hidden.includes('reward') && !s.hidden.includes('losses'), 5_000, 'expected the charts attribute to apply');
+  // The figure fills the frame's width, whatever it is.
+  await page.setViewportSize({ width: 500, height: 700 });
+  await page.waitForTimeout(300);
+  const widths = await page.evaluate(() => {
+    const el = document.querySelector('a2c-playground');
+    return { el: el.getBoundingClientRect().width, chart: el.shadowRoot.querySelector('[data-chart="losses"] canvas').getBoundingClientRect().width, page: document.documentElement.scrollWidth };
+  });
+  assert.ok(widths.page <= 500 && widths.el > 400 && widths.chart > 300, JSON.stringify(widths));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('export then import of weights gives the same forward outputs; a bad file changes nothing', TIMEOUT, async () => {
+  const { page } = await open(server.url);
+  await stepN(page, 5);
+  await page.evaluate(() => {
+    const b = document.createElement('a2c-playground');
+    b.id = 'b';
+    document.body.append(b);
+  });
+  await page.waitForFunction(() => document.querySelector('#b').debugState.config, null, { timeout: 20_000 });
+  const result = await page.evaluate(async () => {
+    const [a, b] = [document.querySelector('a2c-playground'), document.querySelector('#b')];
+    const obs = [0.01, -0.2, 0.03, 0.4, -0.5, 0.1, -0.02, -0.3];
+    const plain = (out) => ({ probs: [...out.probs], values: [...out.values] });
+    const json = await a.exportWeights();
+    const fromA = plain(await a.forward(obs));
+    const before = plain(await b.forward(obs));
+    await b.importWeights(json);
+    const after = plain(await b.forward(obs));
+    let message = null;
+    try {
+      await b.importWeights('{"actor.0.weight": [[1, 2]]}');
+    } catch (error) {
+      message = error.message;
+    }
+    const afterBad = plain(await b.forward(obs));
+    return { fromA, before, after, afterBad, message, keys: Object.keys(JSON.parse(json)) };
+  });
+  assert.notDeepEqual(result.before, result.fromA, 'a fresh network answers differently');
+  assert.deepEqual(result.after, result.fromA);
+  assert.ok(result.message, 'the bad weights were rejected');
+  assert.deepEqual(result.afterBad, result.fromA, 'a rejected file changes nothing');
+  assert.ok(result.keys.length > 0);
+  // Through the page's own button, a bad file is refused with a message.
+  await page.locator('#b >> details.share summary').click();
+  await page.locator('#b >> input[data-ref="weightsFile"]').setInputFiles({ name: 'notes.json', mimeType: 'application/json', buffer: Buffer.from('this is not json') });
+  await page.waitForFunction(() => /Nothing was changed/.test(document.querySelector('#b').shadowRoot.querySelector('[data-ref="shareStatus"]').textContent));
+  assert.match(await page.locator('#b >> [data-ref="shareStatus"]').textContent(), /^Could not load notes\.json: .+\. Nothing was changed\.$/);
+  await page.close();
+});
+
+test('metrics CSV: a header of metric names and one row per update', TIMEOUT, async () => {
+  const { page } = await open(server.url);
+  const state = await stepN(page, 12);
+  const csv = await page.evaluate(() => document.querySelector('a2c-playground').metricsCsv());
+  const [header, ...rows] = csv.trim().split('\n');
+  const names = header.split(',');
+  for (const name of ['updates', 'global_step', 'policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'explained_variance']) assert.ok(names.includes(name), name);
+  assert.ok(names.some((n) => n.startsWith('layer_grad_norms.')));
+  assert.equal(rows.length, 12);
+  const last = Object.fromEntries(rows[rows.length - 1].split(',').map((v, i) => [names[i], v]));
+  assert.equal(Number(last.global_step), state.metrics.global_step);
+  assert.equal(Number(last.policy_loss), state.metrics.policy_loss);
+  await page.close();
+});
+
+test('a saved run resumes exactly where it was saved', TIMEOUT, async (t) => {
+  const { page } = await open(server.url);
+  if (!(await stateOf(page)).canCheckpoint) {
+    t.skip('the wasm package has no Trainer.checkpoint / Trainer.fromCheckpoint yet');
+    await page.close();
+    return;
+  }
+  await stepN(page, 20);
+  const saved = await page.evaluate(() => document.querySelector('a2c-playground').exportRun());
+  const straight = await stepN(page, 10);
+  await page.evaluate((json) => document.querySelector('a2c-playground').importRun(json), saved);
+  await until(page, (s) => s.metrics.updates === 20, 10_000, 'expected the saved run back at 20 updates');
+  const resumed = await stepN(page, 10);
+  assert.deepEqual(exact(resumed.metrics), exact(straight.metrics));
+  const rejected = await page.evaluate(() => document.querySelector('a2c-playground').importRun('{"not": "a run"}').then(() => null, (e) => e.message));
+  assert.ok(rejected, 'a bad run file is rejected');
+  assert.equal((await stateOf(page)).metrics.updates, 30, 'and changes nothing');
+  await page.close();
+});
