@@ -1,0 +1,146 @@
+// The tutorial's diagnostics, failure modes and A3C comparison on the page
+// (issue 5), and playing with the policy (issue 6 §3), in headless Chromium
+// against the built site (www/dist).
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import { serve } from './serve.mjs';
+import { launch, openPage, stateOf, until } from './browser.mjs';
+
+const TIMEOUT = { timeout: 90_000 };
+
+let server;
+let browser;
+
+before(async () => {
+  server = await serve();
+  browser = await launch({ width: 1280, height: 2400 });
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.close();
+});
+
+async function open() {
+  const opened = await openPage(browser.context, server.url);
+  await opened.page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.config, null, { timeout: 20_000 });
+  return opened;
+}
+
+const shadowText = (page, ref) => page.locator(`a2c-playground [data-ref="${ref}"]`).textContent();
+const button = (page, ref) => page.locator(`a2c-playground button[data-ref="${ref}"]`);
+
+// A preset through the element's attribute, then a fresh run of it.
+async function runPreset(page, preset) {
+  await page.evaluate((p) => document.querySelector('a2c-playground').setAttribute('preset', p), preset);
+  await until(page, (s) => s.changed.length > 0 || s.formErrors.preset, 5_000, `expected preset ${preset} in the form`);
+  await button(page, 'reset').click();
+  return until(page, (s) => s.metrics.updates === 0 && s.changed.length === 0, 10_000, `expected a fresh ${preset} run`);
+}
+
+async function stepN(page, n) {
+  const start = (await stateOf(page)).metrics.updates;
+  await page.evaluate((k) => { for (let i = 0; i < k; i++) document.querySelector('a2c-playground').step(); }, n);
+  return until(page, (s) => s.metrics.updates === start + n, 20_000, `expected ${n} more updates`);
+}
+
+test('diagnostics: explained variance, grad_cosine, per-layer gradient norms and the entropy schedule', TIMEOUT, async () => {
+  const { page, problems } = await open();
+  await runPreset(page, 'seed');
+  const state = await stepN(page, 12);
+  assert.equal(state.config.architecture, 'shared');
+  assert.match(await shadowText(page, 'diagEv'), /^-?\d+\.\d\d$/);
+  assert.match(await shadowText(page, 'diagCosine'), /^-?\d\.\d\d$/, 'a shared trunk has a gradient cosine');
+  const layers = await page.locator('a2c-playground .layers .label').allTextContents();
+  assert.deepEqual(layers, state.layers);
+  assert.ok(layers.length >= 3, `layers: ${layers}`);
+  assert.match(await shadowText(page, 'schedule'), /^No schedule: entropy_coef stays at 0\.01/);
+  await until(page, (s) => s.chartPoints.ev_cosine >= 12 && s.chartPoints.entropy_coef >= 12, 5_000, 'expected the diagnostics charts drawn');
+  // A schedule is described; separate networks have nothing shared to compare.
+  await runPreset(page, 'entropy-collapse-fixed');
+  await stepN(page, 2);
+  assert.match(await shadowText(page, 'schedule'), /from 0\.1 to 0 over 100k env steps/);
+  assert.equal(await shadowText(page, 'diagCosine'), 'none (nothing shared)');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a failure-mode preset explains itself, and "apply the remedy" trains the remedy', TIMEOUT, async (t) => {
+  const { page } = await open();
+  let state = await stateOf(page);
+  if (!state.notes.includes('entropy-collapse')) {
+    t.skip('the wasm package has no presetNotes() yet');
+    await page.close();
+    return;
+  }
+  await page.locator('a2c-playground select[data-ref="preset"]').selectOption('entropy-collapse');
+  state = await until(page, (s) => s.note !== null, 5_000, 'expected the preset note');
+  for (const ref of ['noteSymptom', 'noteCause', 'noteRemedy']) assert.ok((await shadowText(page, ref)).length > 20, ref);
+  await button(page, 'applyRemedy').click();
+  state = await until(page, (s) => s.running && s.config.entropy_coef_final !== null, 10_000, 'expected the remedy run to train');
+  assert.equal(await page.locator('a2c-playground select[data-ref="preset"]').inputValue(), 'entropy-collapse-fixed');
+  await page.close();
+});
+
+test('A2C and A3C side by side at equal env steps: two learning curves', TIMEOUT, async () => {
+  const { page, problems } = await open();
+  await page.locator('a2c-playground input[data-ref="compareWorkers"]').fill('4');
+  await page.locator('a2c-playground input[data-ref="compareOn"]').check();
+  await until(page, (s) => s.compare === 4 && s.metrics.updates === 0, 10_000, 'expected a fresh pair of runs');
+  await button(page, 'train').click();
+  const state = await until(page, (s) => s.compareEpisodes > 10 && s.episodes > 10 && s.chartPoints.compare > 0, 20_000, 'expected both runs to finish episodes');
+  assert.equal(state.config.a3c_workers, 0, 'the main run is A2C');
+  const batch = state.config.n_envs * state.config.n_steps;
+  const gap = state.compareMetrics.global_step - state.metrics.global_step;
+  assert.ok(gap >= 0 && gap < batch * 4, `the A3C run is at ${state.compareMetrics.global_step} env steps, the A2C run at ${state.metrics.global_step}`);
+  assert.match(await shadowText(page, 'compareNow'), /A2C .* after .* A3C .* after/);
+  await button(page, 'train').click();
+  // Unchecking goes back to one run, afresh.
+  await page.locator('a2c-playground input[data-ref="compareOn"]').uncheck();
+  await until(page, (s) => s.compare === null && s.metrics.updates === 0, 10_000, 'expected a single fresh run');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('watch the policy, poke the pole, play yourself against the agent: no learning meanwhile', TIMEOUT, async () => {
+  const { page, problems } = await open();
+  const trained = await stepN(page, 3);
+  await button(page, 'watch').click();
+  await until(page, (s) => s.policy === 'watch' && s.envRow !== null, 5_000, 'expected the policy to be watched');
+  const rows = [];
+  for (let i = 0; i < 5; i++) {
+    rows.push((await stateOf(page)).envRow);
+    await page.waitForTimeout(150);
+  }
+  assert.ok(new Set(rows.map((r) => r.theta)).size > 1, 'the pole moves in real time');
+  // A click beside the pole pushes it away from the click.
+  await page.evaluate(() => {
+    const el = document.querySelector('a2c-playground');
+    const send = el.worker.postMessage.bind(el.worker);
+    window.sent = [];
+    el.worker.postMessage = (m, t) => { window.sent.push(m); send(m, t); };
+  });
+  const canvas = await page.locator('a2c-playground canvas.cartpole').boundingBox();
+  const { axle, tip } = (await stateOf(page)).cartpole;
+  const midY = canvas.y + (axle.y + tip.y) / 2;
+  await page.mouse.click(canvas.x + (axle.x + tip.x) / 2 + 40, midY);
+  await page.mouse.click(canvas.x + (axle.x + tip.x) / 2 - 40, midY);
+  const pokes = await page.evaluate(() => window.sent.filter((m) => m.type === 'poke').map((m) => m.direction));
+  assert.deepEqual(pokes, [-1, 1]);
+  // Playing: holding → pushes right every step, so the pole soon falls.
+  await button(page, 'playYourself').click();
+  await until(page, (s) => s.policy === 'play', 5_000, 'expected play mode');
+  await page.keyboard.down('ArrowRight');
+  const played = await until(page, (s) => /^You: \d+/.test(s.score), 10_000, 'expected the episode to end');
+  await page.keyboard.up('ArrowRight');
+  assert.match(played.score, /^You: \d+ \(the pole fell\)\. The agent from the same start: \d+\.$/);
+  assert.equal(played.metrics.global_step, trained.metrics.global_step, 'watching and playing learn nothing');
+  assert.equal(played.metrics.updates, trained.metrics.updates);
+  await button(page, 'stopPolicy').click();
+  await until(page, (s) => s.policy === null, 5_000, 'expected training mode back');
+  await button(page, 'train').click();
+  await until(page, (s) => s.running && s.metrics.updates > trained.metrics.updates, 10_000, 'expected training to go on');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
