@@ -6,6 +6,7 @@
 pub mod error;
 pub mod snapshot;
 pub mod math;
+pub mod trig;
 pub mod rng;
 pub mod autodiff;
 pub mod nn;

@@ -86,9 +86,9 @@ pub fn sqrt_f64(x: f64) -> f64 {
 }
 
 pub fn cos_f64(x: f64) -> f64 {
-    libm::cos(x)
+    crate::trig::cos(x)
 }
 
 pub fn sin_f64(x: f64) -> f64 {
-    libm::sin(x)
+    crate::trig::sin(x)
 }
