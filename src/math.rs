@@ -1,11 +1,14 @@
-//! Every transcendental function of the crate. The `libm` crate is plain Rust
-//! with no target-specific code paths, so native and wasm give the same bits,
-//! which the std functions (the platform's libm) do not promise.
+//! Every transcendental function of the crate, each with the same bits
+//! natively and in wasm, which the std functions (the platform's libm) do not
+//! promise: exp and ln from the `libm` crate (plain Rust, no target-specific
+//! paths), tanh our own (below), sin and cos our own correctly rounded ones
+//! (`trig.rs`).
 //!
 //! Gymnasium's CartPole calls numpy's cos/sin, which are the platform C
-//! library's, so its last bit differs between platforms (glibc, glibc's FMA
-//! variant, musl). `libm` is musl's algorithm; tests/cartpole.rs checks that
-//! it reproduces the Gymnasium golden trajectories bit for bit.
+//! library's (glibc here), and glibc is not correctly rounded either; a
+//! correctly rounded sin/cos is the closest to it that gives one answer on
+//! every target (`trig.rs` says by how much). tests/cartpole.rs checks the
+//! Gymnasium golden trajectories bit for bit.
 
 pub fn exp_f32(x: f32) -> f32 {
     libm::expf(x)
@@ -67,14 +70,6 @@ fn exp_small_f32(y: f32) -> f32 {
             + r * (1.0 / 2.0
                 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
     p * f32::from_bits(((k as i32 + 127) as u32) << 23)
-}
-
-pub fn sqrt_f32(x: f32) -> f32 {
-    libm::sqrtf(x)
-}
-
-pub fn powf_f32(x: f32, y: f32) -> f32 {
-    libm::powf(x, y)
 }
 
 pub fn ln_f64(x: f64) -> f64 {
