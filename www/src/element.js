@@ -370,7 +370,7 @@ export class A2cPlayground extends HTMLElement {
     const fromHash = this.hasAttribute('sync-hash') ? decodePairs(location.hash) : [];
     this.applySettings(fromHash.length > 0 ? fromHash : this.attributePairs(), {
       base: true,
-      then: this.hasAttribute('autoplay') ? 'play' : 'reset',
+      then: this.hasAttribute('autoplay') ? 'play' : 'start',
     });
   }
 
@@ -437,7 +437,8 @@ export class A2cPlayground extends HTMLElement {
   // into the form, where they apply like the user's edits. base: the pairs
   // describe a whole run (a preset plus changes), so fields they do not name
   // take the preset's value; a pair whose text is null removes that setting.
-  // then: the action to request once every pair is valid ('reset', 'play' or null).
+  // then: the action to request once every pair is valid: 'reset', 'play',
+  // 'start' (a first run, unless a method call has already asked for one) or null.
   async applySettings(pairs, { base, then }) {
     const s = this.state;
     const present = pairs.filter(([, text]) => text !== null);
@@ -475,7 +476,9 @@ export class A2cPlayground extends HTMLElement {
     }
     // A wrong preset makes every field's check fail with the same message.
     for (const message of new Set(Object.values(errors))) this.emitError(message);
-    if (then && Object.keys(errors).length === 0) this.request(then);
+    if (!then || Object.keys(errors).length > 0) return;
+    if (then !== 'start') this.request(then);
+    else if (!s.resetPosted) this.request('reset');
   }
 
   // `compare`: A3C workers for the run trained beside this one, as text.
@@ -902,6 +905,7 @@ export class A2cPlayground extends HTMLElement {
       this.post({ type: action });
       return;
     }
+    s.resetPosted = true;
     s.requestedPreset = s.formConfig.preset;
     s.requestedCompare = s.compare;
     const then = action === 'restart' ? 'play' : action === 'reset' ? null : action;
@@ -964,6 +968,7 @@ function freshState() {
     runA3c: null,
     compareMetrics: null,
     requestedPreset: null,
+    resetPosted: false,
     requestedCompare: null,
     compare: null,
     formConfig: null,
