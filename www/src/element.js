@@ -33,8 +33,9 @@ import { ChartSet, CHART_IDS } from './render/charts.js';
 import { CartPoleView } from './render/cartpole.js';
 import { ScatterView } from './render/scatter.js';
 import { SettingsPanel } from './render/settings.js';
-import { LayerNorms } from './render/layers.js';
-import { download, chosenText } from './files.js';
+import { DiagnosticsView } from './render/diagnostics.js';
+import { SharePanel } from './render/share.js';
+import { setText, setMeter, formatEv } from './render/text.js';
 import { MinMaxSeries } from './lib/downsample.js';
 import { RowRing } from './lib/ring.js';
 import { TracePlayer } from './lib/playback.js';
@@ -84,7 +85,8 @@ export class A2cPlayground extends HTMLElement {
     this.panels = [...root.querySelectorAll('[data-panel]')];
     this.cartpole = new CartPoleView(this.ui.cartpole);
     this.scatter = new ScatterView(this.ui.scatter);
-    this.layers = new LayerNorms(this.ui.layers);
+    this.diagnostics = new DiagnosticsView(this.ui);
+    this.share = new SharePanel(this.ui, this);
     this.metricSeries = new MinMaxSeries(METRIC_COLUMNS.length, SERIES_POINTS);
     this.episodeSeries = new MinMaxSeries(EPISODE_COLUMNS.length, SERIES_POINTS);
     this.compareSeries = new MinMaxSeries(EPISODE_COLUMNS.length, SERIES_POINTS);
@@ -312,7 +314,7 @@ export class A2cPlayground extends HTMLElement {
         s.changed = [];
         this.settings.markChanged([]);
         this.updateStats();
-        this.updateCompare();
+        this.showComparison();
         this.writeHash();
         break;
       case 'rejected':
@@ -364,9 +366,6 @@ export class A2cPlayground extends HTMLElement {
     this.settings = new SettingsPanel(this.ui.fields, m.fields, 'field', () => this.formChanged());
     this.ui.status.textContent = '';
     this.applyLayout();
-    if (!s.canCheckpoint) {
-      for (const b of [this.ui.saveRun, this.ui.loadRun]) b.title = 'This build of the trainer cannot save or load whole runs yet';
-    }
     const fromHash = this.hasAttribute('sync-hash') ? decodePairs(location.hash) : [];
     this.applySettings(fromHash.length > 0 ? fromHash : this.attributePairs(), {
       base: true,
@@ -637,56 +636,22 @@ export class A2cPlayground extends HTMLElement {
     setText(this.ui.statEpisodes, String(m.episodes));
     setText(this.ui.statMean, m.mean_reward == null || Number.isNaN(m.mean_reward) ? '—' : m.mean_reward.toFixed(1));
     setText(this.ui.statSps, Number.isFinite(s.sps) ? formatNumber(Math.round(s.sps)) : '—');
-    this.updateDiagnostics(m);
-    if (s.runA3c && s.compareMetrics) {
-      const [a2c, a3c] = s.runA3c === 'main' ? [s.compareMetrics, m] : [m, s.compareMetrics];
-      const mean = (x) => (x.mean_reward == null ? '—' : x.mean_reward.toFixed(1));
-      setText(this.ui.compareNow, `100-episode mean: A2C ${mean(a2c)} after ${formatNumber(a2c.global_step)} env steps, A3C ${mean(a3c)} after ${formatNumber(a3c.global_step)}.`);
-    } else {
-      setText(this.ui.compareNow, '');
-    }
+    this.diagnostics.show(m, s.runConfig);
+    this.showComparison();
   }
 
-  updateDiagnostics(m) {
-    const config = this.state.runConfig;
-    const shares = config && config.architecture !== 'separate';
-    setText(this.ui.diagEv, m.explained_variance == null ? '—' : m.explained_variance.toFixed(2));
-    setText(this.ui.diagCosine, m.grad_cosine == null ? (shares ? '—' : 'none (nothing shared)') : m.grad_cosine.toFixed(2));
-    setText(this.ui.diagCoef, m.entropy_coef == null ? '—' : formatNumber(m.entropy_coef));
-    this.layers.show(m.layer_grad_norms);
-    if (!config) return;
-    setText(this.ui.cosineHint, shares
-      ? `grad_cosine compares the policy part's gradient with the value part's on the parameters they share (measured every ${config.diagnostics_every} updates): near 1 they pull the same way, near −1 against each other.`
-      : 'Separate networks share no parameters, so their gradients cannot interfere and there is no grad_cosine to measure.');
-    setText(this.ui.schedule, config.entropy_coef_final == null
-      ? `No schedule: entropy_coef stays at ${config.entropy_coef}. Set entropy_coef_final and entropy_decay_steps to decay it.`
-      : `Schedule: entropy_coef goes linearly from ${config.entropy_coef} to ${config.entropy_coef_final} over ${formatNumber(config.entropy_decay_steps)} env steps, then stays there.`);
-  }
-
-  updateCompare() {
+  showComparison() {
     const s = this.state;
-    const workers = s.runA3c === 'main' ? s.runConfig.a3c_workers : s.runCompare;
-    setText(this.ui.compareHint, s.runA3c
-      ? `A3C here has ${workers} workers: each gradient is computed on parameters up to ${workers - 1} updates old; A2C's are always fresh. Both runs share the seed and every other setting.`
-      : 'A3C\'s workers each compute a gradient on parameters copied when they started, so each gradient is up to workers − 1 updates stale; A2C\'s are always fresh.');
+    const a3cIsMain = s.runA3c === 'main';
+    const [a2c, a3c] = a3cIsMain ? [s.compareMetrics, s.metrics] : [s.metrics, s.compareMetrics];
+    this.diagnostics.showComparison(s.runA3c ? a2c : null, s.runA3c ? a3c : null, a3cIsMain ? s.runConfig.a3c_workers : s.runCompare);
   }
 
   // The failure mode (or remedy) the chosen preset demonstrates.
   showNote() {
     const s = this.state;
     const note = s.notes.get(this.ui.preset.value);
-    this.ui.note.hidden = !note;
-    if (!note) return;
-    this.ui.noteTitle.textContent = note.title;
-    this.ui.noteSummary.textContent = note.summary ?? '';
-    this.ui.noteSummary.hidden = note.summary === null;
-    this.ui.noteLesson.hidden = note.symptom === null;
-    this.ui.noteSymptom.textContent = note.symptom;
-    this.ui.noteCause.textContent = note.cause;
-    this.ui.noteRemedy.textContent = note.remedy;
-    const remedy = note.remedy_preset && s.presets[note.remedy_preset] ? note.remedy_preset : null;
-    this.ui.applyRemedy.hidden = remedy === null;
-    if (remedy) this.ui.applyRemedy.textContent = `Apply the remedy (${remedy})`;
+    this.diagnostics.showNote(note, note?.remedy_preset && s.presets[note.remedy_preset] ? note.remedy_preset : null);
   }
 
   // --- watch and play -------------------------------------------------------
@@ -698,10 +663,10 @@ export class A2cPlayground extends HTMLElement {
       s.policyMode = mode;
       this.player.clear();
       this.player.setRate(speedRate(mode ? POLICY_SPEED : ui.speed.value));
-      ui.cartTitle.textContent = mode === 'watch' ? `Watching the policy (${greedy ? 'greedy' : 'sampled'}, no learning)` : mode === 'play' ? 'You are playing: ← → push the cart' : 'Env 0';
       ui.score.textContent = '';
       if (!mode) ui.cartpole.tabIndex = -1;
     }
+    setText(ui.cartTitle, mode === 'watch' ? `Watching the policy (${greedy ? 'greedy' : 'sampled'}, no learning)` : mode === 'play' ? 'You are playing: ← → push the cart' : 'Env 0');
     if (ended) {
       const how = ended.fell ? 'the pole fell' : 'the time limit';
       ui.score.textContent = ended.agentRet === null
@@ -759,60 +724,6 @@ export class A2cPlayground extends HTMLElement {
     ui.cartpole.addEventListener('click', (e) => this.onCanvasClick(e));
     ui.compareOn.addEventListener('change', () => this.setCompare(ui.compareOn.checked ? ui.compareWorkers.value : null, true));
     ui.compareWorkers.addEventListener('change', () => ui.compareOn.checked && this.setCompare(ui.compareWorkers.value, true));
-    ui.copyLink.addEventListener('click', () => this.copyLink());
-    ui.saveWeights.addEventListener('click', () => this.save('exportWeights', 'weights', 'json', 'application/json'));
-    ui.saveRun.addEventListener('click', () => this.save('exportRun', 'run', 'json', 'application/json'));
-    ui.saveCsv.addEventListener('click', () => this.save('metricsCsv', 'metrics', 'csv', 'text/csv'));
-    ui.loadWeights.addEventListener('click', () => ui.weightsFile.click());
-    ui.loadRun.addEventListener('click', () => ui.runFile.click());
-    ui.weightsFile.addEventListener('change', () => this.load(ui.weightsFile, 'importWeights', 'weights'));
-    ui.runFile.addEventListener('change', () => this.load(ui.runFile, 'importRun', 'run'));
-  }
-
-  copyLink() {
-    const link = this.shareLink;
-    if (!link) return;
-    const ui = this.ui;
-    ui.link.hidden = false;
-    ui.link.value = link;
-    ui.link.select();
-    const done = (text) => setText(ui.shareStatus, text);
-    if (!navigator.clipboard) {
-      done('Copy the link above: this page may not use the clipboard.');
-      return;
-    }
-    navigator.clipboard.writeText(link).then(
-      () => done('Link copied: it reproduces this run (settings and seed) bit for bit.'),
-      () => done('Copy the link above: the browser did not allow copying.'),
-    );
-  }
-
-  async save(method, what, ext, type) {
-    const s = this.state;
-    try {
-      const text = await this.call(method);
-      const step = s.metrics ? s.metrics.global_step : 0;
-      download(text, `a2c-${s.runPreset}-seed${s.runConfig.seed}-step${step}-${what}.${ext}`, type);
-      setText(this.ui.shareStatus, `Saved the ${what} at env step ${step}.`);
-    } catch (error) {
-      setText(this.ui.shareStatus, `Could not save the ${what}: ${error.message}`);
-    }
-  }
-
-  async load(input, method, what) {
-    let name = 'the file';
-    try {
-      const file = await chosenText(input);
-      name = file.name;
-      await this.call(method, file.text);
-      setText(this.ui.shareStatus, what === 'weights'
-        ? `Loaded the weights from ${name}; training goes on from them with a fresh optimiser. A copied link still describes a fresh run of these settings.`
-        : `Resumed the run from ${name}.`);
-    } catch (error) {
-      const message = `Could not load ${name}: ${error.message}. Nothing was changed.`;
-      setText(this.ui.shareStatus, message);
-      this.emitError(message);
-    }
   }
 
   setSpeed(speed) {
@@ -926,8 +837,7 @@ export class A2cPlayground extends HTMLElement {
     ui.watch.disabled = noRun;
     ui.playYourself.disabled = noRun;
     ui.stopPolicy.hidden = !s.policyMode;
-    for (const b of [ui.copyLink, ui.saveWeights, ui.loadWeights, ui.saveCsv]) b.disabled = noRun;
-    for (const b of [ui.saveRun, ui.loadRun]) b.disabled = noRun || !s.canCheckpoint;
+    this.share.enable(!noRun, s.canCheckpoint);
     if (s.error || !s.loaded) return;
     let status = '';
     if (invalid) status = 'Fix the highlighted settings to train.';
@@ -997,24 +907,6 @@ function freshState() {
 function readColors(el) {
   const style = getComputedStyle(el);
   return Object.fromEntries(COLOR_NAMES.map((name) => [name, style.getPropertyValue(`--${name}`).trim()]));
-}
-
-function setMeter(meter, bar, text, p) {
-  const shown = p.toFixed(2);
-  if (text.textContent === shown) return;
-  bar.style.transform = `scaleX(${shown})`;
-  meter.setAttribute('aria-valuenow', shown);
-  text.textContent = shown;
-}
-
-// Text that changes every frame is only written when it differs, so an
-// unchanged readout costs no style or layout work.
-function setText(el, text) {
-  if (el.textContent !== text) el.textContent = text;
-}
-
-function formatEv(ev) {
-  return Number.isFinite(ev) ? ev.toFixed(2) : '—';
 }
 
 if (!customElements.get('a2c-playground')) customElements.define('a2c-playground', A2cPlayground);

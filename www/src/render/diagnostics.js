@@ -1,0 +1,61 @@
+// The text around the tutorial's diagnostics: the readouts of the latest
+// update, what grad_cosine and the entropy schedule mean for this run's
+// config, the A2C vs A3C comparison, and the chosen preset's note.
+
+import { LayerNorms } from './layers.js';
+import { setText } from './text.js';
+import { formatNumber } from '../lib/format.js';
+
+const fixed2 = (v) => (v == null ? '—' : v.toFixed(2));
+
+export class DiagnosticsView {
+  constructor(ui) {
+    this.ui = ui;
+    this.layers = new LayerNorms(ui.layers);
+  }
+
+  // m: the latest metrics; config: the run's (null before the first run).
+  show(m, config) {
+    const ui = this.ui;
+    const shares = config && config.architecture !== 'separate';
+    setText(ui.diagEv, fixed2(m.explained_variance));
+    setText(ui.diagCosine, m.grad_cosine == null && !shares ? 'none (nothing shared)' : fixed2(m.grad_cosine));
+    setText(ui.diagCoef, m.entropy_coef == null ? '—' : formatNumber(m.entropy_coef));
+    this.layers.show(m.layer_grad_norms);
+    if (!config) return;
+    setText(ui.cosineHint, shares
+      ? `grad_cosine compares the policy part's gradient with the value part's on the parameters they share (measured every ${config.diagnostics_every} updates): near 1 they pull the same way, near −1 against each other.`
+      : 'Separate networks share no parameters, so their gradients cannot interfere and there is no grad_cosine to measure.');
+    setText(ui.schedule, config.entropy_coef_final == null
+      ? `No schedule: entropy_coef stays at ${config.entropy_coef}. Set entropy_coef_final and entropy_decay_steps to decay it.`
+      : `Schedule: entropy_coef goes linearly from ${config.entropy_coef} to ${config.entropy_coef_final} over ${formatNumber(config.entropy_decay_steps)} env steps, then stays there.`);
+  }
+
+  // a2c, a3c: the two compared runs' latest metrics (null: no comparison);
+  // workers: the A3C run's.
+  showComparison(a2c, a3c, workers) {
+    const mean = (x) => (x.mean_reward == null ? '—' : x.mean_reward.toFixed(1));
+    setText(this.ui.compareNow, a2c && a3c
+      ? `100-episode mean: A2C ${mean(a2c)} after ${formatNumber(a2c.global_step)} env steps, A3C ${mean(a3c)} after ${formatNumber(a3c.global_step)}.`
+      : '');
+    setText(this.ui.compareHint, workers
+      ? `A3C here has ${workers} workers: each gradient is computed on parameters up to ${workers - 1} updates old; A2C's are always fresh. Both runs share the seed and every other setting.`
+      : 'A3C\'s workers each compute a gradient on parameters copied when they started, so each gradient is up to workers − 1 updates stale; A2C\'s are always fresh.');
+  }
+
+  // note: lib/notes.js's shape, or undefined; remedy: the preset the button applies, or null.
+  showNote(note, remedy) {
+    const ui = this.ui;
+    ui.note.hidden = !note;
+    if (!note) return;
+    ui.noteTitle.textContent = note.title;
+    ui.noteSummary.textContent = note.summary ?? '';
+    ui.noteSummary.hidden = note.summary === null;
+    ui.noteLesson.hidden = note.symptom === null;
+    ui.noteSymptom.textContent = note.symptom;
+    ui.noteCause.textContent = note.cause;
+    ui.noteRemedy.textContent = note.remedy;
+    ui.applyRemedy.hidden = remedy === null;
+    if (remedy) ui.applyRemedy.textContent = `Apply the remedy (${remedy})`;
+  }
+}

@@ -1,0 +1,20 @@
+// Writing readouts that change every frame.
+
+export function setMeter(meter, bar, text, p) {
+  const shown = p.toFixed(2);
+  if (text.textContent === shown) return;
+  bar.style.transform = `scaleX(${shown})`;
+  meter.setAttribute('aria-valuenow', shown);
+  text.textContent = shown;
+}
+
+// Text that changes every frame is only written when it differs, so an
+// unchanged readout costs no style or layout work.
+export function setText(el, text) {
+  if (el.textContent !== text) el.textContent = text;
+}
+
+export function formatEv(ev) {
+  return Number.isFinite(ev) ? ev.toFixed(2) : '—';
+}
+
