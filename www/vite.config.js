@@ -11,7 +11,8 @@ const ELEMENT = 'a2c-playground';
 // www/examples/ is copied into dist/examples/ byte for byte: a lesson page
 // shows a course author exactly what to write, a <script> pointing at
 // ../a2c-playground.js, so it must not be rewritten by the bundler. In the
-// dev server that URL is the element's source.
+// dev server that URL redirects to the element's source (a redirect, so the
+// module's own URL, which it resolves its worker against, is the source's).
 function examples() {
   return {
     name: 'a2c-examples',
@@ -22,8 +23,8 @@ function examples() {
     },
     configureServer(server) {
       server.middlewares.use((req, res, next) => {
-        if (req.url === `/${ELEMENT}.js`) req.url = '/src/element.js';
-        next();
+        if (req.url === `/${ELEMENT}.js`) res.writeHead(302, { location: '/src/element.js' }).end();
+        else next();
       });
     },
   };
