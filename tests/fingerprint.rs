@@ -92,5 +92,5 @@ fn trainer_fingerprint(preset: &str) -> u64 {
 #[test]
 fn trainer_fingerprints_are_the_same_on_every_target() {
     let got = ["seed", "sb3", "fast"].map(trainer_fingerprint);
-    assert_eq!(got, [0x279d85812f4dee7c, 0xf8d2b46fcbbf7fee, 0xf8d2b46fcbbf7fee], "trainer fingerprints: {got:#x?}");
+    assert_eq!(got, [0x279d85812f4dee7c, 0xf8d2b46fcbbf7fee, 0xca33d3892f1412a0], "trainer fingerprints: {got:#x?}");
 }

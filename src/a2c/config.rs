@@ -377,12 +377,15 @@ impl Config {
     ///   64×64 tanh networks, RMSprop lr 7e-4 (alpha 0.99, eps 1e-5), n_steps
     ///   5, γ 0.99, λ 1.0, c1 0.5, c2 0.0, clip 0.5, no advantage
     ///   normalisation; SB3 bootstraps on time-outs, so `bootstrap_truncated` stays on.
-    /// - `fast`: for now the same as `sb3`; it is a placeholder until the
-    ///   learning benchmark tunes it to solve soonest.
+    /// - `fast`: ours, `sb3` with 12 envs × 4 steps, RMSprop lr 1.5e-3, γ 0.98,
+    ///   λ 0.95, c1 0.25 and clip 0.25, found by a search with the learning
+    ///   benchmark (bench/results.md, over seeds 0–29): it solves in about
+    ///   half the steps `sb3` needs, and all 30 seeds were still solved at
+    ///   200,000 steps.
     pub fn preset(name: &str) -> Result<Config> {
         match name {
             "seed" => Ok(Config::default()),
-            "sb3" | "fast" => Ok(Config {
+            "sb3" => Ok(Config {
                 lr: 7e-4,
                 optimizer: OptimizerKind::RmsProp,
                 rmsprop_alpha: 0.99,
@@ -397,6 +400,16 @@ impl Config {
                     ..NetworkConfig::default()
                 },
                 ..Config::default()
+            }),
+            "fast" => Ok(Config {
+                n_envs: 12,
+                n_steps: 4,
+                lr: 1.5e-3,
+                gamma: 0.98,
+                gae_lambda: 0.95,
+                value_coef: 0.25,
+                max_grad_norm: 0.25,
+                ..Config::preset("sb3")?
             }),
             _ => Err(Error::new(format!(
                 "{PRESET_KEY} must be {}, got {}{}",
