@@ -103,7 +103,11 @@ bench:
 	@cargo metadata --no-deps --format-version 1 | python3 -c \
 	  'import json,sys; sys.exit(0 if any(t["name"] == "bench" and "bin" in t["kind"] for p in json.load(sys.stdin)["packages"] for t in p["targets"]) else 1)' || \
 	  { echo "make bench: the crate has no binary named 'bench' (src/bin/bench.rs) yet" >&2; exit 1; }
-	cargo run --release --bin bench
+	@$(ENSURE) wasm
+	@# The wasm half runs in Node from its own build (bench/wasm_throughput.mjs reads it).
+	@# A part alone: make bench BENCH_ARGS="--learning --presets fast --seeds 0-4" (see src/bin/bench.rs).
+	wasm-pack build --release --target nodejs --out-dir target/pkg-node
+	cargo run --release --bin bench -- --out bench/results.md $(BENCH_ARGS)
 
 bench-web: dist browser-tools
 	$(HEADER) "Playground benchmarks in headless Chromium: npm --prefix www run bench"

@@ -1,0 +1,449 @@
+//! Throughput and learning benchmarks: numbers, not assertions (`make bench`).
+//!
+//! `bench [--throughput] [--learning] [--presets fast,sb3,seed] [--seeds 0-9]
+//! [--steps 200000] [--seconds 3] [--runs 3] [--threads 2] [--no-wasm]
+//! [--out bench/results.md] [--<config key> VALUE ...]`
+//!
+//! With neither `--throughput` nor `--learning` it runs both. A config key
+//! flag overrides that key in every preset benchmarked, which is how the
+//! `fast` preset was searched for; results written with overrides say so.
+use a2c_playground::a2c::config::Config;
+use a2c_playground::a2c::trainer::Trainer;
+use serde_json::{Map, Value};
+use std::process::{Command, ExitCode};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::Instant;
+
+/// The learning benchmark's window: the mean of the last 20 finished episodes.
+const SOLVE_WINDOW: usize = 20;
+/// CartPole-v1's solved threshold (of 500).
+const SOLVE_REWARD: f64 = 475.0;
+/// "Solved by" column of the summary.
+const SOLVE_BY: u64 = 150_000;
+/// Training before a throughput run starts its clock: allocations and caches settle.
+const WARMUP_SECONDS: f64 = 0.5;
+
+const USAGE: &str = "usage: bench [--throughput] [--learning] [--presets fast,sb3,seed] [--seeds 0-9] \
+[--steps 200000] [--seconds 3] [--runs 3] [--threads 2] [--no-wasm] [--out FILE] [--<config key> VALUE ...]";
+
+struct Args {
+    throughput: bool,
+    learning: bool,
+    presets: Vec<String>,
+    seeds: Vec<u64>,
+    steps: u64,
+    seconds: f64,
+    runs: usize,
+    threads: usize,
+    wasm: bool,
+    out: Option<String>,
+    overrides: Map<String, Value>,
+}
+
+/// A flag's text as JSON: a number or boolean where it reads as one, else a string.
+fn flag_value(text: &str) -> Value {
+    serde_json::from_str::<Value>(text)
+        .ok()
+        .filter(|v| v.is_number() || v.is_boolean())
+        .unwrap_or_else(|| Value::String(text.to_string()))
+}
+
+/// `0-9`, `3` or `0,4,7`.
+fn parse_seeds(text: &str) -> Result<Vec<u64>, String> {
+    let bad = || format!("--seeds must be a range like 0-9 or a list like 0,4,7, got \"{text}\"");
+    let mut seeds = Vec::new();
+    for part in text.split(',') {
+        let (lo, hi) = part.split_once('-').unwrap_or((part, part));
+        let (lo, hi): (u64, u64) = (lo.parse().map_err(|_| bad())?, hi.parse().map_err(|_| bad())?);
+        if lo > hi {
+            return Err(bad());
+        }
+        seeds.extend(lo..=hi);
+    }
+    Ok(seeds)
+}
+
+fn parse_args(args: &[String]) -> Result<Args, String> {
+    let mut a = Args {
+        throughput: false,
+        learning: false,
+        presets: ["fast", "sb3", "seed"].map(String::from).to_vec(),
+        seeds: (0..10).collect(),
+        steps: 200_000,
+        seconds: 3.0,
+        runs: 3,
+        threads: 2,
+        wasm: true,
+        out: None,
+        overrides: Map::new(),
+    };
+    let mut i = 0;
+    while i < args.len() {
+        let flag = args[i].strip_prefix("--").ok_or_else(|| format!("unexpected argument \"{}\"\n{USAGE}", args[i]))?;
+        match flag {
+            "help" => return Err(USAGE.to_string()),
+            "throughput" => a.throughput = true,
+            "learning" => a.learning = true,
+            "no-wasm" => a.wasm = false,
+            _ => {
+                i += 1;
+                let value = args.get(i).ok_or_else(|| format!("--{flag} needs a value\n{USAGE}"))?;
+                let number = |what: &str| format!("--{flag} must be {what}, got \"{value}\"");
+                match flag {
+                    "presets" => a.presets = value.split(',').map(String::from).collect(),
+                    "seeds" => a.seeds = parse_seeds(value)?,
+                    "steps" => a.steps = value.parse().map_err(|_| number("a whole number"))?,
+                    "seconds" => {
+                        a.seconds = value.parse().ok().filter(|s: &f64| *s > 0.0).ok_or_else(|| number("a number > 0"))?
+                    }
+                    "runs" => a.runs = value.parse().ok().filter(|&n| n > 0).ok_or_else(|| number("a whole number ≥ 1"))?,
+                    "threads" => {
+                        a.threads = value.parse().ok().filter(|&n| n > 0).ok_or_else(|| number("a whole number ≥ 1"))?
+                    }
+                    "out" => a.out = Some(value.clone()),
+                    key => {
+                        a.overrides.insert(key.to_string(), flag_value(value));
+                    }
+                }
+            }
+        }
+        i += 1;
+    }
+    if !a.throughput && !a.learning {
+        (a.throughput, a.learning) = (true, true);
+    }
+    for preset in &a.presets {
+        config_for(&a, preset, 0)?;
+    }
+    Ok(a)
+}
+
+/// The preset with the command line's overrides and the given seed.
+fn config_for(args: &Args, preset: &str, seed: u64) -> Result<Config, String> {
+    let mut keys = args.overrides.clone();
+    keys.insert("preset".into(), preset.into());
+    keys.insert("seed".into(), seed.into());
+    Config::from_json_value(&Value::Object(keys)).map_err(|e| e.to_string())
+}
+
+/// Seconds of user CPU time this process has used: the machine is shared, so
+/// wall time alone measures the neighbours too.
+fn user_cpu_seconds() -> Option<f64> {
+    let stat = std::fs::read_to_string("/proc/self/stat").ok()?;
+    // Fields after the parenthesised command name; utime is field 14 of the
+    // whole line, in USER_HZ ticks, which Linux fixes at 100 per second.
+    let utime: f64 = stat.rsplit_once(')')?.1.split_whitespace().nth(11)?.parse().ok()?;
+    Some(utime / 100.0)
+}
+
+/// One timed run: env steps, wall seconds and user CPU seconds.
+#[derive(Clone, Copy, Debug)]
+struct Timing {
+    steps: f64,
+    wall: f64,
+    cpu: Option<f64>,
+}
+
+impl Timing {
+    fn steps_per_second(&self) -> f64 {
+        self.steps / self.wall
+    }
+    fn cpu_us_per_step(&self) -> Option<f64> {
+        self.cpu.map(|c| c * 1e6 / self.steps)
+    }
+}
+
+/// Full training (rollout + update) for at least `seconds` after a warm-up.
+fn time_native(config: Config, seconds: f64) -> Result<Timing, String> {
+    let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
+    let batch = trainer.config().n_envs * trainer.config().n_steps;
+    let warm = Instant::now();
+    while warm.elapsed().as_secs_f64() < WARMUP_SECONDS {
+        trainer.update().map_err(|e| e.to_string())?;
+    }
+    let (start, cpu_start, steps_start) = (Instant::now(), user_cpu_seconds(), trainer.metrics().global_step);
+    while start.elapsed().as_secs_f64() < seconds {
+        // A batch of updates between clock reads keeps the clock out of the profile.
+        trainer.train((batch * 16) as u64).map_err(|e| e.to_string())?;
+    }
+    let wall = start.elapsed().as_secs_f64();
+    let cpu = user_cpu_seconds().zip(cpu_start).map(|(end, start)| end - start);
+    Ok(Timing { steps: (trainer.metrics().global_step - steps_start) as f64, wall, cpu })
+}
+
+/// The run with the median steps per second.
+fn median_run(mut runs: Vec<Timing>) -> Timing {
+    runs.sort_by(|a, b| a.steps_per_second().total_cmp(&b.steps_per_second()));
+    runs[runs.len() / 2]
+}
+
+/// Runs bench/wasm_throughput.mjs on the Node build in target/pkg-node; its
+/// stdout is a JSON object of preset name → list of runs.
+fn time_wasm(args: &Args) -> Result<Map<String, Value>, String> {
+    let output = Command::new("node")
+        .arg("bench/wasm_throughput.mjs")
+        .args(["--presets", &args.presets.join(",")])
+        .args(["--seconds", &args.seconds.to_string(), "--runs", &args.runs.to_string()])
+        .args(["--warmup", &WARMUP_SECONDS.to_string()])
+        .args(["--overrides", &Value::Object(args.overrides.clone()).to_string()])
+        .stderr(std::process::Stdio::inherit())
+        .output()
+        .map_err(|e| format!("could not run node: {e}"))?;
+    if !output.status.success() {
+        return Err(format!("node bench/wasm_throughput.mjs failed ({})", output.status));
+    }
+    match serde_json::from_slice(&output.stdout) {
+        Ok(Value::Object(map)) => Ok(map),
+        _ => Err("node bench/wasm_throughput.mjs printed no JSON object".into()),
+    }
+}
+
+fn wasm_runs(results: &Map<String, Value>, preset: &str) -> Option<Vec<Timing>> {
+    let runs = results.get(preset)?.as_array()?;
+    runs.iter()
+        .map(|r| {
+            Some(Timing {
+                steps: r.get("steps")?.as_f64()?,
+                wall: r.get("wall")?.as_f64()?,
+                cpu: r.get("user_cpu").and_then(Value::as_f64),
+            })
+        })
+        .collect()
+}
+
+/// The issue's throughput targets in steps per second: (wasm, native).
+fn throughput_targets(preset: &str) -> Option<(f64, f64)> {
+    match preset {
+        "sb3" => Some((100_000.0, 120_000.0)),
+        "seed" => Some((12_000.0, 15_000.0)),
+        _ => None,
+    }
+}
+
+fn thousands(x: f64) -> String {
+    let digits = format!("{:.0}", x.round());
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
+
+fn throughput_section(args: &Args) -> Result<String, String> {
+    let mut native = Vec::new();
+    for preset in &args.presets {
+        let mut runs = Vec::new();
+        for run in 0..args.runs {
+            runs.push(time_native(config_for(args, preset, run as u64)?, args.seconds)?);
+        }
+        eprintln!("native {preset}: {:.0} steps/s", median_run(runs.clone()).steps_per_second());
+        native.push(median_run(runs));
+    }
+    let wasm = if args.wasm { time_wasm(args) } else { Err("skipped (--no-wasm)".into()) };
+    let mut s = format!(
+        "## Throughput\n\nEnv steps per second of full training (rollout + update), {} of ≥ {} s \
+         after a {WARMUP_SECONDS} s warm-up, one thread. User CPU is the process's user time per step, which \
+         the other agents on this shared machine do not inflate; CPU/wall below 100% means the run waited for a core.\n\n",
+        if args.runs == 1 { "one run".to_string() } else { format!("the median of {} runs", args.runs) },
+        args.seconds
+    );
+    s += "| preset | platform | steps/s (wall) | target | user CPU µs/step | steps per CPU-second | CPU/wall |\n";
+    s += "|---|---|---:|---:|---:|---:|---:|\n";
+    for (preset, native) in args.presets.iter().zip(&native) {
+        let targets = throughput_targets(preset);
+        let wasm_run = wasm.as_ref().ok().and_then(|w| wasm_runs(w, preset)).map(median_run);
+        for (platform, timing, target) in
+            [("native", Some(*native), targets.map(|t| t.1)), ("wasm (Node)", wasm_run, targets.map(|t| t.0))]
+        {
+            let target_text = |speed: Option<f64>| match (target, speed) {
+                (None, _) => "–".to_string(),
+                (Some(t), None) => format!("≥ {}", thousands(t)),
+                (Some(t), Some(v)) => format!("≥ {} {}", thousands(t), if v >= t { "met" } else { "missed" }),
+            };
+            s += &match timing {
+                Some(t) => {
+                    let cpu = t.cpu_us_per_step();
+                    format!(
+                        "| {preset} | {platform} | {} | {} | {} | {} | {} |\n",
+                        thousands(t.steps_per_second()),
+                        target_text(Some(t.steps_per_second())),
+                        cpu.map_or("n/a".into(), |c| format!("{c:.2}")),
+                        cpu.map_or("n/a".into(), |c| thousands(1e6 / c)),
+                        t.cpu.map_or("n/a".into(), |c| format!("{:.0}%", 100.0 * c / t.wall)),
+                    )
+                }
+                None => format!("| {preset} | {platform} | not run | {} | | | |\n", target_text(None)),
+            };
+        }
+    }
+    if let Err(e) = &wasm {
+        s += &format!("\nwasm: {e}\n");
+    }
+    s += "\nFor scale, on this machine: Stable-Baselines3 2.9 (PyTorch, one thread) runs the `sb3` configuration at \
+          about 8,500 steps/s, and the tutorial's loop in PyTorch about 9,500 steps/s at 256 hidden units.\n";
+    Ok(s)
+}
+
+/// One learning run's outcome.
+#[derive(Clone, Copy, Debug)]
+struct Learning {
+    /// Env steps when the mean of the last [`SOLVE_WINDOW`] episodes first reached [`SOLVE_REWARD`].
+    solved_at: Option<u64>,
+    /// The 100-episode mean when the budget was spent.
+    final_mean: Option<f64>,
+}
+
+/// Trains for `steps` env steps. Episodes that end within an update are
+/// counted at the update's last step, so `solved_at` is late by less than one batch.
+fn learn(config: Config, steps: u64) -> Result<Learning, String> {
+    let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
+    let mut solved_at = None;
+    let mut window_sum = 0.0;
+    let mut counted = 0;
+    while trainer.metrics().global_step < steps {
+        trainer.update().map_err(|e| e.to_string())?;
+        let rewards = trainer.episode_rewards();
+        while solved_at.is_none() && counted < rewards.len() {
+            window_sum += rewards[counted] as f64;
+            if counted >= SOLVE_WINDOW {
+                window_sum -= rewards[counted - SOLVE_WINDOW] as f64;
+            }
+            counted += 1;
+            if counted >= SOLVE_WINDOW && window_sum / SOLVE_WINDOW as f64 >= SOLVE_REWARD {
+                solved_at = Some(trainer.metrics().global_step);
+            }
+        }
+    }
+    Ok(Learning { solved_at, final_mean: trainer.metrics().mean_reward })
+}
+
+/// Every (preset, seed) run, spread over `args.threads` threads; each run is
+/// independent and deterministic, so the threads change only the wall time.
+fn run_learning(args: &Args) -> Result<Vec<Vec<Learning>>, String> {
+    let jobs: Vec<(usize, usize)> =
+        (0..args.presets.len()).flat_map(|p| (0..args.seeds.len()).map(move |s| (p, s))).collect();
+    let next = AtomicUsize::new(0);
+    let results = Mutex::new(vec![vec![None; args.seeds.len()]; args.presets.len()]);
+    let worker = || -> Result<(), String> {
+        while let Some(&(p, s)) = jobs.get(next.fetch_add(1, Ordering::Relaxed)) {
+            let outcome = learn(config_for(args, &args.presets[p], args.seeds[s])?, args.steps)?;
+            results.lock().map_err(|_| "a learning thread panicked")?[p][s] = Some(outcome);
+        }
+        Ok(())
+    };
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..args.threads).map(|_| scope.spawn(worker)).collect();
+        handles.into_iter().try_for_each(|h| h.join().map_err(|_| "a learning thread panicked".to_string())?)
+    })?;
+    let results = results.into_inner().map_err(|_| "a learning thread panicked")?;
+    Ok(results.into_iter().map(|row| row.into_iter().flatten().collect()).collect())
+}
+
+/// The median of the steps to solve, with a run that never solved counting
+/// as later than any that did; none when the median itself is unsolved.
+fn median_solve(runs: &[Learning]) -> Option<f64> {
+    let mut at: Vec<u64> = runs.iter().map(|r| r.solved_at.unwrap_or(u64::MAX)).collect();
+    at.sort_unstable();
+    let n = at.len();
+    let (lo, hi) = (at[(n - 1) / 2], at[n / 2]);
+    (hi != u64::MAX).then(|| (lo as f64 + hi as f64) / 2.0)
+}
+
+fn learning_section(args: &Args) -> Result<String, String> {
+    let started = Instant::now();
+    let results = run_learning(args)?;
+    let mut s = format!(
+        "## Learning\n\nEnv steps until the mean of the last {SOLVE_WINDOW} finished episodes first reaches \
+         {SOLVE_REWARD} (counted at the end of the update in which it happens), and the 100-episode mean after \
+         {} steps, for seeds {}. Wall time {:.0} s on {} threads.\n\n",
+        thousands(args.steps as f64),
+        seeds_text(&args.seeds),
+        started.elapsed().as_secs_f64(),
+        args.threads
+    );
+    s += "| preset | seed | steps to 20-ep mean ≥ 475 | 100-ep mean at end |\n|---|---:|---:|---:|\n";
+    for (preset, runs) in args.presets.iter().zip(&results) {
+        for (seed, r) in args.seeds.iter().zip(runs) {
+            let solved = r.solved_at.map_or(format!("not by {}", thousands(args.steps as f64)), |n| thousands(n as f64));
+            let mean = r.final_mean.map_or("–".into(), |m| format!("{m:.1}"));
+            s += &format!("| {preset} | {seed} | {solved} | {mean} |\n");
+        }
+    }
+    let n = args.seeds.len();
+    s += &format!(
+        "\n| preset | median steps to solve | solved by {} | 100-ep mean ≥ 475 at {} |\n|---|---:|---:|---:|\n",
+        thousands(SOLVE_BY as f64),
+        thousands(args.steps as f64)
+    );
+    for (preset, runs) in args.presets.iter().zip(&results) {
+        let median = median_solve(runs).map_or(format!("not by {}", thousands(args.steps as f64)), thousands);
+        let by = runs.iter().filter(|r| r.solved_at.is_some_and(|n| n <= SOLVE_BY)).count();
+        let stayed = runs.iter().filter(|r| r.final_mean.is_some_and(|m| m >= SOLVE_REWARD)).count();
+        s += &format!("| {preset} | {median} | {by}/{n} | {stayed}/{n} |\n");
+        eprintln!("learning {preset}: median {median}, solved by 150k {by}/{n}, ≥ 475 at end {stayed}/{n}");
+    }
+    s += "| targets for `fast` | ≤ 60,000 | 10/10 | ≥ 9/10 |\n";
+    s += "\nFor scale: SB3 with rl-baselines3-zoo's settings needed about 93,000–105,000 steps on this machine (3 seeds), \
+          and the tutorial's own settings had not solved by 300,000 in 2 of 3 seeds.\n";
+    Ok(s)
+}
+
+fn seeds_text(seeds: &[u64]) -> String {
+    let contiguous = seeds.windows(2).all(|w| w[1] == w[0] + 1);
+    match (seeds.first(), seeds.last()) {
+        (Some(lo), Some(hi)) if contiguous && seeds.len() > 2 => format!("{lo}–{hi}"),
+        _ => seeds.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
+    }
+}
+
+/// A line per fact about the machine: the numbers mean little without it.
+fn machine_text() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|c| c.lines().find(|l| l.starts_with("model name")).map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string()))
+        .unwrap_or_else(|| "unknown CPU".into());
+    let cores = std::thread::available_parallelism().map_or(0, |n| n.get());
+    let load = std::fs::read_to_string("/proc/loadavg").map_or("unknown".into(), |l| {
+        l.split_whitespace().take(3).collect::<Vec<_>>().join(" ")
+    });
+    format!("Machine: {cpu}, {cores} cores shared with other agents; load average at start {load}.\n")
+}
+
+fn run(args: Args) -> Result<(), String> {
+    let mut report = String::from("# Benchmarks\n\nWritten by `make bench` (`cargo run --release --bin bench`).\n");
+    report += &machine_text();
+    if !args.overrides.is_empty() {
+        report += &format!("Config overrides on every preset: {}\n", Value::Object(args.overrides.clone()));
+    }
+    if args.throughput {
+        let section = throughput_section(&args)?;
+        println!("{section}");
+        report += &format!("\n{section}");
+    }
+    if args.learning {
+        let section = learning_section(&args)?;
+        println!("{section}");
+        report += &format!("\n{section}");
+    }
+    report += "\nWhere the time goes (perf profile of the `seed` preset): bench/profile.md.\n";
+    if let Some(path) = &args.out {
+        std::fs::write(path, report).map_err(|e| format!("--out {path}: {e}"))?;
+        eprintln!("wrote {path}");
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match parse_args(&args).and_then(run) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("{msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
