@@ -378,10 +378,9 @@ impl Config {
     ///   5, γ 0.99, λ 1.0, c1 0.5, c2 0.0, clip 0.5, no advantage
     ///   normalisation; SB3 bootstraps on time-outs, so `bootstrap_truncated` stays on.
     /// - `fast`: ours, `sb3` with 12 envs × 4 steps, RMSprop lr 1.5e-3, γ 0.98,
-    ///   λ 0.95, c1 0.25 and clip 0.25, found by a search with the learning
-    ///   benchmark (bench/results.md, over seeds 0–29): it solves in about
-    ///   half the steps `sb3` needs, and all 30 seeds were still solved at
-    ///   200,000 steps.
+    ///   λ 0.95, c1 0.25 and clip 0.25, found with the learning benchmark
+    ///   over seeds 0–29 (bench/fast_search.md): it solves in about half the
+    ///   steps `sb3` needs, and all 30 seeds were still solved at 200,000 steps.
     pub fn preset(name: &str) -> Result<Config> {
         match name {
             "seed" => Ok(Config::default()),
