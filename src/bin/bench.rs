@@ -429,7 +429,8 @@ fn run(args: Args) -> Result<(), String> {
         println!("{section}");
         report += &format!("\n{section}");
     }
-    report += "\nWhere the time goes (perf profile of the `seed` preset): bench/profile.md.\n";
+    report += "\nWhere the time goes (perf profile of the `seed` preset): bench/profile.md. \
+               How the `fast` preset was found: bench/fast_search.md.\n";
     if let Some(path) = &args.out {
         std::fs::write(path, report).map_err(|e| format!("--out {path}: {e}"))?;
         eprintln!("wrote {path}");
