@@ -232,8 +232,8 @@ impl Adam {
         let moments = s.exp_avg.iter_mut().zip(s.exp_avg_sq.iter_mut());
         for ((p, &g), (m, v)) in value.iter_mut().zip(grad).zip(moments) {
             // lerp with a weight below 0.5: self + weight * (end - self).
-            *m += w1 * (g - *m);
-            *v = *v * beta2 + w2 * g * g;
+            *m = flush_subnormal(*m + w1 * (g - *m));
+            *v = flush_subnormal(*v * beta2 + w2 * g * g);
             let denom = v.sqrt() / bias_correction2_sqrt + eps;
             *p += neg_step_size * *m / denom;
         }
@@ -261,11 +261,24 @@ impl RmsProp {
         let eps = self.eps as f32;
         let neg_lr = (-lr) as f32;
         for ((p, &g), sq) in value.iter_mut().zip(grad).zip(s.square_avg.iter_mut()) {
-            *sq = *sq * alpha + w * g * g;
+            *sq = flush_subnormal(*sq * alpha + w * g * g);
             let avg = sq.sqrt() + eps;
             *p += neg_lr * g / avg;
         }
     }
+}
+
+/// A moment that has decayed below f32's smallest normal number becomes 0.
+///
+/// Where a gradient stays 0 (a ReLU unit that never fires), a moment decays
+/// geometrically and spends ~150 steps as a subnormal, on which x86 and wasm
+/// engines compute in microcode, up to 70 times slower: a third of the `seed`
+/// preset's time went there. PyTorch keeps the subnormal; the step it would
+/// give is below 1e-30 and leaves every f32 weight as it is. An explicit
+/// comparison, not the CPU's flush-to-zero mode, so every target agrees.
+#[inline(always)]
+fn flush_subnormal(x: f32) -> f32 {
+    if x.abs() < f32::MIN_POSITIVE { 0.0 } else { x }
 }
 
 impl Snapshot for Optimizer {
