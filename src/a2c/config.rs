@@ -259,11 +259,189 @@ const FIELDS: &[Field] = &[
 /// The key that names a base configuration; the other keys override it.
 const PRESET_KEY: &str = "preset";
 
-const PRESET_NAMES: &[&str] = &["seed", "sb3", "fast"];
+const PRESET_NAMES: &[&str] = &[
+    "seed",
+    "sb3",
+    "fast",
+    "online",
+    "entropy-collapse",
+    "entropy-collapse-fixed",
+    "critic-too-slow",
+    "critic-too-slow-fixed",
+    "coupling-instability",
+    "coupling-instability-fixed",
+];
+
+/// The small networks of the lesson presets: the failures show at this size,
+/// and they train fast enough to watch live in a browser tab.
+fn lesson_network(architecture: Architecture, hidden_dim: usize, activation: Activation) -> NetworkConfig {
+    NetworkConfig {
+        architecture,
+        hidden_dim,
+        activation,
+        ..NetworkConfig::default()
+    }
+}
+
+/// A clipping norm no gradient of these small networks reaches.
+const NO_CLIPPING: f64 = 1e6;
 
 /// Every preset name, in the order the page lists them.
 pub fn preset_names() -> &'static [&'static str] {
     PRESET_NAMES
+}
+
+/// What the page says about a preset.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PresetNote {
+    pub title: &'static str,
+    /// What the preset is, in a sentence or two.
+    pub summary: &'static str,
+    /// The failure mode the preset shows or cures; none for the general presets.
+    pub lesson: Option<&'static Lesson>,
+}
+
+/// One of the tutorial's failure modes, shared by its two presets.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Lesson {
+    pub symptom: &'static str,
+    /// Why it happens.
+    pub cause: &'static str,
+    /// What the remedy preset changes, and why that helps.
+    pub remedy: &'static str,
+    /// The preset that shows the failure.
+    pub failure_preset: &'static str,
+    /// The preset the page's "apply the remedy" button switches to.
+    pub remedy_preset: &'static str,
+}
+
+/// `entropy-collapse` and its remedy, `entropy-collapse-fixed`.
+const ENTROPY_COLLAPSE: Lesson = Lesson {
+    symptom: "The entropy drops to near 0 early on, while the mean reward is still low, \
+        and then the reward stops improving: the policy has settled on one action per state before it found good ones.",
+    cause: "There is no entropy bonus and the actor learns at 1.5e-2, fifty times the tutorial's 3e-4. Adam's steps \
+        have about the size of the learning rate whatever the gradient, so a few hundred updates push the two logits far \
+        apart. Once π(a|s) is close to 1 the other action is hardly ever tried, and the expected gradient that could change \
+        the choice shrinks with its probability: the policy keeps what it had when exploration stopped.",
+    remedy: "Same learning rate, plus an entropy schedule: the coefficient starts at 0.5, strong enough to hold the \
+        entropy up while the policy is still learning, and falls linearly to 0 over 200,000 steps, so that the policy can \
+        become nearly deterministic once it is good.",
+    failure_preset: "entropy-collapse",
+    remedy_preset: "entropy-collapse-fixed",
+};
+
+/// `critic-too-slow` and its remedy, `critic-too-slow-fixed`.
+const CRITIC_TOO_SLOW: Lesson = Lesson {
+    symptom: "The explained variance stays near 0 and the value loss does not come down: V(s) says nothing about \
+        the returns that follow, and the reward creeps up far more slowly than with a working critic.",
+    cause: "The critic learns at 1e-5, thirty times slower than the actor, with one step per update, so V stays near \
+        its starting value of about 0. The returns are built from the critic too (GAE adds V of the state where the \
+        rollout stops), so with V near 0 they count only the 8 rewards inside the rollout: the actor learns with an \
+        8-step horizon and a baseline that removes none of the variance.",
+    remedy: "The tutorial's first two strategies: the critic learns at 1e-3, about three times the actor's 3e-4, \
+        and takes five steps on each batch before the actor's one. V then tracks the returns (explained variance above \
+        0.8 between 40,000 and 50,000 steps), and bootstrapping from it carries reward from beyond the rollout.",
+    failure_preset: "critic-too-slow",
+    remedy_preset: "critic-too-slow-fixed",
+};
+
+/// `coupling-instability` and its remedy, `coupling-instability-fixed`.
+const COUPLING_INSTABILITY: Lesson = Lesson {
+    symptom: "The reward climbs fast and holds the 500-step limit, then crashes: the 20-episode mean falls from \
+        above 400 to below 150 and takes tens of thousands of steps to come back. At the crash the value loss and the \
+        gradient norm jump by orders of magnitude.",
+    cause: "Actor and critic are two heads on one trunk of 128 ReLU units, trained at lr 3e-3 (ten times the \
+        tutorial's) without gradient clipping. While every episode lasts 500 steps, V learns to predict about the same \
+        for every state. The first episode that fails again brings value errors in the thousands; the gradient of that \
+        value loss, with a norm of hundreds to thousands, goes unclipped into the shared trunk and rewrites the features \
+        the policy head reads, so the actor loses what it had learned.",
+    remedy: "Separate actor and critic networks of the same size, so no weight receives both gradients; the gradient \
+        norm clipped at 0.5, so no single update moves far; and lr 1e-4. A separate critic at 1e-4 learns too slowly to \
+        be a useful baseline (see \"Critic too slow\"), so the critic gets 1e-3 and five steps per update.",
+    failure_preset: "coupling-instability",
+    remedy_preset: "coupling-instability-fixed",
+};
+
+const fn note(title: &'static str, summary: &'static str, lesson: Option<&'static Lesson>) -> PresetNote {
+    PresetNote { title, summary, lesson }
+}
+
+/// A note for every name in [`PRESET_NAMES`], in the same order.
+const PRESET_NOTES: &[PresetNote] = &[
+    note(
+        "The tutorial's settings",
+        "The tutorial's A2C: one shared 256-unit ReLU network, Adam at lr 3e-4, 8 envs × 5 steps per update, \
+         c1 0.5, c2 0.01, gradients clipped at 0.5.",
+        None,
+    ),
+    note(
+        "Stable-Baselines3's A2C",
+        "Stable-Baselines3's A2C with the RL Zoo's CartPole settings: separate 64-unit tanh networks, RMSprop at \
+         lr 7e-4, no entropy bonus, no advantage normalisation.",
+        None,
+    ),
+    note(
+        "Fast",
+        "Stable-Baselines3's A2C retuned with our learning benchmark to solve CartPole in the fewest steps \
+         (bench/fast_search.md).",
+        None,
+    ),
+    note(
+        "Online actor-critic",
+        "The tutorial's first loop: one environment and an update after every single step, the actor at lr 1e-4 \
+         and the critic at 1e-3. One transition makes a noisy gradient, so it learns far more slowly than the batched \
+         presets. Advantage normalisation is off: on a batch of one it would turn every advantage into 0.",
+        None,
+    ),
+    note(
+        "Entropy collapse",
+        "No entropy bonus and a fast actor: watch the entropy fall to near 0 while the reward is still low.",
+        Some(&ENTROPY_COLLAPSE),
+    ),
+    note(
+        "Entropy collapse, remedied",
+        "The same agent with an entropy coefficient going from 0.5 down to 0 over 200,000 steps.",
+        Some(&ENTROPY_COLLAPSE),
+    ),
+    note(
+        "Critic too slow",
+        "The critic learns at 1e-5: watch the explained variance stay near 0 and the reward creep.",
+        Some(&CRITIC_TOO_SLOW),
+    ),
+    note(
+        "Critic too slow, remedied",
+        "The critic at 1e-3 with five critic steps per update; the entropy presets build on these settings too.",
+        Some(&CRITIC_TOO_SLOW),
+    ),
+    note(
+        "Actor-critic coupling instability",
+        "One shared trunk, a large learning rate and no clipping: fast learning, then crashes.",
+        Some(&COUPLING_INSTABILITY),
+    ),
+    note(
+        "Coupling instability, remedied",
+        "Separate networks, clipping and a smaller learning rate: it learns and stays up.",
+        Some(&COUPLING_INSTABILITY),
+    ),
+];
+
+/// The page's text for a preset; none for a name that is not a preset.
+pub fn preset_notes(name: &str) -> Option<&'static PresetNote> {
+    let i = PRESET_NAMES.iter().position(|&n| n == name)?;
+    PRESET_NOTES.get(i)
+}
+
+/// Every preset for the page, in [`preset_names`] order: its `name`, `title`,
+/// `summary`, `lesson` (null, or `symptom`, `cause`, `remedy`,
+/// `failure_preset` and `remedy_preset`) and its full `config`.
+pub fn presets_json() -> Result<Value> {
+    let describe = |(&name, note): (&&str, &PresetNote)| -> Result<Value> {
+        let mut m = object_of(note);
+        m.insert("name".into(), name.into());
+        m.insert("config".into(), Config::preset(name)?.to_json_value());
+        Ok(Value::Object(m))
+    };
+    PRESET_NAMES.iter().zip(PRESET_NOTES).map(describe).collect()
 }
 
 /// Every key, in the order the page shows them.
@@ -381,6 +559,25 @@ impl Config {
     ///   λ 0.95, c1 0.25 and clip 0.25, found with the learning benchmark
     ///   over seeds 0–29 (bench/fast_search.md): it solves in about half the
     ///   steps `sb3` needs, and all 30 seeds were still solved at 200,000 steps.
+    /// - `online`: the tutorial's per-step loop, n_envs 1 and n_steps 1
+    ///   (one-step TD advantages), separate 64-unit tanh networks, actor lr
+    ///   1e-4, critic lr 1e-3, no advantage normalisation (it zeroes a batch of one).
+    ///
+    /// The failure modes of the tutorial, each with its remedy (the page's
+    /// texts, with why each setting was chosen, are in [`preset_notes`]; the
+    /// criteria they meet are measured in bench/failure_modes.md):
+    /// - `critic-too-slow-fixed`: a healthy agent to build the lessons on:
+    ///   separate 64-unit tanh networks, 16 envs × 8 steps (a batch large
+    ///   enough that its explained variance means something), actor lr 3e-4,
+    ///   critic lr 1e-3 with 5 critic steps per update.
+    /// - `critic-too-slow`: the same with critic lr 1e-5 and one critic step.
+    /// - `entropy-collapse`: `critic-too-slow-fixed` with actor lr 1.5e-2 and
+    ///   no entropy bonus; `entropy-collapse-fixed` adds the schedule
+    ///   c2 = 0.5 → 0 over 200,000 steps.
+    /// - `coupling-instability`: the tutorial's settings with a shared
+    ///   128-unit ReLU trunk, lr 3e-3 and no clipping;
+    ///   `coupling-instability-fixed` makes the networks separate, clips at
+    ///   0.5, lowers lr to 1e-4 and gives the critic lr 1e-3 and 5 steps.
     pub fn preset(name: &str) -> Result<Config> {
         match name {
             "seed" => Ok(Config::default()),
@@ -410,6 +607,56 @@ impl Config {
                 max_grad_norm: 0.25,
                 ..Config::preset("sb3")?
             }),
+            "online" => Ok(Config {
+                n_envs: 1,
+                n_steps: 1,
+                normalize_advantage: false,
+                lr: 1e-4,
+                critic_lr: Some(1e-3),
+                network: lesson_network(Architecture::Separate, 64, Activation::Tanh),
+                ..Config::default()
+            }),
+            "entropy-collapse" => Ok(Config {
+                actor_lr: Some(1.5e-2),
+                entropy_coef: 0.0,
+                ..Config::preset("critic-too-slow-fixed")?
+            }),
+            "entropy-collapse-fixed" => Ok(Config {
+                entropy_coef: 0.5,
+                entropy_coef_final: Some(0.0),
+                entropy_decay_steps: 200_000,
+                ..Config::preset("entropy-collapse")?
+            }),
+            "critic-too-slow" => Ok(Config {
+                critic_lr: Some(1e-5),
+                critic_updates: 1,
+                ..Config::preset("critic-too-slow-fixed")?
+            }),
+            "critic-too-slow-fixed" => Ok(Config {
+                n_envs: 16,
+                n_steps: 8,
+                critic_lr: Some(1e-3),
+                critic_updates: 5,
+                network: lesson_network(Architecture::Separate, 64, Activation::Tanh),
+                ..Config::default()
+            }),
+            "coupling-instability" => Ok(Config {
+                lr: 3e-3,
+                max_grad_norm: NO_CLIPPING,
+                network: lesson_network(Architecture::Shared, 128, Activation::Relu),
+                ..Config::default()
+            }),
+            "coupling-instability-fixed" => {
+                let aggressive = Config::preset("coupling-instability")?;
+                Ok(Config {
+                    lr: 1e-4,
+                    max_grad_norm: 0.5,
+                    critic_lr: Some(1e-3),
+                    critic_updates: 5,
+                    network: NetworkConfig { architecture: Architecture::Separate, ..aggressive.network },
+                    ..aggressive
+                })
+            }
             _ => Err(Error::new(format!(
                 "{PRESET_KEY} must be {}, got {}{}",
                 one_of(PRESET_NAMES),
