@@ -1,0 +1,108 @@
+//! Every preset parses and has the page's note; the failure-mode presets
+//! meet the cheapest of their criteria on one seed (the others, over five
+//! seeds, are measured by `make bench` in bench/failure_modes.md).
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use a2c_playground::a2c::config::{preset_names, preset_notes, presets_json, Config};
+use a2c_playground::a2c::trainer::Trainer;
+use serde_json::json;
+
+fn preset(name: &str) -> Config {
+    Config::from_json_value(&json!({ "preset": name })).unwrap_or_else(|e| panic!("preset {name}: {e}"))
+}
+
+#[test]
+fn every_preset_parses_validates_and_has_a_note() {
+    for &name in preset_names() {
+        let config = preset(name);
+        config.validate().unwrap();
+        assert_eq!(Config::preset(name).unwrap(), config);
+        let note = preset_notes(name).unwrap_or_else(|| panic!("{name} has no note"));
+        assert!(!note.title.is_empty() && !note.summary.is_empty(), "{name}: empty note");
+        if let Some(lesson) = note.lesson {
+            for text in [lesson.symptom, lesson.cause, lesson.remedy] {
+                assert!(text.len() > 40, "{name}: a lesson text this short explains nothing: {text:?}");
+            }
+            assert!([lesson.failure_preset, lesson.remedy_preset].contains(&name), "{name}: its lesson is another pair's");
+            for other in [lesson.failure_preset, lesson.remedy_preset] {
+                assert_eq!(preset_notes(other).and_then(|n| n.lesson), Some(lesson), "{other} should share {name}'s lesson");
+            }
+        }
+    }
+    assert!(preset_notes("entropy-collapse-fixd").is_none());
+}
+
+#[test]
+fn presets_json_lists_every_preset_with_its_note_and_config() {
+    let list = presets_json().unwrap();
+    let list = list.as_array().unwrap();
+    let names: Vec<&str> = list.iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, preset_names());
+    for p in list {
+        let name = p["name"].as_str().unwrap();
+        assert_eq!(p["config"], preset(name).to_json_value(), "{name}");
+        assert_eq!(p["title"], preset_notes(name).unwrap().title, "{name}");
+    }
+    let collapse = &list[names.iter().position(|&n| n == "entropy-collapse").unwrap()];
+    assert_eq!(collapse["lesson"]["remedy_preset"], "entropy-collapse-fixed");
+    assert!(list[0]["lesson"].is_null());
+}
+
+#[test]
+fn each_remedy_differs_from_its_failure() {
+    for &name in preset_names() {
+        if let Some(lesson) = preset_notes(name).and_then(|n| n.lesson) {
+            assert_ne!(preset(lesson.failure_preset), preset(lesson.remedy_preset), "{name}");
+        }
+    }
+}
+
+#[test]
+fn online_updates_after_every_step_and_its_advantage_is_not_zeroed() {
+    let c = preset("online");
+    assert_eq!((c.n_envs, c.n_steps), (1, 1));
+    let mut t = Trainer::new(c).unwrap();
+    let m = t.update().unwrap();
+    assert_eq!(m.global_step, 1);
+    // Normalising a batch of one would make the advantage, and so the policy loss, exactly 0.
+    assert_ne!(m.policy_loss, 0.0);
+}
+
+/// The criterion of `entropy-collapse`, which decides soonest: within 50,000
+/// steps the entropy falls below 0.1 while the 100-episode mean is below 200.
+#[test]
+fn entropy_collapses_before_the_reward_is_high() {
+    let mut t = Trainer::new(preset("entropy-collapse")).unwrap();
+    while t.metrics().global_step < 50_000 {
+        let m = t.update().unwrap();
+        if m.entropy < 0.1 {
+            let mean = m.mean_reward.unwrap_or(0.0);
+            assert!(mean < 200.0, "entropy {} at step {} with mean reward {mean}", m.entropy, m.global_step);
+            return;
+        }
+    }
+    panic!("the entropy stayed at or above 0.1 for 50,000 steps");
+}
+
+/// The mean explained variance over the updates that end between 40,000 and
+/// 50,000 steps: the window the criteria of `critic-too-slow` and its remedy read.
+fn explained_variance_40k_to_50k(name: &str) -> f64 {
+    let mut t = Trainer::new(preset(name)).unwrap();
+    let mut window = Vec::new();
+    while t.metrics().global_step < 50_000 {
+        let m = t.update().unwrap();
+        if m.global_step > 40_000 {
+            window.extend(m.explained_variance);
+        }
+    }
+    window.iter().sum::<f64>() / window.len() as f64
+}
+
+#[test]
+fn a_slow_critic_explains_little_of_the_returns_and_the_remedy_most() {
+    let slow = explained_variance_40k_to_50k("critic-too-slow");
+    assert!(slow < 0.2, "critic-too-slow: explained variance {slow}");
+    let fixed = explained_variance_40k_to_50k("critic-too-slow-fixed");
+    assert!(fixed > 0.5, "critic-too-slow-fixed: explained variance {fixed}");
+}
