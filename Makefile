@@ -108,6 +108,7 @@ bench:
 	@# A part alone: make bench BENCH_ARGS="--learning --presets fast --seeds 0-4" (see src/bin/bench.rs).
 	wasm-pack build --release --target nodejs --out-dir target/pkg-node
 	cargo run --release --bin bench -- --out bench/results.md $(BENCH_ARGS)
+	cargo run --release --bin failure_modes
 
 bench-web: dist browser-tools
 	$(HEADER) "Playground benchmarks in headless Chromium: npm --prefix www run bench"
