@@ -345,6 +345,20 @@ pub fn preset_config(name: JsValue) -> JsResult<JsValue> {
     Ok(from_json(&Config::preset(&name).map_err(js_error)?.to_json_value()))
 }
 
+/// Every preset, in the page's order: `{name, title, summary, lesson, config}`,
+/// where `lesson` is null or the failure mode it shows or cures:
+/// `{symptom, cause, remedy, failure_preset, remedy_preset}`.
+#[wasm_bindgen(js_name = presetNotes)]
+pub fn preset_notes() -> JsResult<JsValue> {
+    Ok(from_json(&config::presets_json().map_err(js_error)?))
+}
+
+/// Every preset name, in the page's order.
+#[wasm_bindgen(js_name = presetNames)]
+pub fn preset_names() -> JsValue {
+    from_json(&Value::from(config::preset_names().to_vec()))
+}
+
 /// The full, normalised config for `obj`, or an Error naming the field.
 #[wasm_bindgen(js_name = validateConfig)]
 pub fn validate_config(obj: JsValue) -> JsResult<JsValue> {

@@ -8,6 +8,9 @@ use a2c_playground::a2c::config::{
 use a2c_playground::nn::{Activation, Architecture};
 use serde_json::{json, Value};
 
+/// Every preset, as the error for a bad `preset` lists them.
+const ALL_PRESETS: &str = r#""seed", "sb3", "fast", "online", "entropy-collapse", "entropy-collapse-fixed", "critic-too-slow", "critic-too-slow-fixed", "coupling-instability", "coupling-instability-fixed""#;
+
 fn parse(value: Value) -> Config {
     Config::from_json_value(&value).unwrap_or_else(|e| panic!("{value} should parse: {e}"))
 }
@@ -73,7 +76,21 @@ fn sb3_preset_is_the_zoo_settings() {
 
 #[test]
 fn every_preset_is_valid_and_listed() {
-    assert_eq!(preset_names(), &["seed", "sb3", "fast"]);
+    assert_eq!(
+        preset_names(),
+        &[
+            "seed",
+            "sb3",
+            "fast",
+            "online",
+            "entropy-collapse",
+            "entropy-collapse-fixed",
+            "critic-too-slow",
+            "critic-too-slow-fixed",
+            "coupling-instability",
+            "coupling-instability-fixed",
+        ]
+    );
     for name in preset_names() {
         let c = Config::preset(name).unwrap();
         c.validate().unwrap();
@@ -192,11 +209,11 @@ fn bad_values_name_the_field_the_range_and_the_value() {
         ),
         (
             json!({"preset": "sb2"}),
-            r#"preset must be one of "seed", "sb3", "fast", got "sb2"; did you mean "sb3"?"#,
+            &format!(r#"preset must be one of {ALL_PRESETS}, got "sb2"; did you mean "sb3"?"#),
         ),
         (
             json!({"preset": 3}),
-            r#"preset must be one of "seed", "sb3", "fast", got 3"#,
+            &format!(r#"preset must be one of {ALL_PRESETS}, got 3"#),
         ),
     ];
     for (value, message) in cases {

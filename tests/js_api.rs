@@ -3,7 +3,9 @@
 #![cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use a2c_playground::wasm::{config_fields, preset_config, random_seed, validate_config, CartPole, Network, Trainer};
+use a2c_playground::wasm::{
+    config_fields, preset_config, preset_names, preset_notes, random_seed, validate_config, CartPole, Network, Trainer,
+};
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
 
@@ -128,6 +130,22 @@ fn config_errors_reach_js_with_the_field_named() {
     assert_eq!(get(&full, "optimizer").as_string().as_deref(), Some("rmsprop"));
     assert_js_error(preset_config(JsValue::from_str("nope")), "preset");
     assert_eq!(get(&preset_config(JsValue::from_str("seed")).unwrap(), "hidden_dim").as_f64(), Some(256.0));
+}
+
+#[test]
+fn presets_and_their_notes() {
+    let names: Vec<String> = preset_names().dyn_into::<Array>().unwrap().iter().map(|n| n.as_string().unwrap()).collect();
+    let notes: Array = preset_notes().unwrap().dyn_into().unwrap();
+    assert_eq!(notes.length() as usize, names.len());
+    for (note, name) in notes.iter().zip(&names) {
+        assert_eq!(get(&note, "name").as_string().as_ref(), Some(name));
+        assert!(get(&note, "title").as_string().is_some_and(|t| !t.is_empty()));
+        // Each preset's config is what presetConfig gives and what a Trainer accepts.
+        let config = get(&note, "config");
+        let same = preset_config(JsValue::from_str(name)).unwrap();
+        assert_eq!(js_sys::JSON::stringify(&config).unwrap(), js_sys::JSON::stringify(&same).unwrap());
+    }
+    assert!(names.iter().any(|n| n == "fast") && names.iter().any(|n| n == "entropy-collapse-fixed"));
 }
 
 #[test]
