@@ -2,7 +2,7 @@
 //!
 //! Every config key is a flag of the same name (`--n_steps 5`, `--gae_lambda 0.9`);
 //! the run's own flags are `--total-timesteps`, `--log-interval` and `--csv FILE`.
-use a2c_playground::a2c::config::Config;
+use a2c_playground::a2c::config::{flag_value, Config};
 use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::trainer::Trainer;
 use serde_json::{Map, Value};
@@ -17,14 +17,6 @@ struct Run {
     total_timesteps: u64,
     log_interval: u64,
     csv: Option<String>,
-}
-
-/// A flag's text as JSON: a number or boolean where it reads as one, else a string.
-fn flag_value(text: &str) -> Value {
-    serde_json::from_str::<Value>(text)
-        .ok()
-        .filter(|v| v.is_number() || v.is_boolean())
-        .unwrap_or_else(|| Value::String(text.to_string()))
 }
 
 fn parse_args(args: &[String]) -> Result<Run, String> {

@@ -7,7 +7,7 @@
 //! With neither `--throughput` nor `--learning` it runs both. A config key
 //! flag overrides that key in every preset benchmarked, which is how the
 //! `fast` preset was searched for; results written with overrides say so.
-use a2c_playground::a2c::config::Config;
+use a2c_playground::a2c::config::{flag_value, Config};
 use a2c_playground::a2c::trainer::Trainer;
 use serde_json::{Map, Value};
 use std::process::{Command, ExitCode};
@@ -39,14 +39,6 @@ struct Args {
     wasm: bool,
     out: Option<String>,
     overrides: Map<String, Value>,
-}
-
-/// A flag's text as JSON: a number or boolean where it reads as one, else a string.
-fn flag_value(text: &str) -> Value {
-    serde_json::from_str::<Value>(text)
-        .ok()
-        .filter(|v| v.is_number() || v.is_boolean())
-        .unwrap_or_else(|| Value::String(text.to_string()))
 }
 
 /// `0-9`, `3` or `0,4,7`.

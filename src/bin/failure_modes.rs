@@ -8,7 +8,7 @@
 //! when at least 4 in 5 of the seeds meet it ([`MIN_SHARE_MET`]). A config key flag
 //! overrides that key in every preset run, for trying settings before they
 //! become a preset; a report written with overrides says so.
-use a2c_playground::a2c::config::{preset_names, preset_notes, Config};
+use a2c_playground::a2c::config::{flag_value, preset_names, preset_notes, Config};
 use a2c_playground::a2c::trainer::Trainer;
 use serde_json::{Map, Value};
 use std::process::ExitCode;
@@ -253,14 +253,6 @@ fn train(config: Config, criterion: &Criterion) -> Result<Trace, String> {
     }
     trace.rewards = trainer.episode_rewards().to_vec();
     Ok(trace)
-}
-
-/// A flag's text as JSON: a number or boolean where it reads as one, else a string.
-fn flag_value(text: &str) -> Value {
-    serde_json::from_str::<Value>(text)
-        .ok()
-        .filter(|v| v.is_number() || v.is_boolean() || v.is_null())
-        .unwrap_or_else(|| Value::String(text.to_string()))
 }
 
 /// The presets of the failure modes and their remedies, and `online`, in the page's order.
