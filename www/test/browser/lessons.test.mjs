@@ -59,8 +59,10 @@ test('diagnostics: explained variance, grad_cosine, per-layer gradient norms and
   await until(page, (s) => s.chartPoints.ev_cosine >= 12 && s.chartPoints.entropy_coef >= 12, 5_000, 'expected the diagnostics charts drawn');
   // A schedule is described; separate networks have nothing shared to compare.
   await runPreset(page, 'entropy-collapse-fixed');
-  await stepN(page, 2);
-  assert.match(await shadowText(page, 'schedule'), /from 0\.1 to 0 over 100k env steps/);
+  const { config: c } = await stepN(page, 2);
+  assert.ok(c.entropy_coef_final !== null, 'the remedy schedules the entropy bonus');
+  const schedule = `from ${c.entropy_coef} to ${c.entropy_coef_final} over ${c.entropy_decay_steps / 1000}k env steps`;
+  assert.ok((await shadowText(page, 'schedule')).includes(schedule), `expected «${schedule}»`);
   assert.equal(await shadowText(page, 'diagCosine'), 'none (nothing shared)');
   assert.deepEqual(problems, []);
   await page.close();
