@@ -15,3 +15,6 @@ pub mod optim;
 pub mod env;
 pub mod a2c;
 pub mod wasm;
+// What the benchmark binaries share; native only: it runs on threads.
+#[cfg(not(target_arch = "wasm32"))]
+pub mod bench;

@@ -7,18 +7,15 @@
 //! With neither `--throughput` nor `--learning` it runs both. A config key
 //! flag overrides that key in every preset benchmarked, which is how the
 //! `fast` preset was searched for; results written with overrides say so.
-use a2c_playground::a2c::config::{flag_value, Config};
+use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::trainer::Trainer;
+use a2c_playground::bench::{
+    number_flag, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW,
+};
 use serde_json::{Map, Value};
 use std::process::{Command, ExitCode};
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 use std::time::Instant;
 
-/// The learning benchmark's window: the mean of the last 20 finished episodes.
-const SOLVE_WINDOW: usize = 20;
-/// CartPole-v1's solved threshold (of 500).
-const SOLVE_REWARD: f64 = 475.0;
 /// "Solved by" column of the summary.
 const SOLVE_BY: u64 = 150_000;
 /// Training before a throughput run starts its clock: allocations and caches settle.
@@ -30,93 +27,49 @@ const USAGE: &str = "usage: bench [--throughput] [--learning] [--presets fast,sb
 struct Args {
     throughput: bool,
     learning: bool,
-    presets: Vec<String>,
-    seeds: Vec<u64>,
+    /// The presets, the learning benchmark's seeds and its threads, the report's file, the overrides.
+    runs: Runs,
     steps: u64,
     seconds: f64,
-    runs: usize,
-    threads: usize,
+    /// Timed runs of each preset for the throughput's median.
+    timed_runs: usize,
     wasm: bool,
-    out: Option<String>,
-    overrides: Map<String, Value>,
-}
-
-/// `0-9`, `3` or `0,4,7`.
-fn parse_seeds(text: &str) -> Result<Vec<u64>, String> {
-    let bad = || format!("--seeds must be a range like 0-9 or a list like 0,4,7, got \"{text}\"");
-    let mut seeds = Vec::new();
-    for part in text.split(',') {
-        let (lo, hi) = part.split_once('-').unwrap_or((part, part));
-        let (lo, hi): (u64, u64) = (lo.parse().map_err(|_| bad())?, hi.parse().map_err(|_| bad())?);
-        if lo > hi {
-            return Err(bad());
-        }
-        seeds.extend(lo..=hi);
-    }
-    Ok(seeds)
 }
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
     let mut a = Args {
         throughput: false,
         learning: false,
-        presets: ["fast", "sb3", "seed"].map(String::from).to_vec(),
-        seeds: (0..10).collect(),
+        runs: Runs {
+            presets: ["fast", "sb3", "seed"].map(String::from).to_vec(),
+            seeds: (0..10).collect(),
+            threads: 2,
+            out: None,
+            overrides: Map::new(),
+        },
         steps: 200_000,
         seconds: 3.0,
-        runs: 3,
-        threads: 2,
+        timed_runs: 3,
         wasm: true,
-        out: None,
-        overrides: Map::new(),
     };
-    let mut i = 0;
-    while i < args.len() {
-        let flag = args[i].strip_prefix("--").ok_or_else(|| format!("unexpected argument \"{}\"\n{USAGE}", args[i]))?;
-        match flag {
-            "help" => return Err(USAGE.to_string()),
-            "throughput" => a.throughput = true,
-            "learning" => a.learning = true,
-            "no-wasm" => a.wasm = false,
-            _ => {
-                i += 1;
-                let value = args.get(i).ok_or_else(|| format!("--{flag} needs a value\n{USAGE}"))?;
-                let number = |what: &str| format!("--{flag} must be {what}, got \"{value}\"");
-                match flag {
-                    "presets" => a.presets = value.split(',').map(String::from).collect(),
-                    "seeds" => a.seeds = parse_seeds(value)?,
-                    "steps" => a.steps = value.parse().map_err(|_| number("a whole number"))?,
-                    "seconds" => {
-                        a.seconds = value.parse().ok().filter(|s: &f64| *s > 0.0).ok_or_else(|| number("a number > 0"))?
-                    }
-                    "runs" => a.runs = value.parse().ok().filter(|&n| n > 0).ok_or_else(|| number("a whole number ≥ 1"))?,
-                    "threads" => {
-                        a.threads = value.parse().ok().filter(|&n| n > 0).ok_or_else(|| number("a whole number ≥ 1"))?
-                    }
-                    "out" => a.out = Some(value.clone()),
-                    key => {
-                        a.overrides.insert(key.to_string(), flag_value(value));
-                    }
-                }
-            }
+    read_flags(args, USAGE, &["throughput", "learning", "no-wasm"], |flag, value| {
+        match (flag, value) {
+            ("throughput", None) => a.throughput = true,
+            ("learning", None) => a.learning = true,
+            ("no-wasm", None) => a.wasm = false,
+            ("steps", Some(v)) => a.steps = number_flag(flag, v, "a whole number", |_| true)?,
+            ("seconds", Some(v)) => a.seconds = number_flag(flag, v, "a number > 0", |&s| s > 0.0)?,
+            ("runs", Some(v)) => a.timed_runs = number_flag(flag, v, "a whole number ≥ 1", |&n| n > 0)?,
+            (_, Some(v)) => a.runs.take(flag, v)?,
+            (_, None) => unreachable!("every switch has its arm"),
         }
-        i += 1;
-    }
+        Ok(())
+    })?;
     if !a.throughput && !a.learning {
         (a.throughput, a.learning) = (true, true);
     }
-    for preset in &a.presets {
-        config_for(&a, preset, 0)?;
-    }
+    a.runs.check()?;
     Ok(a)
-}
-
-/// The preset with the command line's overrides and the given seed.
-fn config_for(args: &Args, preset: &str, seed: u64) -> Result<Config, String> {
-    let mut keys = args.overrides.clone();
-    keys.insert("preset".into(), preset.into());
-    keys.insert("seed".into(), seed.into());
-    Config::from_json_value(&Value::Object(keys)).map_err(|e| e.to_string())
 }
 
 /// Seconds of user CPU time this process has used: the machine is shared, so
@@ -175,10 +128,10 @@ fn median_run(mut runs: Vec<Timing>) -> Timing {
 fn time_wasm(args: &Args) -> Result<Map<String, Value>, String> {
     let output = Command::new("node")
         .arg("bench/wasm_throughput.mjs")
-        .args(["--presets", &args.presets.join(",")])
-        .args(["--seconds", &args.seconds.to_string(), "--runs", &args.runs.to_string()])
+        .args(["--presets", &args.runs.presets.join(",")])
+        .args(["--seconds", &args.seconds.to_string(), "--runs", &args.timed_runs.to_string()])
         .args(["--warmup", &WARMUP_SECONDS.to_string()])
-        .args(["--overrides", &Value::Object(args.overrides.clone()).to_string()])
+        .args(["--overrides", &Value::Object(args.runs.overrides.clone()).to_string()])
         .stderr(std::process::Stdio::inherit())
         .output()
         .map_err(|e| format!("could not run node: {e}"))?;
@@ -204,7 +157,7 @@ fn wasm_runs(results: &Map<String, Value>, preset: &str) -> Option<Vec<Timing>> 
         .collect()
 }
 
-/// The issue's throughput targets in steps per second: (wasm, native).
+/// The throughput the playground aims for, in steps per second: (wasm, native).
 fn throughput_targets(preset: &str) -> Option<(f64, f64)> {
     match preset {
         "sb3" => Some((100_000.0, 120_000.0)),
@@ -213,24 +166,12 @@ fn throughput_targets(preset: &str) -> Option<(f64, f64)> {
     }
 }
 
-fn thousands(x: f64) -> String {
-    let digits = format!("{:.0}", x.round());
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
-
 fn throughput_section(args: &Args) -> Result<String, String> {
     let mut native = Vec::new();
-    for preset in &args.presets {
+    for preset in &args.runs.presets {
         let mut runs = Vec::new();
-        for run in 0..args.runs {
-            runs.push(time_native(config_for(args, preset, run as u64)?, args.seconds)?);
+        for run in 0..args.timed_runs {
+            runs.push(time_native(args.runs.config(preset, run as u64)?, args.seconds)?);
         }
         eprintln!("native {preset}: {:.0} steps/s", median_run(runs.clone()).steps_per_second());
         native.push(median_run(runs));
@@ -240,12 +181,12 @@ fn throughput_section(args: &Args) -> Result<String, String> {
         "## Throughput\n\nEnv steps per second of full training (rollout + update), {} of ≥ {} s \
          after a {WARMUP_SECONDS} s warm-up, one thread. User CPU is the process's user time per step, which \
          the other agents on this shared machine do not inflate; CPU/wall below 100% means the run waited for a core.\n\n",
-        if args.runs == 1 { "one run".to_string() } else { format!("the median of {} runs", args.runs) },
+        if args.timed_runs == 1 { "one run".to_string() } else { format!("the median of {} runs", args.timed_runs) },
         args.seconds
     );
     s += "| preset | platform | steps/s (wall) | target | user CPU µs/step | steps per CPU-second | CPU/wall |\n";
     s += "|---|---|---:|---:|---:|---:|---:|\n";
-    for (preset, native) in args.presets.iter().zip(&native) {
+    for (preset, native) in args.runs.presets.iter().zip(&native) {
         let targets = throughput_targets(preset);
         let wasm_run = wasm.as_ref().ok().and_then(|w| wasm_runs(w, preset)).map(median_run);
         for (platform, timing, target) in
@@ -289,50 +230,15 @@ struct Learning {
     final_mean: Option<f64>,
 }
 
-/// Trains for `steps` env steps. Episodes that end within an update are
-/// counted at the update's last step, so `solved_at` is late by less than one batch.
+/// Trains for `steps` env steps.
 fn learn(config: Config, steps: u64) -> Result<Learning, String> {
     let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
-    let mut solved_at = None;
-    let mut window_sum = 0.0;
-    let mut counted = 0;
+    let mut episodes = Episodes::default();
     while trainer.metrics().global_step < steps {
         trainer.update().map_err(|e| e.to_string())?;
-        let rewards = trainer.episode_rewards();
-        while solved_at.is_none() && counted < rewards.len() {
-            window_sum += rewards[counted] as f64;
-            if counted >= SOLVE_WINDOW {
-                window_sum -= rewards[counted - SOLVE_WINDOW] as f64;
-            }
-            counted += 1;
-            if counted >= SOLVE_WINDOW && window_sum / SOLVE_WINDOW as f64 >= SOLVE_REWARD {
-                solved_at = Some(trainer.metrics().global_step);
-            }
-        }
+        episodes.record(&trainer);
     }
-    Ok(Learning { solved_at, final_mean: trainer.metrics().mean_reward })
-}
-
-/// Every (preset, seed) run, spread over `args.threads` threads; each run is
-/// independent and deterministic, so the threads change only the wall time.
-fn run_learning(args: &Args) -> Result<Vec<Vec<Learning>>, String> {
-    let jobs: Vec<(usize, usize)> =
-        (0..args.presets.len()).flat_map(|p| (0..args.seeds.len()).map(move |s| (p, s))).collect();
-    let next = AtomicUsize::new(0);
-    let results = Mutex::new(vec![vec![None; args.seeds.len()]; args.presets.len()]);
-    let worker = || -> Result<(), String> {
-        while let Some(&(p, s)) = jobs.get(next.fetch_add(1, Ordering::Relaxed)) {
-            let outcome = learn(config_for(args, &args.presets[p], args.seeds[s])?, args.steps)?;
-            results.lock().map_err(|_| "a learning thread panicked")?[p][s] = Some(outcome);
-        }
-        Ok(())
-    };
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..args.threads).map(|_| scope.spawn(worker)).collect();
-        handles.into_iter().try_for_each(|h| h.join().map_err(|_| "a learning thread panicked".to_string())?)
-    })?;
-    let results = results.into_inner().map_err(|_| "a learning thread panicked")?;
-    Ok(results.into_iter().map(|row| row.into_iter().flatten().collect()).collect())
+    Ok(Learning { solved_at: episodes.solved_at(), final_mean: trainer.metrics().mean_reward })
 }
 
 /// The median of the steps to solve, with a run that never solved counting
@@ -347,31 +253,31 @@ fn median_solve(runs: &[Learning]) -> Option<f64> {
 
 fn learning_section(args: &Args) -> Result<String, String> {
     let started = Instant::now();
-    let results = run_learning(args)?;
+    let results = args.runs.run_all(|_, config| learn(config, args.steps))?;
     let mut s = format!(
         "## Learning\n\nEnv steps until the mean of the last {SOLVE_WINDOW} finished episodes first reaches \
          {SOLVE_REWARD} (counted at the end of the update in which it happens), and the 100-episode mean after \
          {} steps, for seeds {}. Wall time {:.0} s on {} threads.\n\n",
         thousands(args.steps as f64),
-        seeds_text(&args.seeds),
+        seeds_text(&args.runs.seeds),
         started.elapsed().as_secs_f64(),
-        args.threads
+        args.runs.threads
     );
     s += "| preset | seed | steps to 20-ep mean ≥ 475 | 100-ep mean at end |\n|---|---:|---:|---:|\n";
-    for (preset, runs) in args.presets.iter().zip(&results) {
-        for (seed, r) in args.seeds.iter().zip(runs) {
+    for (preset, runs) in args.runs.presets.iter().zip(&results) {
+        for (seed, r) in args.runs.seeds.iter().zip(runs) {
             let solved = r.solved_at.map_or(format!("not by {}", thousands(args.steps as f64)), |n| thousands(n as f64));
             let mean = r.final_mean.map_or("–".into(), |m| format!("{m:.1}"));
             s += &format!("| {preset} | {seed} | {solved} | {mean} |\n");
         }
     }
-    let n = args.seeds.len();
+    let n = args.runs.seeds.len();
     s += &format!(
         "\n| preset | median steps to solve | solved by {} | 100-ep mean ≥ 475 at {} |\n|---|---:|---:|---:|\n",
         thousands(SOLVE_BY as f64),
         thousands(args.steps as f64)
     );
-    for (preset, runs) in args.presets.iter().zip(&results) {
+    for (preset, runs) in args.runs.presets.iter().zip(&results) {
         let median = median_solve(runs).map_or(format!("not by {}", thousands(args.steps as f64)), thousands);
         let by = runs.iter().filter(|r| r.solved_at.is_some_and(|n| n <= SOLVE_BY)).count();
         let stayed = runs.iter().filter(|r| r.final_mean.is_some_and(|m| m >= SOLVE_REWARD)).count();
@@ -382,14 +288,6 @@ fn learning_section(args: &Args) -> Result<String, String> {
     s += "\nFor scale: SB3 with rl-baselines3-zoo's settings needed about 93,000–105,000 steps on this machine (3 seeds), \
           and the tutorial's own settings had not solved by 300,000 in 2 of 3 seeds.\n";
     Ok(s)
-}
-
-fn seeds_text(seeds: &[u64]) -> String {
-    let contiguous = seeds.windows(2).all(|w| w[1] == w[0] + 1);
-    match (seeds.first(), seeds.last()) {
-        (Some(lo), Some(hi)) if contiguous && seeds.len() > 2 => format!("{lo}–{hi}"),
-        _ => seeds.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
-    }
 }
 
 /// A line per fact about the machine: the numbers mean little without it.
@@ -408,8 +306,8 @@ fn machine_text() -> String {
 fn run(args: Args) -> Result<(), String> {
     let mut report = String::from("# Benchmarks\n\nWritten by `make bench` (`cargo run --release --bin bench`).\n");
     report += &machine_text();
-    if !args.overrides.is_empty() {
-        report += &format!("Config overrides on every preset: {}\n", Value::Object(args.overrides.clone()));
+    if let Some(overrides) = args.runs.overrides_text() {
+        report += &overrides;
     }
     if args.throughput {
         let section = throughput_section(&args)?;
@@ -423,11 +321,7 @@ fn run(args: Args) -> Result<(), String> {
     }
     report += "\nWhere the time goes (perf profile of the `seed` preset): bench/profile.md. \
                How the `fast` preset was found: bench/fast_search.md.\n";
-    if let Some(path) = &args.out {
-        std::fs::write(path, report).map_err(|e| format!("--out {path}: {e}"))?;
-        eprintln!("wrote {path}");
-    }
-    Ok(())
+    args.runs.write(&report)
 }
 
 fn main() -> ExitCode {

@@ -1,4 +1,5 @@
-//! The failure-mode presets against the criteria of issue 5 (`make bench`).
+//! Each failure-mode preset and its remedy, run against the criterion that
+//! shows the failure and the fix (`make bench`).
 //!
 //! `failure_modes [--presets entropy-collapse,...] [--seeds 0-4] [--threads 2]
 //! [--out bench/failure_modes.md] [--<config key> VALUE ...]`
@@ -8,9 +9,10 @@
 //! when at least 4 in 5 of the seeds meet it ([`MIN_SHARE_MET`]). A config key flag
 //! overrides that key in every preset run, for trying settings before they
 //! become a preset; a report written with overrides says so.
-use a2c_playground::a2c::config::{flag_value, preset_names, preset_notes, Config};
+use a2c_playground::a2c::config::{preset_names, preset_notes, Config};
 use a2c_playground::a2c::trainer::Trainer;
-use serde_json::{Map, Value};
+use a2c_playground::bench::{read_flags, seeds_text, thousands, Episodes, Runs};
+use serde_json::Map;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: failure_modes [--presets NAME,...] [--seeds 0-4] [--threads 2] \
@@ -18,18 +20,8 @@ const USAGE: &str = "usage: failure_modes [--presets NAME,...] [--seeds 0-4] [--
 
 /// "Each met in at least 4 of 5 seeds": a criterion holds when it is met in at least this share of the seeds.
 const MIN_SHARE_MET: (usize, usize) = (4, 5);
-/// The solve test: the mean of the last [`SOLVE_WINDOW`] finished episodes reaches [`SOLVE_REWARD`].
-const SOLVE_WINDOW: usize = 20;
-const SOLVE_REWARD: f64 = 475.0;
+/// The solve test's deadline: the remedies must solve by this many env steps.
 const SOLVE_BY: u64 = 200_000;
-
-struct Args {
-    presets: Vec<String>,
-    seeds: Vec<u64>,
-    threads: usize,
-    out: Option<String>,
-    overrides: Map<String, Value>,
-}
 
 /// What one update leaves for the criteria.
 struct Point {
@@ -38,41 +30,17 @@ struct Point {
     /// The 100-episode mean reward.
     mean_reward: Option<f64>,
     explained_variance: Option<f64>,
-    /// Finished episodes so far.
-    episodes: usize,
 }
 
-/// A whole run: every update's point and every finished episode's reward.
+/// A whole run: every update's point and every finished episode.
 struct Trace {
     points: Vec<Point>,
-    rewards: Vec<f32>,
+    episodes: Episodes,
 }
 
 impl Trace {
-    /// The mean of the last [`SOLVE_WINDOW`] episodes after each episode from
-    /// the window's size on, with the env step of the update it finished in.
-    fn window_means(&self) -> Vec<(u64, f64)> {
-        let mut means = Vec::new();
-        let mut sum = 0.0;
-        let mut episode = 0;
-        for p in &self.points {
-            while episode < p.episodes {
-                sum += self.rewards[episode] as f64;
-                if episode >= SOLVE_WINDOW {
-                    sum -= self.rewards[episode - SOLVE_WINDOW] as f64;
-                }
-                episode += 1;
-                if episode >= SOLVE_WINDOW {
-                    means.push((p.step, sum / SOLVE_WINDOW as f64));
-                }
-            }
-        }
-        means
-    }
-
-    /// The env step at which the 20-episode mean first reached 475.
     fn solved_at(&self) -> Option<u64> {
-        self.window_means().into_iter().find(|&(_, m)| m >= SOLVE_REWARD).map(|(step, _)| step)
+        self.episodes.solved_at()
     }
 
     fn solved_in_time(&self) -> bool {
@@ -196,7 +164,7 @@ impl Criterion {
                 (vec![number(mean), steps_text(solved)], Some(met))
             }
             (Lesson::Coupling, fixed) => {
-                let means = t.window_means();
+                let means = t.episodes.window_means();
                 let highest = means.iter().map(|&(_, m)| m).reduce(f64::max);
                 let fall = first_fall(&means);
                 (vec![number(highest), steps_text(fall), steps_text(solved)], Some(fall.is_none() == fixed))
@@ -216,25 +184,13 @@ fn number(x: Option<f64>) -> String {
     x.map_or("–".into(), |x| format!("{x:.2}"))
 }
 
-fn thousands(x: f64) -> String {
-    let digits = format!("{:.0}", x);
-    let mut out = String::new();
-    for (i, c) in digits.chars().enumerate() {
-        if i > 0 && (digits.len() - i) % 3 == 0 {
-            out.push(',');
-        }
-        out.push(c);
-    }
-    out
-}
-
 /// Updates between checks of [`Criterion::decided`], which reads the whole trace.
 const CHECK_EVERY: usize = 200;
 
 /// Trains until the criterion is decided or its budget of env steps is spent.
 fn train(config: Config, criterion: &Criterion) -> Result<Trace, String> {
     let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
-    let mut trace = Trace { points: Vec::new(), rewards: Vec::new() };
+    let mut trace = Trace { points: Vec::new(), episodes: Episodes::default() };
     while trainer.metrics().global_step < criterion.steps() {
         let m = trainer.update().map_err(|e| e.to_string())?;
         trace.points.push(Point {
@@ -242,16 +198,12 @@ fn train(config: Config, criterion: &Criterion) -> Result<Trace, String> {
             entropy: m.entropy,
             mean_reward: m.mean_reward,
             explained_variance: m.explained_variance,
-            episodes: m.episodes as usize,
         });
-        if trace.points.len().is_multiple_of(CHECK_EVERY) {
-            trace.rewards = trainer.episode_rewards().to_vec();
-            if criterion.decided(&trace) {
-                break;
-            }
+        trace.episodes.record(&trainer);
+        if trace.points.len().is_multiple_of(CHECK_EVERY) && criterion.decided(&trace) {
+            break;
         }
     }
-    trace.rewards = trainer.episode_rewards().to_vec();
     Ok(trace)
 }
 
@@ -261,84 +213,18 @@ fn lesson_presets() -> Vec<String> {
     preset_names().iter().filter(|n| teaches(n)).map(|n| n.to_string()).collect()
 }
 
-fn parse_args(args: &[String]) -> Result<Args, String> {
-    let mut a = Args {
+fn parse_args(args: &[String]) -> Result<Runs, String> {
+    let mut runs = Runs {
         presets: lesson_presets(),
         seeds: (0..5).collect(),
         threads: 2,
         out: Some("bench/failure_modes.md".into()),
         overrides: Map::new(),
     };
-    let mut i = 0;
-    while i < args.len() {
-        let flag = args[i].strip_prefix("--").ok_or_else(|| format!("unexpected argument \"{}\"\n{USAGE}", args[i]))?;
-        if flag == "help" {
-            return Err(USAGE.to_string());
-        }
-        i += 1;
-        let value = args.get(i).ok_or_else(|| format!("--{flag} needs a value\n{USAGE}"))?;
-        match flag {
-            "presets" => a.presets = value.split(',').map(String::from).collect(),
-            "seeds" => {
-                let bad = || format!("--seeds must be a range like 0-4, got \"{value}\"");
-                let (lo, hi) = value.split_once('-').unwrap_or((value, value));
-                let (lo, hi): (u64, u64) = (lo.parse().map_err(|_| bad())?, hi.parse().map_err(|_| bad())?);
-                a.seeds = (lo..=hi).collect();
-                if a.seeds.is_empty() {
-                    return Err(bad());
-                }
-            }
-            "threads" => {
-                a.threads = value
-                    .parse()
-                    .ok()
-                    .filter(|&n| n > 0)
-                    .ok_or_else(|| format!("--threads must be a whole number ≥ 1, got \"{value}\""))?
-            }
-            "out" => a.out = Some(value.clone()),
-            key => {
-                a.overrides.insert(key.to_string(), flag_value(value));
-            }
-        }
-        i += 1;
-    }
-    for preset in &a.presets {
-        config_for(&a, preset, 0)?;
-    }
-    Ok(a)
-}
-
-fn config_for(args: &Args, preset: &str, seed: u64) -> Result<Config, String> {
-    let mut keys = args.overrides.clone();
-    keys.insert("preset".into(), preset.into());
-    keys.insert("seed".into(), seed.into());
-    Config::from_json_value(&Value::Object(keys)).map_err(|e| e.to_string())
-}
-
-/// Every (preset, seed) run, spread over the threads; the runs are
-/// independent and deterministic, so the threads change only the wall time.
-fn run_all(args: &Args) -> Result<Vec<Vec<Trace>>, String> {
-    let jobs: Vec<(&String, u64)> = args.presets.iter().flat_map(|p| args.seeds.iter().map(move |&s| (p, s))).collect();
-    let run = |j: usize| {
-        let (preset, seed) = jobs[j];
-        let trace = train(config_for(args, preset, seed)?, &Criterion::of(preset));
-        trace.map(|t| (j, t)).map_err(|e| format!("{preset}, seed {seed}: {e}"))
-    };
-    let (jobs, run) = (&jobs, &run);
-    // Thread i runs jobs i, i + threads, ...: the costly presets spread over all of them.
-    let mut done: Vec<(usize, Trace)> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..args.threads)
-            .map(|i| scope.spawn(move || (i..jobs.len()).step_by(args.threads).map(run).collect::<Result<Vec<_>, _>>()))
-            .collect();
-        let mut all = Vec::new();
-        for h in handles {
-            all.extend(h.join().map_err(|_| "a run's thread panicked".to_string())??);
-        }
-        Ok::<_, String>(all)
-    })?;
-    done.sort_by_key(|&(j, _)| j);
-    let mut traces = done.into_iter().map(|(_, t)| t);
-    Ok(args.presets.iter().map(|_| traces.by_ref().take(args.seeds.len()).collect()).collect())
+    // No switches, so every flag comes with a value.
+    read_flags(args, USAGE, &[], |flag, value| runs.take(flag, value.unwrap_or_default()))?;
+    runs.check()?;
+    Ok(runs)
 }
 
 /// The settings a preset changes from the tutorial's, as `key value` pairs.
@@ -355,26 +241,22 @@ fn settings_text(config: &Config) -> String {
     changed.join(", ")
 }
 
-fn report(args: &Args, traces: &[Vec<Trace>]) -> Result<String, String> {
-    let mut s = String::from(
+fn report(args: &Runs, traces: &[Vec<Trace>]) -> Result<String, String> {
+    let mut s = format!(
         "# Failure modes and their remedies\n\nWritten by `make bench` (`cargo run --release --bin failure_modes`): \
-         each preset of issue 5 §4 on seeds ",
-    );
-    s += &format!(
-        "{}–{}; a criterion holds when at least {} in {} of the seeds meet it.\n",
-        args.seeds[0],
-        args.seeds[args.seeds.len() - 1],
+         each preset on seeds {}; a criterion holds when at least {} in {} of the seeds meet it.\n",
+        seeds_text(&args.seeds),
         MIN_SHARE_MET.0,
         MIN_SHARE_MET.1
     );
-    if !args.overrides.is_empty() {
-        s += &format!("\nConfig overrides on every preset: {}\n", Value::Object(args.overrides.clone()));
+    if let Some(overrides) = args.overrides_text() {
+        s += &format!("\n{overrides}");
     }
     let mut summary = String::from("\n## Summary\n\n| preset | criterion | seeds met | holds |\n|---|---|---:|---|\n");
     for (preset, runs) in args.presets.iter().zip(traces) {
         let criterion = Criterion::of(preset);
         let title = preset_notes(preset).map_or(String::new(), |n| format!(": {}", n.title));
-        s += &format!("\n## `{preset}`{title}\n\nSettings (changed from the tutorial's): {}.\n\n", settings_text(&config_for(args, preset, 0)?));
+        s += &format!("\n## `{preset}`{title}\n\nSettings (changed from the tutorial's): {}.\n\n", settings_text(&args.config(preset, 0)?));
         s += &format!("Criterion: {}.\n\n| seed | {} | met |\n|---:|", criterion.text(), criterion.columns().join(" | "));
         s += &"---:|".repeat(criterion.columns().len());
         s += "---|\n";
@@ -399,15 +281,11 @@ fn report(args: &Args, traces: &[Vec<Trace>]) -> Result<String, String> {
     Ok(s)
 }
 
-fn run(args: Args) -> Result<(), String> {
-    let traces = run_all(&args)?;
+fn run(args: Runs) -> Result<(), String> {
+    let traces = args.run_all(|preset, config| train(config, &Criterion::of(preset)))?;
     let text = report(&args, &traces)?;
     println!("{text}");
-    if let Some(path) = &args.out {
-        std::fs::write(path, text).map_err(|e| format!("--out {path}: {e}"))?;
-        eprintln!("wrote {path}");
-    }
-    Ok(())
+    args.write(&text)
 }
 
 fn main() -> ExitCode {

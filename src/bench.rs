@@ -1,0 +1,218 @@
+//! What the benchmark binaries (`bench` and `failure_modes`) share: their
+//! command-line flags, the config of one run, the runs spread over threads,
+//! the solve test on finished episodes, and how numbers are written.
+use crate::a2c::config::{flag_value, Config};
+use crate::a2c::trainer::Trainer;
+use serde_json::{Map, Value};
+use std::str::FromStr;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// The solve test: the mean of the last `SOLVE_WINDOW` finished episodes
+/// reaches `SOLVE_REWARD` (CartPole-v1's solved threshold, of 500).
+pub const SOLVE_WINDOW: usize = 20;
+pub const SOLVE_REWARD: f64 = 475.0;
+
+/// Walks `--flag value` pairs and hands each to `take`; a flag named in
+/// `switches` takes no value and reaches `take` with `None`. `--help` and
+/// every malformed command line end in an error that carries `usage`.
+pub fn read_flags(
+    args: &[String],
+    usage: &str,
+    switches: &[&str],
+    mut take: impl FnMut(&str, Option<&str>) -> Result<(), String>,
+) -> Result<(), String> {
+    let mut args = args.iter();
+    while let Some(arg) = args.next() {
+        let flag = arg.strip_prefix("--").ok_or_else(|| format!("unexpected argument \"{arg}\"\n{usage}"))?;
+        if flag == "help" {
+            return Err(usage.to_string());
+        }
+        if switches.contains(&flag) {
+            take(flag, None)?;
+        } else {
+            let value = args.next().ok_or_else(|| format!("--{flag} needs a value\n{usage}"))?;
+            take(flag, Some(value))?;
+        }
+    }
+    Ok(())
+}
+
+/// A flag's value as a number that passes `valid`; `what` says which numbers do.
+pub fn number_flag<T: FromStr>(flag: &str, value: &str, what: &str, valid: fn(&T) -> bool) -> Result<T, String> {
+    value.parse().ok().filter(valid).ok_or_else(|| format!("--{flag} must be {what}, got \"{value}\""))
+}
+
+/// Seeds and ranges of seeds, `0-4,7,9`, in the order written.
+pub fn parse_seeds(text: &str) -> Result<Vec<u64>, String> {
+    let bad = || format!("--seeds must be seeds and ranges like 0-4,7,9, got \"{text}\"");
+    let mut seeds = Vec::new();
+    for part in text.split(',') {
+        let (lo, hi) = part.split_once('-').unwrap_or((part, part));
+        let (lo, hi): (u64, u64) = (lo.parse().map_err(|_| bad())?, hi.parse().map_err(|_| bad())?);
+        if lo > hi {
+            return Err(bad());
+        }
+        seeds.extend(lo..=hi);
+    }
+    Ok(seeds)
+}
+
+/// `0–9` for a run of more than two consecutive seeds, else the list.
+pub fn seeds_text(seeds: &[u64]) -> String {
+    let consecutive = seeds.windows(2).all(|w| w[1] == w[0] + 1);
+    match (seeds.first(), seeds.last()) {
+        (Some(lo), Some(hi)) if consecutive && seeds.len() > 2 => format!("{lo}–{hi}"),
+        _ => seeds.iter().map(u64::to_string).collect::<Vec<_>>().join(", "),
+    }
+}
+
+/// Which runs to make: every preset on every seed, each with the same config
+/// overrides, over `threads` threads; and the file the report goes to.
+pub struct Runs {
+    pub presets: Vec<String>,
+    pub seeds: Vec<u64>,
+    pub threads: usize,
+    pub out: Option<String>,
+    /// Config keys set on every preset (`--lr 0.001`): how settings are
+    /// tried before they become a preset.
+    pub overrides: Map<String, Value>,
+}
+
+impl Runs {
+    /// Takes the flags of [`Runs`]: `--presets`, `--seeds`, `--threads`,
+    /// `--out`; any other flag is a config key to override.
+    pub fn take(&mut self, flag: &str, value: &str) -> Result<(), String> {
+        match flag {
+            "presets" => self.presets = value.split(',').map(String::from).collect(),
+            "seeds" => self.seeds = parse_seeds(value)?,
+            "threads" => self.threads = number_flag(flag, value, "a whole number ≥ 1", |&n| n > 0)?,
+            "out" => self.out = Some(value.to_string()),
+            key => {
+                self.overrides.insert(key.to_string(), flag_value(value));
+            }
+        }
+        Ok(())
+    }
+
+    /// The preset with the overrides and the given seed.
+    pub fn config(&self, preset: &str, seed: u64) -> Result<Config, String> {
+        let mut keys = self.overrides.clone();
+        keys.insert("preset".into(), preset.into());
+        keys.insert("seed".into(), seed.into());
+        Config::from_json_value(&Value::Object(keys)).map_err(|e| e.to_string())
+    }
+
+    /// Whether every preset, with the overrides, is a valid config: checked
+    /// before any run starts, so a typo fails at once.
+    pub fn check(&self) -> Result<(), String> {
+        self.presets.iter().try_for_each(|preset| self.config(preset, 0).map(drop))
+    }
+
+    /// Writes the report to the `--out` file, if there is one.
+    pub fn write(&self, report: &str) -> Result<(), String> {
+        if let Some(path) = &self.out {
+            std::fs::write(path, report).map_err(|e| format!("--out {path}: {e}"))?;
+            eprintln!("wrote {path}");
+        }
+        Ok(())
+    }
+
+    /// The report's line on the overrides, if there are any.
+    pub fn overrides_text(&self) -> Option<String> {
+        (!self.overrides.is_empty())
+            .then(|| format!("Config overrides on every preset: {}\n", Value::Object(self.overrides.clone())))
+    }
+
+    /// `run(preset, config)` for every preset on every seed, one row of
+    /// results per preset in the seeds' order. Each run is independent and
+    /// deterministic, so the threads change only the wall time; each takes
+    /// the next run not yet started, so the costly presets spread over all of them.
+    pub fn run_all<T: Send>(
+        &self,
+        run: impl Fn(&str, Config) -> Result<T, String> + Sync,
+    ) -> Result<Vec<Vec<T>>, String> {
+        let jobs: Vec<(&str, u64)> =
+            self.presets.iter().flat_map(|p| self.seeds.iter().map(move |&s| (p.as_str(), s))).collect();
+        let next = AtomicUsize::new(0);
+        let failed = AtomicBool::new(false);
+        let worker = || -> Result<Vec<(usize, T)>, String> {
+            let mut done = Vec::new();
+            while !failed.load(Ordering::Relaxed) {
+                let j = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&(preset, seed)) = jobs.get(j) else { break };
+                match self.config(preset, seed).and_then(|config| run(preset, config)) {
+                    Ok(result) => done.push((j, result)),
+                    Err(e) => {
+                        failed.store(true, Ordering::Relaxed);
+                        return Err(format!("{preset}, seed {seed}: {e}"));
+                    }
+                }
+            }
+            Ok(done)
+        };
+        let mut done = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..self.threads).map(|_| scope.spawn(worker)).collect();
+            let mut all = Vec::new();
+            for h in handles {
+                all.extend(h.join().map_err(|_| "a run's thread panicked".to_string())??);
+            }
+            Ok::<_, String>(all)
+        })?;
+        done.sort_by_key(|&(j, _)| j);
+        let mut results = done.into_iter().map(|(_, result)| result);
+        Ok(self.presets.iter().map(|_| results.by_ref().take(self.seeds.len()).collect()).collect())
+    }
+}
+
+/// Every finished episode's reward and the env step of the update it finished
+/// in: an episode that ends within an update counts at the update's last step,
+/// so a step read from here is late by less than one batch.
+#[derive(Default)]
+pub struct Episodes {
+    pub rewards: Vec<f32>,
+    pub steps: Vec<u64>,
+}
+
+impl Episodes {
+    /// Takes the episodes that finished in the trainer's last update.
+    pub fn record(&mut self, trainer: &Trainer) {
+        let new = &trainer.episode_rewards()[self.rewards.len()..];
+        self.steps.extend(std::iter::repeat_n(trainer.metrics().global_step, new.len()));
+        self.rewards.extend_from_slice(new);
+    }
+
+    /// The mean of the last [`SOLVE_WINDOW`] episodes after each episode from
+    /// the window's size on, with that episode's step.
+    pub fn window_means(&self) -> Vec<(u64, f64)> {
+        let mut means = Vec::new();
+        let mut sum = 0.0;
+        for (i, (&reward, &step)) in self.rewards.iter().zip(&self.steps).enumerate() {
+            sum += reward as f64;
+            if i >= SOLVE_WINDOW {
+                sum -= self.rewards[i - SOLVE_WINDOW] as f64;
+            }
+            if i + 1 >= SOLVE_WINDOW {
+                means.push((step, sum / SOLVE_WINDOW as f64));
+            }
+        }
+        means
+    }
+
+    /// The env step at which the window's mean first reached [`SOLVE_REWARD`].
+    pub fn solved_at(&self) -> Option<u64> {
+        self.window_means().into_iter().find(|&(_, m)| m >= SOLVE_REWARD).map(|(step, _)| step)
+    }
+}
+
+/// A whole number with thousands separators: `45,384`.
+pub fn thousands(x: f64) -> String {
+    let digits = format!("{:.0}", x.round());
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
