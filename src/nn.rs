@@ -8,8 +8,9 @@ use crate::math;
 use crate::rng::Rng;
 use nalgebra::DMatrix;
 
-/// CartPole's observation size and number of actions.
-pub const OBS_DIM: usize = 4;
+/// The networks' input: one observation, as the env defines it.
+pub use crate::env::OBS_DIM;
+/// CartPole's number of actions: the actor's outputs.
 pub const N_ACTIONS: usize = 2;
 
 /// How actor and critic share parameters (the tutorial's three classes).
@@ -314,7 +315,7 @@ impl ActorCritic {
 pub fn check_obs(obs: &[f32]) -> Result<()> {
     if obs.is_empty() || obs.len() % OBS_DIM != 0 {
         return Err(Error::new(format!(
-            "obs must hold N×{OBS_DIM} numbers (N ≥ 1 observations of 4), got {}",
+            "obs must hold N×{OBS_DIM} numbers (N ≥ 1 observations of {OBS_DIM}), got {}",
             obs.len()
         )));
     }
