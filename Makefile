@@ -15,16 +15,12 @@ export PATH := $(CURDIR)/tools/node_modules/.bin:$(or $(CARGO_HOME),$(HOME)/.car
 export DEBIAN_FRONTEND := noninteractive
 
 ENSURE := scripts/ensure-tools.sh
-PORT ?= 8000
 
 # The web package is rebuilt only when the Rust sources or the build settings
 # change; its .wasm file stands for the whole package.
 PKG_DIR := www/pkg
 PKG_WASM := $(PKG_DIR)/a2c_playground_bg.wasm
 RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo/config.toml) tools/package-lock.json
-
-# The web app's targets exist once www/package.json does.
-WEB_APP := $(wildcard www/package.json)
 
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
@@ -59,17 +55,11 @@ $(PKG_WASM): $(RUST_INPUTS) | tools
 	  pkg.initSync({module: readFileSync('$@')}); console.log('  $(PKG_DIR) loads in Node')"
 	@touch $@
 
-play: $(PKG_WASM)
-ifneq ($(WEB_APP),)
-	@$(ENSURE) npm
+play: npm-packages
 	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
 	npm --prefix www run dev
-else
-	$(HEADER) "Serving www/ at http://localhost:$(PORT)/ (Ctrl-C stops it)"
-	python3 -m http.server --directory www $(PORT)
-endif
 
-test: test-native test-wasm test-example $(if $(WEB_APP),test-web)
+test: test-native test-wasm test-example test-web
 
 test-native: | tools
 	$(HEADER) "Native tests: cargo test"
@@ -89,20 +79,12 @@ test-web: dist browser-tools
 	$(HEADER) "Browser tests (headless Chromium via playwright-core) against www/dist/"
 	npm --prefix www run test:browser
 
-ifneq ($(WEB_APP),)
 dist: npm-packages
 	$(HEADER) "Building the static site into www/dist/"
 	npm --prefix www run build
-else
-dist:
-	@echo "make dist: www/package.json is missing, so there is no web app to build yet" >&2; exit 1
-endif
 
 bench:
 	$(HEADER) "Benchmarks: cargo run --release --bin bench"
-	@cargo metadata --no-deps --format-version 1 | python3 -c \
-	  'import json,sys; sys.exit(0 if any(t["name"] == "bench" and "bin" in t["kind"] for p in json.load(sys.stdin)["packages"] for t in p["targets"]) else 1)' || \
-	  { echo "make bench: the crate has no binary named 'bench' (src/bin/bench.rs) yet" >&2; exit 1; }
 	@$(ENSURE) wasm
 	@# The wasm half runs in Node from its own build (bench/wasm_throughput.mjs reads it).
 	@# A part alone: make bench BENCH_ARGS="--learning --presets fast --seeds 0-4" (see src/bin/bench.rs).

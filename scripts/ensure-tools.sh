@@ -177,10 +177,6 @@ ensure_browser() {
 }
 
 ensure_npm_packages() {
-  if [ ! -f "$ROOT/www/package.json" ]; then
-    say "no www/package.json yet; no Node packages to install"
-    return
-  fi
   ensure_node
   npm_ci_if_stale "$ROOT/www" "the web app's Node packages"
 }
