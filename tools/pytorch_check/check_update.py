@@ -9,8 +9,8 @@ that does not), this script
      initial weights with `.loadWeights` when the case uses them,
   2. loads the Trainer's `.weights()` (PyTorch state_dict layout) into the
      tutorial's PyTorch class, checking they are bit for bit the ones given,
-  3. applies two optimiser steps on two random batches on both sides: the loss
-     of issue 3 (L = L_pi + c1 MSE(V, R) - c2 H), clip_grad_norm_, and
+  3. applies two optimiser steps on two random batches on both sides: the
+     tutorial's loss (L = L_pi + c1 MSE(V, R) - c2 H), clip_grad_norm_, and
      torch.optim.Adam / RMSprop,
   4. compares the metrics (policy_loss, value_loss, entropy, grad_norm,
      total_loss) and every weight after each step.
@@ -178,7 +178,7 @@ def state_dict_from_json(text):
 
 
 def torch_step(net, optimizer, batch, config):
-    """One update exactly as issue 3 states it; the metrics as the tutorial names them."""
+    """One update with the tutorial's loss; the metrics as the tutorial names them."""
     obs = torch.from_numpy(batch["obs"])
     actions = torch.from_numpy(batch["actions"])
     advantages = torch.from_numpy(batch["advantages"])
