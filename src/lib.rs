@@ -1,18 +1,19 @@
 //! a2c-playground: Advantage Actor-Critic on CartPole-v1 with its own autodiff.
 //!
 //! Layers, each building only on those above it: the error type, math and the
-//! seeded generator; the autodiff; the networks and their distribution; the
-//! optimisers; the environment; the learner; and the JS API.
+//! seeded generator; the environment; the autodiff; the networks (which take
+//! their input size from the environment) and their distribution; the
+//! optimisers; the learner; and the JS API.
 pub mod error;
 pub mod snapshot;
 pub mod math;
 pub mod trig;
 pub mod rng;
+pub mod env;
 pub mod autodiff;
 pub mod nn;
 pub mod categorical;
 pub mod optim;
-pub mod env;
 pub mod a2c;
 pub mod wasm;
 // What the benchmark binaries share; native only: it runs on threads.
