@@ -16,8 +16,3 @@ pub fn sample(log_probs: &[f32], rng: &mut Rng) -> usize {
     // Rounding can leave the total a hair below 1: the last action takes the rest.
     log_probs.len() - 1
 }
-
-/// H = −Σ p·log p.
-pub fn entropy(log_probs: &[f32]) -> f32 {
-    -log_probs.iter().map(|&lp| math::exp_f32(lp) * lp).sum::<f32>()
-}

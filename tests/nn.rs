@@ -127,12 +127,10 @@ fn categorical_stays_finite_for_large_logits() {
     let mut logp = [0.0f32; 2];
     a2c_playground::autodiff::log_softmax_column(&[500.0, -500.0], &mut logp);
     assert_eq!(logp, [0.0, -1000.0]);
-    assert_eq!(categorical::entropy(&logp), 0.0);
     let mut rng = Rng::new(0, 0);
     assert!((0..100).all(|_| categorical::sample(&logp, &mut rng) == 0));
-    // Uniform: entropy ln 2, and sampling hits both actions about equally.
+    // Uniform: sampling hits both actions about equally.
     let uniform = [-std::f32::consts::LN_2; 2];
-    assert!((categorical::entropy(&uniform) - std::f32::consts::LN_2).abs() < 1e-7);
     let ones: usize = (0..10_000).map(|_| categorical::sample(&uniform, &mut rng)).sum();
     assert!((4_800..5_200).contains(&ones), "{ones}");
 }
