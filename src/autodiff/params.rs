@@ -80,9 +80,14 @@ impl Params {
         }
     }
 
-    /// Total number of scalars.
-    pub fn numel(&self) -> usize {
-        self.values.iter().map(|v| v.len()).sum()
+    /// Every value, indexed by id: the tape reads parameters through this.
+    pub(super) fn values(&self) -> &[Matrix] {
+        &self.values
+    }
+
+    /// Every value and every gradient, so the tape can read one while it adds into another.
+    pub(super) fn values_and_grads_mut(&mut self) -> (&[Matrix], &mut [Matrix]) {
+        (&self.values, &mut self.grads)
     }
 }
 

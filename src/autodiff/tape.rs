@@ -1,5 +1,10 @@
 //! The tape: a recorded list of ops, their values, and one backward pass.
 //!
+//! Node `i` is `ops[i]`, with its value in `values[i]` and, after a backward
+//! pass, its gradient in `grads[i]`; a parameter's value and gradient live in
+//! [`Params`] instead. Keeping them in separate vectors lets a backward rule
+//! read values while it adds into gradients.
+//!
 //! A [`Tape`] is meant to be reused: [`Tape::graph`] starts a new recording
 //! but keeps every node's buffers, so a network that records the same ops
 //! with the same batch size each step allocates nothing after the first.
@@ -11,60 +16,65 @@ use crate::math;
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Var(usize);
 
-/// The recorded graph: one variant per op, naming its inputs.
+/// The recorded graph: one variant per op, naming its inputs (always earlier nodes).
 #[derive(Clone, Copy, Debug)]
 enum Op {
     /// A constant (observations, advantages, returns): no gradient.
     Input,
     /// A parameter: its value and gradient live in [`Params`].
     Param(ParamId),
-    /// `a · b`.
     Matmul(Var, Var),
-    /// `x + b·1ᵀ`: the column `b` added to every column of `x`.
     AddBias(Var, Var),
     Relu(Var),
     Tanh(Var),
-    /// Log-softmax of each column.
     LogSoftmax(Var),
-    /// Row `index[j]` of column `j`, as a 1×N row; the indices are the node's.
-    Gather(Var),
+    /// The row indices start at this offset in [`Tape::indices`], one per column.
+    Gather(Var, usize),
     Add(Var, Var),
     Sub(Var, Var),
     Mul(Var, Var),
     Square(Var),
     Exp(Var),
     Scale(Var, f32),
-    /// Sum of every element, 1×1.
     Sum(Var),
-    /// Mean of every element, 1×1.
     Mean(Var),
 }
 
-#[derive(Clone, Debug)]
-struct Node {
-    op: Op,
-    value: Matrix,
-    grad: Matrix,
-    needs_grad: bool,
-    index: Vec<usize>,
-}
-
-fn empty() -> Matrix {
-    Matrix::zeros(0, 0)
-}
-
-/// Makes `m` an `r × c` matrix, keeping its allocation when the shape matches.
-fn shape_to(m: &mut Matrix, r: usize, c: usize) {
-    if m.shape() != (r, c) {
-        *m = Matrix::zeros(r, c);
+impl Op {
+    fn inputs(self) -> [Option<Var>; 2] {
+        match self {
+            Op::Input | Op::Param(_) => [None, None],
+            Op::Matmul(a, b) | Op::AddBias(a, b) | Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
+                [Some(a), Some(b)]
+            }
+            Op::Relu(x)
+            | Op::Tanh(x)
+            | Op::LogSoftmax(x)
+            | Op::Gather(x, _)
+            | Op::Square(x)
+            | Op::Exp(x)
+            | Op::Scale(x, _)
+            | Op::Sum(x)
+            | Op::Mean(x) => [Some(x), None],
+        }
     }
 }
 
 #[derive(Clone, Debug, Default)]
 pub struct Tape {
-    nodes: Vec<Node>,
-    len: usize,
-    /// Room for a transposed weight in the input-gradient product.
+    /// The ops of the current recording, in the order they were recorded.
+    ops: Vec<Op>,
+    /// Whether a node depends on a parameter.
+    needs_grad: Vec<bool>,
+    /// Node values (a parameter's slot is unused); kept past `ops.len()` for reuse.
+    values: Vec<Matrix>,
+    /// Node gradients, filled by a backward pass for the nodes it visits.
+    grads: Vec<Matrix>,
+    /// The row indices of every gather, one run after another.
+    indices: Vec<usize>,
+    /// Which nodes a backward pass visits.
+    reach: Vec<bool>,
+    /// Room for a transposed matrix in `aᵀ·g`.
     scratch: Vec<f32>,
 }
 
@@ -74,6 +84,50 @@ pub struct Graph<'a> {
     params: &'a Params,
 }
 
+/// The values of the recorded nodes, a parameter's read from [`Params`].
+struct Values<'a> {
+    ops: &'a [Op],
+    nodes: &'a [Matrix],
+    params: &'a [Matrix],
+}
+
+impl<'a> Values<'a> {
+    fn get(&self, v: Var) -> &'a Matrix {
+        match self.ops[v.0] {
+            Op::Param(id) => &self.params[id.0],
+            _ => &self.nodes[v.0],
+        }
+    }
+
+    fn of(&self, v: Var) -> &'a [f32] {
+        self.get(v).as_slice()
+    }
+}
+
+/// The gradients of the nodes before the one being differentiated, a
+/// parameter's in [`Params`].
+struct Grads<'a> {
+    ops: &'a [Op],
+    nodes: &'a mut [Matrix],
+    params: &'a mut [Matrix],
+}
+
+impl Grads<'_> {
+    fn of(&mut self, v: Var) -> &mut [f32] {
+        match self.ops[v.0] {
+            Op::Param(id) => self.params[id.0].as_mut_slice(),
+            _ => self.nodes[v.0].as_mut_slice(),
+        }
+    }
+}
+
+/// Makes `m` an `r × c` matrix, keeping its allocation when the shape matches.
+fn shape_to(m: &mut Matrix, r: usize, c: usize) {
+    if m.shape() != (r, c) {
+        *m = Matrix::zeros(r, c);
+    }
+}
+
 impl Tape {
     pub fn new() -> Self {
         Self::default()
@@ -81,268 +135,153 @@ impl Tape {
 
     /// Starts a new recording, forgetting the previous one but not its buffers.
     pub fn graph<'a>(&'a mut self, params: &'a Params) -> Graph<'a> {
-        self.len = 0;
+        self.ops.clear();
+        self.needs_grad.clear();
+        self.indices.clear();
         Graph { tape: self, params }
     }
 
     /// The value of a recorded node (parameters are read from `params`).
     pub fn value<'a>(&'a self, params: &'a Params, v: Var) -> &'a Matrix {
-        debug_assert!(v.0 < self.len);
-        match self.nodes[v.0].op {
-            Op::Param(id) => params.value(id),
-            _ => &self.nodes[v.0].value,
-        }
-    }
-
-    /// The value of a 1×1 node.
-    pub fn scalar(&self, params: &Params, v: Var) -> f32 {
-        self.value(params, v)[(0, 0)]
-    }
-
-    /// The gradient of the last backward pass with respect to an intermediate node.
-    pub fn grad(&self, v: Var) -> &Matrix {
-        &self.nodes[v.0].grad
+        debug_assert!(v.0 < self.ops.len());
+        Values { ops: &self.ops, nodes: &self.values, params: params.values() }.get(v)
     }
 
     /// Adds d`loss`/dθ into every parameter's gradient (gradients accumulate;
     /// call [`Params::zero_grad`] first for a fresh one). `loss` must be 1×1.
     ///
-    /// Only nodes that `loss` depends on and that lead to a parameter are visited.
+    /// Only nodes that `loss` depends on and that lead to a parameter are
+    /// visited, from the last recorded to the first.
     pub fn backward(&mut self, params: &mut Params, loss: Var) {
         assert_eq!(self.value(params, loss).shape(), (1, 1), "backward needs a scalar loss");
-        let mut reach = vec![false; self.len];
-        reach[loss.0] = true;
-        for i in (0..self.len).rev() {
-            if !reach[i] || !self.nodes[i].needs_grad {
-                reach[i] = false;
+        self.prune_and_zero(loss);
+        self.grads[loss.0].fill(1.0);
+        let (param_values, param_grads) = params.values_and_grads_mut();
+        for i in (0..self.ops.len()).rev() {
+            if !self.reach[i] || matches!(self.ops[i], Op::Param(_)) {
                 continue;
             }
-            for v in inputs(self.nodes[i].op).into_iter().flatten() {
-                reach[v.0] = true;
-            }
-            let (r, c) = self.nodes[i].value.shape();
-            if !matches!(self.nodes[i].op, Op::Param(_)) {
-                shape_to(&mut self.nodes[i].grad, r, c);
-                self.nodes[i].grad.fill(0.0);
-            }
-        }
-        self.nodes[loss.0].grad.fill(1.0);
-        for i in (0..self.len).rev() {
-            if reach[i] && !matches!(self.nodes[i].op, Op::Param(_)) {
-                self.backward_node(params, i, &reach);
-            }
-        }
-    }
-
-    /// Runs one node's local rule, adding into its inputs' gradients.
-    fn backward_node(&mut self, params: &mut Params, i: usize, reach: &[bool]) {
-        let g = std::mem::replace(&mut self.nodes[i].grad, empty());
-        let op = self.nodes[i].op;
-        let wants = |v: Var| reach[v.0];
-        match op {
-            Op::Input | Op::Param(_) => {}
-            // dA = G·Bᵀ, dB = Aᵀ·G
-            Op::Matmul(a, b) => {
-                let (m, k) = self.value(params, a).shape();
-                let n = g.ncols();
-                if wants(a) {
-                    let mut ga = self.take_grad(params, a);
-                    kernels::add_a_bt(
-                        g.as_slice(),
-                        m,
-                        n,
-                        self.value(params, b).as_slice(),
-                        k,
-                        ga.as_mut_slice(),
-                    );
-                    self.put_grad(params, a, ga);
+            let (earlier, rest) = self.grads.split_at_mut(i);
+            let (g, y) = (rest[0].as_slice(), self.values[i].as_slice());
+            let values = Values { ops: &self.ops, nodes: &self.values, params: param_values };
+            let mut grads = Grads { ops: &self.ops, nodes: earlier, params: param_grads };
+            let wants = |v: Var| self.reach[v.0];
+            match self.ops[i] {
+                Op::Input | Op::Param(_) => {}
+                // d(a·b) = g·bᵀ, aᵀ·g
+                Op::Matmul(a, b) => {
+                    let ((m, k), n) = (values.get(a).shape(), self.values[i].ncols());
+                    if wants(a) {
+                        kernels::add_a_bt(g, m, n, values.of(b), k, grads.of(a));
+                    }
+                    if wants(b) {
+                        kernels::add_at_b(values.of(a), m, k, g, n, grads.of(b), &mut self.scratch);
+                    }
                 }
-                if wants(b) {
-                    let mut gb = self.take_grad(params, b);
-                    let mut scratch = std::mem::take(&mut self.scratch);
-                    kernels::add_at_b(
-                        self.value(params, a).as_slice(),
-                        m,
-                        k,
-                        g.as_slice(),
-                        n,
-                        gb.as_mut_slice(),
-                        &mut scratch,
-                    );
-                    self.scratch = scratch;
-                    self.put_grad(params, b, gb);
-                }
-            }
-            // dx = g, db = Σ_columns g
-            Op::AddBias(x, b) => {
-                if wants(x) {
-                    self.add_to_grad(params, x, |gx| add_assign(gx, g.as_slice()));
-                }
-                if wants(b) {
-                    self.add_to_grad(params, b, |gb| {
-                        for col in g.as_slice().chunks_exact(gb.len()) {
-                            add_assign(gb, col);
+                // d(x + b·1ᵀ) = g, Σ_columns g
+                Op::AddBias(x, b) => {
+                    if wants(x) {
+                        add_assign(grads.of(x), g);
+                    }
+                    if wants(b) {
+                        let db = grads.of(b);
+                        for col in g.chunks_exact(db.len()) {
+                            add_assign(db, col);
                         }
-                    });
+                    }
                 }
-            }
-            // dx = g·[y > 0]
-            Op::Relu(x) => {
-                let y = std::mem::replace(&mut self.nodes[i].value, empty());
-                self.add_to_grad(params, x, |gx| {
-                    for ((d, &gi), &yi) in gx.iter_mut().zip(g.as_slice()).zip(y.as_slice()) {
+                // d relu(x) = g·[y > 0]
+                Op::Relu(x) => {
+                    for ((d, &gi), &yi) in grads.of(x).iter_mut().zip(g).zip(y) {
                         if yi > 0.0 {
                             *d += gi;
                         }
                     }
-                });
-                self.nodes[i].value = y;
-            }
-            // dx = g·(1 − y²)
-            Op::Tanh(x) => {
-                let y = std::mem::replace(&mut self.nodes[i].value, empty());
-                self.add_to_grad(params, x, |gx| {
-                    for ((d, &gi), &yi) in gx.iter_mut().zip(g.as_slice()).zip(y.as_slice()) {
-                        *d += gi * (1.0 - yi * yi);
-                    }
-                });
-                self.nodes[i].value = y;
-            }
-            // dx = g − softmax·Σ g, per column (softmax = exp(y))
-            Op::LogSoftmax(x) => {
-                let y = std::mem::replace(&mut self.nodes[i].value, empty());
-                let rows = y.nrows();
-                self.add_to_grad(params, x, |gx| {
-                    for ((dc, gc), yc) in gx
-                        .chunks_exact_mut(rows)
-                        .zip(g.as_slice().chunks_exact(rows))
-                        .zip(y.as_slice().chunks_exact(rows))
-                    {
+                }
+                // d tanh(x) = g·(1 − y²)
+                Op::Tanh(x) => add_zip(grads.of(x), g, y, |gi, yi| gi * (1.0 - yi * yi)),
+                // d log_softmax(x) = g − exp(y)·Σ g, per column
+                Op::LogSoftmax(x) => {
+                    let rows = self.values[i].nrows();
+                    let dx = grads.of(x).chunks_exact_mut(rows);
+                    for ((dc, gc), yc) in dx.zip(g.chunks_exact(rows)).zip(y.chunks_exact(rows)) {
                         let gsum: f32 = gc.iter().sum();
-                        for ((d, &gi), &yi) in dc.iter_mut().zip(gc).zip(yc) {
-                            *d += gi - math::exp_f32(yi) * gsum;
-                        }
-                    }
-                });
-                self.nodes[i].value = y;
-            }
-            // dx[index[j], j] += g[j]
-            Op::Gather(x) => {
-                let index = std::mem::take(&mut self.nodes[i].index);
-                let rows = self.value(params, x).nrows();
-                self.add_to_grad(params, x, |gx| {
-                    for (j, (&row, &gj)) in index.iter().zip(g.as_slice()).enumerate() {
-                        gx[j * rows + row] += gj;
-                    }
-                });
-                self.nodes[i].index = index;
-            }
-            // da = g, db = ±g
-            Op::Add(a, b) | Op::Sub(a, b) => {
-                let sign = if matches!(op, Op::Add(..)) { 1.0 } else { -1.0 };
-                if wants(a) {
-                    self.add_to_grad(params, a, |ga| add_assign(ga, g.as_slice()));
-                }
-                if wants(b) {
-                    self.add_to_grad(params, b, |gb| {
-                        for (d, &gi) in gb.iter_mut().zip(g.as_slice()) {
-                            *d += sign * gi;
-                        }
-                    });
-                }
-            }
-            // da = g·b, db = g·a
-            Op::Mul(a, b) => {
-                for (target, other) in [(a, b), (b, a)] {
-                    if wants(target) {
-                        let mut gt = self.take_grad(params, target);
-                        let o = self.value(params, other).as_slice();
-                        for ((d, &gi), &oi) in gt.as_mut_slice().iter_mut().zip(g.as_slice()).zip(o) {
-                            *d += gi * oi;
-                        }
-                        self.put_grad(params, target, gt);
+                        add_zip(dc, gc, yc, |gi, yi| gi - math::exp_f32(yi) * gsum);
                     }
                 }
-            }
-            // dx = 2·x·g
-            Op::Square(x) => {
-                let mut gx = self.take_grad(params, x);
-                let xs = self.value(params, x).as_slice();
-                for ((d, &gi), &xi) in gx.as_mut_slice().iter_mut().zip(g.as_slice()).zip(xs) {
-                    *d += 2.0 * xi * gi;
+                // d x[index[j], j] = g[j]
+                Op::Gather(x, start) => {
+                    let rows = values.get(x).nrows();
+                    let dx = grads.of(x);
+                    for (j, (&row, &gj)) in self.indices[start..].iter().zip(g).enumerate() {
+                        dx[j * rows + row] += gj;
+                    }
                 }
-                self.put_grad(params, x, gx);
-            }
-            // dx = y·g
-            Op::Exp(x) => {
-                let y = std::mem::replace(&mut self.nodes[i].value, empty());
-                self.add_to_grad(params, x, |gx| {
-                    for ((d, &gi), &yi) in gx.iter_mut().zip(g.as_slice()).zip(y.as_slice()) {
-                        *d += gi * yi;
+                // d(a + b) = g, g
+                Op::Add(a, b) => {
+                    if wants(a) {
+                        add_assign(grads.of(a), g);
                     }
-                });
-                self.nodes[i].value = y;
-            }
-            // dx = k·g
-            Op::Scale(x, k) => {
-                self.add_to_grad(params, x, |gx| {
-                    for (d, &gi) in gx.iter_mut().zip(g.as_slice()) {
-                        *d += k * gi;
+                    if wants(b) {
+                        add_assign(grads.of(b), g);
                     }
-                });
-            }
-            // dx = g (every element); for the mean g / len
-            Op::Sum(x) | Op::Mean(x) => {
-                let len = self.value(params, x).len();
-                let share = if matches!(op, Op::Sum(_)) { g[(0, 0)] } else { g[(0, 0)] / len as f32 };
-                self.add_to_grad(params, x, |gx| {
-                    for d in gx.iter_mut() {
-                        *d += share;
+                }
+                // d(a − b) = g, −g
+                Op::Sub(a, b) => {
+                    if wants(a) {
+                        add_assign(grads.of(a), g);
                     }
-                });
+                    if wants(b) {
+                        add_zip(grads.of(b), g, g, |gi, _| -gi);
+                    }
+                }
+                // d(a⊙b) = g⊙b, g⊙a
+                Op::Mul(a, b) => {
+                    if wants(a) {
+                        add_zip(grads.of(a), g, values.of(b), |gi, bi| gi * bi);
+                    }
+                    if wants(b) {
+                        add_zip(grads.of(b), g, values.of(a), |gi, ai| gi * ai);
+                    }
+                }
+                // d x² = 2·x·g
+                Op::Square(x) => add_zip(grads.of(x), g, values.of(x), |gi, xi| 2.0 * xi * gi),
+                // d exp(x) = g·y
+                Op::Exp(x) => add_zip(grads.of(x), g, y, |gi, yi| gi * yi),
+                // d(k·x) = k·g
+                Op::Scale(x, k) => add_zip(grads.of(x), g, g, |gi, _| k * gi),
+                // d Σx = g, in every element
+                Op::Sum(x) => grads.of(x).iter_mut().for_each(|d| *d += g[0]),
+                // d mean(x) = g / len, in every element
+                Op::Mean(x) => {
+                    let share = g[0] / values.get(x).len() as f32;
+                    grads.of(x).iter_mut().for_each(|d| *d += share);
+                }
             }
-        }
-        self.nodes[i].grad = g;
-    }
-
-    /// Takes a node's gradient buffer out, so it can be written while other
-    /// nodes' values are read; [`Tape::put_grad`] puts it back.
-    fn take_grad(&mut self, params: &mut Params, v: Var) -> Matrix {
-        match self.nodes[v.0].op {
-            Op::Param(id) => std::mem::replace(params.grad_mut(id), empty()),
-            _ => std::mem::replace(&mut self.nodes[v.0].grad, empty()),
         }
     }
 
-    fn put_grad(&mut self, params: &mut Params, v: Var, grad: Matrix) {
-        match self.nodes[v.0].op {
-            Op::Param(id) => *params.grad_mut(id) = grad,
-            _ => self.nodes[v.0].grad = grad,
+    /// Marks the nodes on a path from `loss` to a parameter (the only ones
+    /// [`Tape::backward`] visits) and zeroes their gradients.
+    fn prune_and_zero(&mut self, loss: Var) {
+        let n = self.ops.len();
+        self.reach.clear();
+        self.reach.resize(n, false);
+        self.reach[loss.0] = true;
+        for i in (0..n).rev() {
+            if !self.reach[i] || !self.needs_grad[i] {
+                self.reach[i] = false;
+                continue;
+            }
+            for v in self.ops[i].inputs().into_iter().flatten() {
+                self.reach[v.0] = true;
+            }
+            if !matches!(self.ops[i], Op::Param(_)) {
+                let (r, c) = self.values[i].shape();
+                shape_to(&mut self.grads[i], r, c);
+                self.grads[i].fill(0.0);
+            }
         }
-    }
-
-    fn add_to_grad(&mut self, params: &mut Params, v: Var, f: impl FnOnce(&mut [f32])) {
-        let mut gv = self.take_grad(params, v);
-        f(gv.as_mut_slice());
-        self.put_grad(params, v, gv);
-    }
-}
-
-fn inputs(op: Op) -> [Option<Var>; 2] {
-    match op {
-        Op::Input | Op::Param(_) => [None, None],
-        Op::Matmul(a, b) | Op::AddBias(a, b) | Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
-            [Some(a), Some(b)]
-        }
-        Op::Relu(x)
-        | Op::Tanh(x)
-        | Op::LogSoftmax(x)
-        | Op::Gather(x)
-        | Op::Square(x)
-        | Op::Exp(x)
-        | Op::Scale(x, _)
-        | Op::Sum(x)
-        | Op::Mean(x) => [Some(x), None],
     }
 }
 
@@ -352,166 +291,176 @@ fn add_assign(acc: &mut [f32], x: &[f32]) {
     }
 }
 
+/// `acc[i] += f(g[i], other[i])`.
+fn add_zip(acc: &mut [f32], g: &[f32], other: &[f32], f: impl Fn(f32, f32) -> f32) {
+    for ((a, &gi), &oi) in acc.iter_mut().zip(g).zip(other) {
+        *a += f(gi, oi);
+    }
+}
+
+/// `out[i] = f(x[i])`.
+fn map(out: &mut [f32], x: &[f32], f: impl Fn(f32) -> f32) {
+    for (o, &xi) in out.iter_mut().zip(x) {
+        *o = f(xi);
+    }
+}
+
+/// `out[i] = f(a[i], b[i])`.
+fn zip(out: &mut [f32], a: &[f32], b: &[f32], f: impl Fn(f32, f32) -> f32) {
+    for ((o, &ai), &bi) in out.iter_mut().zip(a).zip(b) {
+        *o = f(ai, bi);
+    }
+}
+
 impl Graph<'_> {
     pub fn value(&self, v: Var) -> &Matrix {
         self.tape.value(self.params, v)
     }
 
-    /// Records a node of shape `r × c` and fills its value with `fill`, which
-    /// gets the (reused) output buffer and the tape to read inputs from.
-    fn record(
-        &mut self,
-        op: Op,
-        r: usize,
-        c: usize,
-        fill: impl FnOnce(&mut Matrix, &Tape, &Params),
-    ) -> Var {
-        let tape = &mut *self.tape;
-        let i = tape.len;
-        if i == tape.nodes.len() {
-            tape.nodes.push(Node { op, value: empty(), grad: empty(), needs_grad: false, index: Vec::new() });
-        }
+    fn shape(&self, v: Var) -> (usize, usize) {
+        self.value(v).shape()
+    }
+
+    /// Records a node of shape `r × c` and computes its value with `forward`,
+    /// which gets the (reused) output buffer and the earlier nodes' values.
+    fn record(&mut self, op: Op, r: usize, c: usize, forward: impl FnOnce(&mut [f32], &Values)) -> Var {
+        let t = &mut *self.tape;
+        let i = t.ops.len();
         let needs_grad = match op {
             Op::Input => false,
             Op::Param(_) => true,
-            _ => inputs(op).into_iter().flatten().any(|v| tape.nodes[v.0].needs_grad),
+            _ => op.inputs().into_iter().flatten().any(|v| t.needs_grad[v.0]),
         };
-        let mut value = std::mem::replace(&mut tape.nodes[i].value, empty());
-        if !matches!(op, Op::Param(_)) {
-            shape_to(&mut value, r, c);
-            fill(&mut value, tape, self.params);
+        t.ops.push(op);
+        t.needs_grad.push(needs_grad);
+        if t.values.len() == i {
+            t.values.push(Matrix::zeros(0, 0));
+            t.grads.push(Matrix::zeros(0, 0));
         }
-        let node = &mut tape.nodes[i];
-        node.op = op;
-        node.needs_grad = needs_grad;
-        node.value = value;
-        tape.len += 1;
+        if !matches!(op, Op::Param(_)) {
+            let (earlier, rest) = t.values.split_at_mut(i);
+            shape_to(&mut rest[0], r, c);
+            forward(rest[0].as_mut_slice(), &Values { ops: &t.ops, nodes: earlier, params: self.params.values() });
+        }
         Var(i)
     }
 
     /// A constant `rows × cols` matrix from column-major data.
     pub fn input(&mut self, rows: usize, cols: usize, data: &[f32]) -> Var {
         assert_eq!(data.len(), rows * cols, "input data does not fit {rows}×{cols}");
-        self.record(Op::Input, rows, cols, |out, _, _| out.as_mut_slice().copy_from_slice(data))
+        self.record(Op::Input, rows, cols, |out, _| out.copy_from_slice(data))
     }
 
     pub fn param(&mut self, id: ParamId) -> Var {
         let (r, c) = self.params.value(id).shape();
-        self.record(Op::Param(id), r, c, |_, _, _| {})
+        self.record(Op::Param(id), r, c, |_, _| {})
     }
 
+    /// `a·b`.
     pub fn matmul(&mut self, a: Var, b: Var) -> Var {
-        let (m, k) = self.value(a).shape();
-        let (k2, n) = self.value(b).shape();
+        let ((m, k), (k2, n)) = (self.shape(a), self.shape(b));
         assert_eq!(k, k2, "matmul of {m}×{k} by {k2}×{n}");
-        self.record(Op::Matmul(a, b), m, n, |out, t, p| {
-            let (av, bv) = (t.value(p, a), t.value(p, b));
-            kernels::matmul(av.as_slice(), m, k, bv.as_slice(), n, out.as_mut_slice());
-        })
+        self.record(Op::Matmul(a, b), m, n, |out, values| kernels::matmul(values.of(a), m, k, values.of(b), n, out))
     }
 
+    /// `x + b·1ᵀ`: the column `b` added to every column of `x`.
     pub fn add_bias(&mut self, x: Var, b: Var) -> Var {
-        let (r, c) = self.value(x).shape();
-        assert_eq!(self.value(b).shape(), (r, 1), "bias must be a {r}×1 column");
-        self.record(Op::AddBias(x, b), r, c, |out, t, p| {
-            let (xv, bv) = (t.value(p, x).as_slice(), t.value(p, b).as_slice());
-            for (oc, xc) in out.as_mut_slice().chunks_exact_mut(r).zip(xv.chunks_exact(r)) {
-                for ((o, &xi), &bi) in oc.iter_mut().zip(xc).zip(bv) {
-                    *o = xi + bi;
-                }
+        let (r, c) = self.shape(x);
+        assert_eq!(self.shape(b), (r, 1), "bias must be a {r}×1 column");
+        self.record(Op::AddBias(x, b), r, c, |out, values| {
+            for (oc, xc) in out.chunks_exact_mut(r).zip(values.of(x).chunks_exact(r)) {
+                zip(oc, xc, values.of(b), |xi, bi| xi + bi);
             }
         })
     }
 
-    fn unary(&mut self, op: Op, x: Var, f: impl Fn(f32) -> f32) -> Var {
-        let (r, c) = self.value(x).shape();
-        self.record(op, r, c, |out, t, p| {
-            for (o, &xi) in out.as_mut_slice().iter_mut().zip(t.value(p, x).as_slice()) {
-                *o = f(xi);
-            }
-        })
-    }
-
+    /// `relu(x) = max(x, 0)`.
     pub fn relu(&mut self, x: Var) -> Var {
-        self.unary(Op::Relu(x), x, |v| if v > 0.0 { v } else { 0.0 })
+        let (r, c) = self.shape(x);
+        self.record(Op::Relu(x), r, c, |out, values| map(out, values.of(x), |xi| if xi > 0.0 { xi } else { 0.0 }))
     }
 
+    /// `tanh(x)`.
     pub fn tanh(&mut self, x: Var) -> Var {
-        self.unary(Op::Tanh(x), x, math::tanh_f32)
-    }
-
-    pub fn exp(&mut self, x: Var) -> Var {
-        self.unary(Op::Exp(x), x, math::exp_f32)
-    }
-
-    pub fn square(&mut self, x: Var) -> Var {
-        self.unary(Op::Square(x), x, |v| v * v)
-    }
-
-    pub fn scale(&mut self, x: Var, k: f32) -> Var {
-        self.unary(Op::Scale(x, k), x, |v| k * v)
+        let (r, c) = self.shape(x);
+        self.record(Op::Tanh(x), r, c, |out, values| map(out, values.of(x), math::tanh_f32))
     }
 
     /// Log-softmax of each column, through the column maximum so that large
     /// logits stay finite.
     pub fn log_softmax(&mut self, x: Var) -> Var {
-        let (r, c) = self.value(x).shape();
-        self.record(Op::LogSoftmax(x), r, c, |out, t, p| {
-            let xv = t.value(p, x).as_slice();
-            for (oc, xc) in out.as_mut_slice().chunks_exact_mut(r).zip(xv.chunks_exact(r)) {
+        let (r, c) = self.shape(x);
+        self.record(Op::LogSoftmax(x), r, c, |out, values| {
+            for (oc, xc) in out.chunks_exact_mut(r).zip(values.of(x).chunks_exact(r)) {
                 log_softmax_column(xc, oc);
             }
         })
     }
 
-    /// Row `index[j]` of column `j` of `x`, as a 1×N row.
+    /// `x[index[j], j]`: row `index[j]` of column `j`, as a 1×N row.
     pub fn gather(&mut self, x: Var, index: &[usize]) -> Var {
-        let (r, c) = self.value(x).shape();
+        let (r, c) = self.shape(x);
         assert_eq!(index.len(), c, "gather needs one index per column");
         assert!(index.iter().all(|&i| i < r), "gather index out of range 0..{r}");
-        let v = self.record(Op::Gather(x), 1, c, |out, t, p| {
-            let xv = t.value(p, x).as_slice();
-            for (j, (o, &row)) in out.as_mut_slice().iter_mut().zip(index).enumerate() {
+        let start = self.tape.indices.len();
+        self.tape.indices.extend_from_slice(index);
+        self.record(Op::Gather(x, start), 1, c, |out, values| {
+            let xv = values.of(x);
+            for (j, (o, &row)) in out.iter_mut().zip(index).enumerate() {
                 *o = xv[j * r + row];
-            }
-        });
-        let node_index = &mut self.tape.nodes[v.0].index;
-        node_index.clear();
-        node_index.extend_from_slice(index);
-        v
-    }
-
-    fn binary(&mut self, op: Op, a: Var, b: Var, f: impl Fn(f32, f32) -> f32) -> Var {
-        let (r, c) = self.value(a).shape();
-        assert_eq!(self.value(b).shape(), (r, c), "elementwise op on different shapes");
-        self.record(op, r, c, |out, t, p| {
-            let (av, bv) = (t.value(p, a).as_slice(), t.value(p, b).as_slice());
-            for ((o, &x), &y) in out.as_mut_slice().iter_mut().zip(av).zip(bv) {
-                *o = f(x, y);
             }
         })
     }
 
+    fn elementwise(&mut self, op: Op, a: Var, b: Var, f: impl Fn(f32, f32) -> f32) -> Var {
+        let (r, c) = self.shape(a);
+        assert_eq!(self.shape(b), (r, c), "elementwise op on different shapes");
+        self.record(op, r, c, |out, values| zip(out, values.of(a), values.of(b), f))
+    }
+
+    /// `a + b`.
     pub fn add(&mut self, a: Var, b: Var) -> Var {
-        self.binary(Op::Add(a, b), a, b, |x, y| x + y)
+        self.elementwise(Op::Add(a, b), a, b, |x, y| x + y)
     }
 
+    /// `a − b`.
     pub fn sub(&mut self, a: Var, b: Var) -> Var {
-        self.binary(Op::Sub(a, b), a, b, |x, y| x - y)
+        self.elementwise(Op::Sub(a, b), a, b, |x, y| x - y)
     }
 
+    /// `a·b`, elementwise.
     pub fn mul(&mut self, a: Var, b: Var) -> Var {
-        self.binary(Op::Mul(a, b), a, b, |x, y| x * y)
+        self.elementwise(Op::Mul(a, b), a, b, |x, y| x * y)
     }
 
+    /// `x²`.
+    pub fn square(&mut self, x: Var) -> Var {
+        let (r, c) = self.shape(x);
+        self.record(Op::Square(x), r, c, |out, values| map(out, values.of(x), |xi| xi * xi))
+    }
+
+    /// `exp(x)`.
+    pub fn exp(&mut self, x: Var) -> Var {
+        let (r, c) = self.shape(x);
+        self.record(Op::Exp(x), r, c, |out, values| map(out, values.of(x), math::exp_f32))
+    }
+
+    /// `k·x`.
+    pub fn scale(&mut self, x: Var, k: f32) -> Var {
+        let (r, c) = self.shape(x);
+        self.record(Op::Scale(x, k), r, c, |out, values| map(out, values.of(x), |xi| k * xi))
+    }
+
+    /// `Σx`, every element, as 1×1.
     pub fn sum(&mut self, x: Var) -> Var {
-        self.record(Op::Sum(x), 1, 1, |out, t, p| out[(0, 0)] = t.value(p, x).as_slice().iter().sum())
+        self.record(Op::Sum(x), 1, 1, |out, values| out[0] = values.of(x).iter().sum())
     }
 
+    /// `mean(x)`, every element, as 1×1.
     pub fn mean(&mut self, x: Var) -> Var {
-        self.record(Op::Mean(x), 1, 1, |out, t, p| {
-            let xv = t.value(p, x).as_slice();
-            out[(0, 0)] = xv.iter().sum::<f32>() / xv.len() as f32;
+        self.record(Op::Mean(x), 1, 1, |out, values| {
+            let xv = values.of(x);
+            out[0] = xv.iter().sum::<f32>() / xv.len() as f32;
         })
     }
 }
