@@ -1,0 +1,258 @@
+//! Every preset: its values beside the page's title, summary and lesson.
+use super::{Lesson, Preset, PresetNote};
+use crate::a2c::config::{Config, NetworkConfig, OptimizerKind};
+use crate::nn::{Activation, Architecture};
+
+const fn preset(
+    name: &'static str,
+    title: &'static str,
+    summary: &'static str,
+    lesson: Option<&'static Lesson>,
+    values: fn() -> Config,
+) -> Preset {
+    Preset {
+        name,
+        note: PresetNote {
+            title,
+            summary,
+            lesson,
+        },
+        values,
+    }
+}
+
+/// Every preset, in the order the page's menu lists them.
+pub(super) const PRESETS: &[Preset] = &[
+    FAST,
+    SEED,
+    SB3,
+    ONLINE,
+    ENTROPY_COLLAPSE,
+    ENTROPY_COLLAPSE_FIXED,
+    CRITIC_TOO_SLOW,
+    CRITIC_TOO_SLOW_FIXED,
+    COUPLING_INSTABILITY,
+    COUPLING_INSTABILITY_FIXED,
+];
+
+/// The tutorial's settings, [`Config::default`].
+const SEED: Preset = preset(
+    "seed",
+    "The tutorial's settings",
+    "The tutorial's A2C: one shared 256-unit ReLU network, Adam at lr 3e-4, 8 envs × 5 steps per update, \
+     c1 0.5, c2 0.01, gradients clipped at 0.5.",
+    None,
+    Config::default,
+);
+
+/// rl-baselines3-zoo's CartPole-v1 settings (`n_envs: 8, ent_coef: 0.0`, the
+/// rest Stable-Baselines3's A2C defaults): RMSprop alpha 0.99, eps 1e-5,
+/// n_steps 5, γ 0.99, c1 0.5, clip 0.5. SB3 bootstraps on time-outs, so
+/// `bootstrap_truncated` stays on.
+const SB3: Preset = preset(
+    "sb3",
+    "Stable-Baselines3's A2C",
+    "Stable-Baselines3's A2C with the RL Zoo's CartPole settings: separate 64-unit tanh networks, RMSprop at \
+     lr 7e-4, no entropy bonus, no advantage normalisation.",
+    None,
+    || Config {
+        lr: 7e-4,
+        optimizer: OptimizerKind::RmsProp,
+        rmsprop_alpha: 0.99,
+        rmsprop_eps: 1e-5,
+        gae_lambda: 1.0,
+        entropy_coef: 0.0,
+        normalize_advantage: false,
+        network: network(Architecture::Separate, 64, Activation::Tanh),
+        ..Config::default()
+    },
+);
+
+/// Found with the learning benchmark over seeds 0–29: it solves in about
+/// half the steps `sb3` needs, and all 30 seeds were still solved at
+/// 200,000 steps.
+const FAST: Preset = preset(
+    "fast",
+    "Fast",
+    "Stable-Baselines3's A2C retuned with our learning benchmark to solve CartPole in the fewest steps \
+     (bench/fast_search.md).",
+    None,
+    || Config {
+        n_envs: 12,
+        n_steps: 4,
+        lr: 1.5e-3,
+        gamma: 0.98,
+        gae_lambda: 0.95,
+        value_coef: 0.25,
+        max_grad_norm: 0.25,
+        ..SB3.config()
+    },
+);
+
+/// The tutorial's per-step loop: one-step TD advantages.
+const ONLINE: Preset = preset(
+    "online",
+    "Online actor-critic",
+    "The tutorial's first loop: one environment and an update after every single step, the actor at lr 1e-4 \
+     and the critic at 1e-3. One transition makes a noisy gradient, so it learns far more slowly than the batched \
+     presets. Advantage normalisation is off: on a batch of one it would turn every advantage into 0.",
+    None,
+    || Config {
+        n_envs: 1,
+        n_steps: 1,
+        normalize_advantage: false,
+        lr: 1e-4,
+        critic_lr: Some(1e-3),
+        network: network(Architecture::Separate, 64, Activation::Tanh),
+        ..Config::default()
+    },
+);
+
+// The failure modes of the tutorial, each with its remedy, on small networks:
+// the failures show at this size, and they train fast enough to watch live in
+// a browser tab. The criteria they meet are measured in bench/failure_modes.md.
+
+const ENTROPY_COLLAPSE_LESSON: Lesson = Lesson {
+    symptom: "The entropy drops to near 0 early on, while the mean reward is still low, \
+        and then the reward stops improving: the policy has settled on one action per state before it found good ones.",
+    cause: "There is no entropy bonus and the actor learns at 1.5e-2, fifty times the tutorial's 3e-4. Adam's steps \
+        have about the size of the learning rate whatever the gradient, so a few hundred updates push the two logits far \
+        apart. Once π(a|s) is close to 1 the other action is hardly ever tried, and the expected gradient that could change \
+        the choice shrinks with its probability: the policy keeps what it had when exploration stopped.",
+    remedy: "Same learning rate, plus an entropy schedule: the coefficient starts at 0.5, strong enough to hold the \
+        entropy up while the policy is still learning, and falls linearly to 0 over 200,000 steps, so that the policy can \
+        become nearly deterministic once it is good.",
+    failure_preset: "entropy-collapse",
+    remedy_preset: "entropy-collapse-fixed",
+};
+
+const ENTROPY_COLLAPSE: Preset = preset(
+    "entropy-collapse",
+    "Entropy collapse",
+    "No entropy bonus and a fast actor: watch the entropy fall to near 0 while the reward is still low.",
+    Some(&ENTROPY_COLLAPSE_LESSON),
+    || Config {
+        actor_lr: Some(1.5e-2),
+        entropy_coef: 0.0,
+        ..CRITIC_TOO_SLOW_FIXED.config()
+    },
+);
+
+const ENTROPY_COLLAPSE_FIXED: Preset = preset(
+    "entropy-collapse-fixed",
+    "Entropy collapse, remedied",
+    "The same agent with an entropy coefficient going from 0.5 down to 0 over 200,000 steps.",
+    Some(&ENTROPY_COLLAPSE_LESSON),
+    || Config {
+        entropy_coef: 0.5,
+        entropy_coef_final: Some(0.0),
+        entropy_decay_steps: 200_000,
+        ..ENTROPY_COLLAPSE.config()
+    },
+);
+
+const CRITIC_TOO_SLOW_LESSON: Lesson = Lesson {
+    symptom: "The explained variance stays near 0 and the value loss does not come down: V(s) says nothing about \
+        the returns that follow, and the reward creeps up far more slowly than with a working critic.",
+    cause: "The critic learns at 1e-5, thirty times slower than the actor, with one step per update, so V stays near \
+        its starting value of about 0. The returns are built from the critic too (GAE adds V of the state where the \
+        rollout stops), so with V near 0 they count only the 8 rewards inside the rollout: the actor learns with an \
+        8-step horizon and a baseline that removes none of the variance.",
+    remedy: "The tutorial's first two strategies: the critic learns at 1e-3, about three times the actor's 3e-4, \
+        and takes five steps on each batch before the actor's one. V then tracks the returns (explained variance above \
+        0.8 between 40,000 and 50,000 steps), and bootstrapping from it carries reward from beyond the rollout.",
+    failure_preset: "critic-too-slow",
+    remedy_preset: "critic-too-slow-fixed",
+};
+
+const CRITIC_TOO_SLOW: Preset = preset(
+    "critic-too-slow",
+    "Critic too slow",
+    "The critic learns at 1e-5: watch the explained variance stay near 0 and the reward creep.",
+    Some(&CRITIC_TOO_SLOW_LESSON),
+    || Config {
+        critic_lr: Some(1e-5),
+        critic_updates: 1,
+        ..CRITIC_TOO_SLOW_FIXED.config()
+    },
+);
+
+/// A healthy agent to build the lessons on; 16 envs × 8 steps make a batch
+/// large enough that its explained variance means something.
+const CRITIC_TOO_SLOW_FIXED: Preset = preset(
+    "critic-too-slow-fixed",
+    "Critic too slow, remedied",
+    "The critic at 1e-3 with five critic steps per update; the entropy presets build on these settings too.",
+    Some(&CRITIC_TOO_SLOW_LESSON),
+    || Config {
+        n_envs: 16,
+        n_steps: 8,
+        critic_lr: Some(1e-3),
+        critic_updates: 5,
+        network: network(Architecture::Separate, 64, Activation::Tanh),
+        ..Config::default()
+    },
+);
+
+const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
+    symptom: "The reward climbs fast and holds the 500-step limit, then crashes: the 20-episode mean falls from \
+        above 400 to below 150 and takes tens of thousands of steps to come back. At the crash the value loss and the \
+        gradient norm jump by orders of magnitude.",
+    cause: "Actor and critic are two heads on one trunk of 128 ReLU units, trained at lr 3e-3 (ten times the \
+        tutorial's) without gradient clipping. While every episode lasts 500 steps, V learns to predict about the same \
+        for every state. The first episode that fails again brings value errors in the thousands; the gradient of that \
+        value loss, with a norm of hundreds to thousands, goes unclipped into the shared trunk and rewrites the features \
+        the policy head reads, so the actor loses what it had learned.",
+    remedy: "Separate actor and critic networks of the same size, so no weight receives both gradients; the gradient \
+        norm clipped at 0.5, so no single update moves far; and lr 1e-4. A separate critic at 1e-4 learns too slowly to \
+        be a useful baseline (see \"Critic too slow\"), so the critic gets 1e-3 and five steps per update.",
+    failure_preset: "coupling-instability",
+    remedy_preset: "coupling-instability-fixed",
+};
+
+const COUPLING_INSTABILITY: Preset = preset(
+    "coupling-instability",
+    "Actor-critic coupling instability",
+    "One shared trunk, a large learning rate and no clipping: fast learning, then crashes.",
+    Some(&COUPLING_INSTABILITY_LESSON),
+    || Config {
+        lr: 3e-3,
+        max_grad_norm: NO_CLIPPING,
+        network: network(Architecture::Shared, 128, Activation::Relu),
+        ..Config::default()
+    },
+);
+
+const COUPLING_INSTABILITY_FIXED: Preset = preset(
+    "coupling-instability-fixed",
+    "Coupling instability, remedied",
+    "Separate networks, clipping and a smaller learning rate: it learns and stays up.",
+    Some(&COUPLING_INSTABILITY_LESSON),
+    || {
+        let aggressive = COUPLING_INSTABILITY.config();
+        Config {
+            lr: 1e-4,
+            max_grad_norm: 0.5,
+            critic_lr: Some(1e-3),
+            critic_updates: 5,
+            network: NetworkConfig {
+                architecture: Architecture::Separate,
+                ..aggressive.network
+            },
+            ..aggressive
+        }
+    },
+);
+
+/// A network of the given kind, with the default hybrid widths and seed.
+fn network(architecture: Architecture, hidden_dim: usize, activation: Activation) -> NetworkConfig {
+    NetworkConfig {
+        architecture,
+        hidden_dim,
+        activation,
+        ..NetworkConfig::default()
+    }
+}
+
+/// A clipping norm no gradient of these small networks reaches.
+const NO_CLIPPING: f64 = 1e6;
