@@ -4,7 +4,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use a2c_playground::a2c::config::{preset_names, preset_notes, presets_json, Config};
+use a2c_playground::a2c::config::{preset_names, preset_notes, presets_json, Config, PRESETS_VERSION};
 use a2c_playground::a2c::trainer::Trainer;
 use serde_json::json;
 
@@ -47,6 +47,33 @@ fn presets_json_lists_every_preset_with_its_note_and_config() {
     let collapse = &list[names.iter().position(|&n| n == "entropy-collapse").unwrap()];
     assert_eq!(collapse["lesson"]["remedy_preset"], "entropy-collapse-fixed");
     assert!(list[0]["lesson"].is_null());
+}
+
+/// FNV-1a over the name and full config of every preset, in name order so
+/// that reordering the menu leaves it alone. Adding a preset changes it too;
+/// then only the constant needs updating.
+fn presets_fingerprint() -> u64 {
+    let mut names = preset_names().to_vec();
+    names.sort_unstable();
+    let mut hash: u64 = 0xcbf2_9ce4_8422_2325;
+    for name in names {
+        let text = format!("{name}\n{}\n", preset(name).to_json_value());
+        for byte in text.bytes() {
+            hash = (hash ^ u64::from(byte)).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    hash
+}
+
+/// A run link made from a preset stores only the keys that differ from it,
+/// so a preset whose values change would make old links replay another run.
+#[test]
+fn preset_values_change_only_with_the_presets_version() {
+    assert_eq!(
+        (PRESETS_VERSION, presets_fingerprint()),
+        (1, 0x4daa_7966_cc7a_b401),
+        "a preset's values changed: bump PRESETS_VERSION (old run links made from preset diffs then say they cannot replay) and update this constant"
+    );
 }
 
 #[test]

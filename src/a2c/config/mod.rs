@@ -22,4 +22,4 @@ pub use flags::flag_value;
 pub use kind::Kind;
 pub use names::{Named, OptimizerKind};
 pub use parse::MAX_BATCH;
-pub use presets::{preset_names, preset_notes, presets_json, Lesson, PresetNote};
+pub use presets::{preset_names, preset_notes, presets_json, Lesson, PresetNote, PRESETS_VERSION};

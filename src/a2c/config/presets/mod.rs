@@ -10,6 +10,8 @@ use table::PRESETS;
 
 mod table;
 
+pub use table::PRESETS_VERSION;
+
 /// The key that names a base configuration; the other keys override it.
 pub(super) const PRESET_KEY: &str = "preset";
 

@@ -3,6 +3,14 @@ use super::{Lesson, Preset, PresetNote};
 use crate::a2c::config::{Config, NetworkConfig, OptimizerKind};
 use crate::nn::{Activation, Architecture};
 
+/// The version of the presets' values. A run link made from a preset stores
+/// only the keys that differ from it, so it replays exactly only while the
+/// preset keeps its values: any change to an existing preset's values must
+/// bump this, and links carrying an older version then say they cannot
+/// replay instead of running something else. Adding a preset, or changing
+/// its text, needs no bump.
+pub const PRESETS_VERSION: u32 = 1;
+
 const fn preset(
     name: &'static str,
     title: &'static str,
