@@ -1,0 +1,94 @@
+//! A run saved whole and resumed bit for bit: the checkpoint's JSON and the
+//! binary state inside it.
+use super::Trainer;
+use crate::a2c::config::Config;
+use crate::error::{Error, Result};
+use crate::snapshot::{Reader, Snapshot, Writer};
+use serde_json::{json, Value};
+
+/// What a checkpoint's JSON says it is, so another file is refused by name.
+const CHECKPOINT_FORMAT: &str = "a2c-playground checkpoint";
+const CHECKPOINT_VERSION: u64 = 1;
+
+impl Trainer {
+    /// The whole run as JSON: `format`, `version`, the full `config` (seed
+    /// included), `global_step`, `updates`, `episodes`, and `state`, every
+    /// number the run needs to go on exactly as it would have (weights,
+    /// optimiser moments, envs, random generators, episode records) as base64.
+    pub fn checkpoint_json(&self) -> String {
+        let mut w = Writer::default();
+        self.save(&mut w);
+        json!({
+            "format": CHECKPOINT_FORMAT,
+            "version": CHECKPOINT_VERSION,
+            "config": self.config.to_json_value(),
+            "global_step": self.metrics.global_step,
+            "updates": self.metrics.updates,
+            "episodes": self.metrics.episodes,
+            "state": w.into_base64(),
+        })
+        .to_string()
+    }
+
+    /// A trainer that resumes a [`Trainer::checkpoint_json`] bit for bit.
+    pub fn from_checkpoint_json(text: &str) -> Result<Trainer> {
+        let v: Value =
+            serde_json::from_str(text).map_err(|e| Error::new(format!("checkpoint: not valid JSON ({e})")))?;
+        if v.get("format").and_then(Value::as_str) != Some(CHECKPOINT_FORMAT) {
+            return Err(Error::new(format!("checkpoint: \"format\" must be \"{CHECKPOINT_FORMAT}\"; is this a checkpoint file?")));
+        }
+        if v.get("version").and_then(Value::as_u64) != Some(CHECKPOINT_VERSION) {
+            return Err(Error::new(format!(
+                "checkpoint: \"version\" must be {CHECKPOINT_VERSION}, got {}",
+                v.get("version").unwrap_or(&Value::Null)
+            )));
+        }
+        let config = v.get("config").ok_or_else(|| Error::new("checkpoint: \"config\" is missing"))?;
+        let config = Config::from_json_value(config).map_err(|e| Error::new(format!("checkpoint: config: {e}")))?;
+        let state = v.get("state").and_then(Value::as_str).ok_or_else(|| Error::new("checkpoint: \"state\" must be a string"))?;
+        let mut trainer = Trainer::new(config)?;
+        let mut r = Reader::from_base64(state)?;
+        trainer.load(&mut r)?;
+        r.finish()?;
+        if v.get("global_step").and_then(Value::as_u64) != Some(trainer.metrics.global_step) {
+            return Err(Error::new("checkpoint: \"global_step\" does not match the state"));
+        }
+        Ok(trainer)
+    }
+}
+
+/// The order of the fields is the state's format: changing it needs a new `CHECKPOINT_VERSION`.
+impl Snapshot for Trainer {
+    fn save(&self, w: &mut Writer) {
+        self.net.params.save(w);
+        for copy in self.target.iter().chain(&self.snapshots) {
+            copy.params.save(w);
+        }
+        self.optimizer.save(w);
+        self.collectors.iter().for_each(|c| c.save(w));
+        self.metrics.save(w);
+        self.recent.save(w);
+        w.f32s(&self.episode_rewards);
+        w.f64(self.seconds_training);
+        w.bool(self.diverged.is_some());
+        w.str(self.diverged.as_deref().unwrap_or(""));
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        self.net.params.load(r)?;
+        for copy in self.target.iter_mut().chain(&mut self.snapshots) {
+            copy.params.load(r)?;
+        }
+        self.optimizer.load(r)?;
+        for c in &mut self.collectors {
+            c.load(r)?;
+        }
+        self.metrics.load(r)?;
+        self.recent.load(r)?;
+        self.episode_rewards = r.f32s()?;
+        self.seconds_training = r.f64()?;
+        let diverged = r.bool()?;
+        let message = r.str()?;
+        self.diverged = diverged.then_some(message);
+        Ok(())
+    }
+}

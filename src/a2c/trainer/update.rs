@@ -1,0 +1,261 @@
+//! The A2C update: the loss L = L_π + c1·L_V − c2·H on a batch, and its
+//! gradient steps, with the remedies the tutorial names: per-part learning
+//! rates, several critic steps before the actor's, an entropy schedule.
+use super::diagnostics::{explained_variance, grad_cosine, layer_grad_norms};
+use super::{a3c, Trainer};
+use crate::a2c::gae::normalize_advantages;
+use crate::a2c::loss;
+use crate::autodiff::{Params, Tape, Var};
+use crate::error::{Error, Result};
+use crate::nn::{ActorCritic, Role, N_ACTIONS, OBS_DIM};
+use crate::optim::clip_grad_norm;
+
+/// The loss terms of one update, as the tutorial names them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Losses {
+    pub policy_loss: f32,
+    pub value_loss: f32,
+    pub entropy: f32,
+    pub total_loss: f32,
+    pub grad_norm: f32,
+}
+
+/// A batch given by hand (see [`Trainer::update_from_batch`]).
+#[derive(Clone, Copy)]
+pub struct Batch<'a> {
+    /// B observations of 4 floats, sample after sample.
+    pub obs: &'a [f32],
+    pub actions: &'a [usize],
+    pub advantages: &'a [f32],
+    pub returns: &'a [f32],
+}
+
+/// The loss recorded on a tape.
+struct Recorded {
+    loss: loss::Total,
+    losses: Losses,
+    /// V(s) of the batch, for the explained variance.
+    values: Var,
+}
+
+/// Which parameters a step moves, and so which part of the loss it descends.
+#[derive(Clone, Copy, PartialEq)]
+enum Part {
+    /// Everything, on the total loss.
+    All,
+    /// The critic's own and the shared parameters, on the value part.
+    Value,
+    /// The actor's own and the shared parameters, on the policy part.
+    Policy,
+}
+
+impl Part {
+    /// The steps of one update: one step on the whole loss, or for
+    /// `critic_updates` k > 1, k value steps and then one policy step.
+    fn schedule(critic_updates: usize) -> Vec<Part> {
+        match critic_updates {
+            1 => vec![Part::All],
+            k => [vec![Part::Value; k], vec![Part::Policy]].concat(),
+        }
+    }
+
+    fn moves(self, role: Role) -> bool {
+        match self {
+            Part::All => true,
+            Part::Value => role != Role::Actor,
+            Part::Policy => role != Role::Critic,
+        }
+    }
+
+    fn loss(self, loss: &loss::Total) -> Var {
+        match self {
+            Part::All => loss.total,
+            Part::Value => loss.value_part,
+            Part::Policy => loss.policy_part,
+        }
+    }
+}
+
+/// Records the loss of `batch` for `net` on `tape`.
+fn record_loss(tape: &mut Tape, net: &ActorCritic, batch: &Batch, advantages: &[f32], c1: f32, c2: f32) -> Recorded {
+    let b = batch.actions.len();
+    let mut g = tape.graph(&net.params);
+    let obs = g.input(OBS_DIM, b, batch.obs);
+    let (logits, values) = net.record(&mut g, obs);
+    let log_probs = g.log_softmax(logits);
+    let log_pi = g.gather(log_probs, batch.actions);
+    let advantages = g.input(1, b, advantages);
+    let policy_loss = loss::policy_loss(&mut g, log_pi, advantages);
+    let returns = g.input(1, b, batch.returns);
+    let value_loss = loss::mse(&mut g, values, returns);
+    let entropy = loss::entropy(&mut g, log_probs);
+    let total = loss::total(&mut g, policy_loss, value_loss, entropy, c1, c2);
+    let scalar = |v| g.value(v)[(0, 0)];
+    let losses = Losses {
+        policy_loss: scalar(policy_loss),
+        value_loss: scalar(value_loss),
+        entropy: scalar(entropy),
+        total_loss: scalar(total.total),
+        grad_norm: 0.0,
+    };
+    Recorded { loss: total, losses, values }
+}
+
+impl Trainer {
+    /// The entropy coefficient at the current env step: `entropy_coef`, or
+    /// its linear decay to `entropy_coef_final` over `entropy_decay_steps`.
+    fn entropy_coef_now(&self) -> f64 {
+        let c = &self.config;
+        match c.entropy_coef_final {
+            None => c.entropy_coef,
+            Some(last) if self.metrics.global_step >= c.entropy_decay_steps => last,
+            Some(last) => {
+                let progress = self.metrics.global_step as f64 / c.entropy_decay_steps as f64;
+                c.entropy_coef - (c.entropy_coef - last) * progress
+            }
+        }
+    }
+
+    /// The gradient steps of one update. Gradients are taken on A3C
+    /// `worker`'s copy of the parameters, or on the network itself; steps
+    /// always move the network. On a non-finite loss or gradient the network
+    /// and optimiser are left as they were before this update.
+    pub(super) fn learn(&mut self, batch: &Batch, worker: Option<usize>) -> Result<Losses> {
+        let normalized;
+        let advantages = if self.config.normalize_advantage {
+            let mut a = batch.advantages.to_vec();
+            normalize_advantages(&mut a);
+            normalized = a;
+            &normalized[..]
+        } else {
+            batch.advantages
+        };
+        let c1 = self.config.value_coef as f32;
+        let c2 = self.entropy_coef_now();
+        self.metrics.entropy_coef = c2;
+        let c2 = c2 as f32;
+        let update = self.metrics.updates + 1;
+        let has_shared = self.net.params.ids().any(|id| self.net.role(id) == Role::Shared);
+
+        let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
+        let mut recorded = record_loss(&mut self.tape, source, batch, advantages, c1, c2);
+        let mut losses = recorded.losses;
+        let values = self.tape.value(&source.params, recorded.values).as_slice();
+        self.metrics.explained_variance = explained_variance(batch.returns, values);
+        check_finite(&losses, update)?;
+        if !has_shared {
+            self.metrics.grad_cosine = None;
+        } else if (update - 1) % self.config.diagnostics_every == 0 {
+            let loss = &recorded.loss;
+            self.metrics.grad_cosine = grad_cosine(&mut self.tape, source, loss.policy_part, loss.value_part);
+        }
+
+        let schedule = Part::schedule(self.config.critic_updates);
+        // One step fails before it moves anything; of several, a later one may
+        // fail after earlier ones moved the network.
+        let backup = (schedule.len() > 1).then(|| (self.net.params.clone(), self.optimizer.clone()));
+        for (i, &part) in schedule.iter().enumerate() {
+            let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
+            // A step after the first descends the loss at the parameters the step before left.
+            if i > 0 {
+                recorded = record_loss(&mut self.tape, source, batch, advantages, c1, c2);
+            }
+            source.params.zero_grad();
+            self.tape.backward(&mut source.params, part.loss(&recorded.loss));
+            self.send_gradient(worker);
+            self.metrics.layer_grad_norms = layer_grad_norms(&self.net.params);
+            match self.step(part, update) {
+                Ok(grad_norm) => losses.grad_norm = grad_norm,
+                Err(e) => {
+                    if let Some(backup) = backup {
+                        (self.net.params, self.optimizer) = backup;
+                    }
+                    return Err(e);
+                }
+            }
+        }
+        self.receive_parameters(worker);
+        Ok(losses)
+    }
+
+    /// Clips the gradients of the parameters `part` moves and steps them, each
+    /// at its learning rate; returns the gradient norm before clipping.
+    fn step(&mut self, part: Part, update: u64) -> Result<f32> {
+        let c = &self.config;
+        let mut ids = Vec::with_capacity(self.net.params.len());
+        let mut groups = Vec::with_capacity(self.net.params.len());
+        for id in self.net.params.ids() {
+            let role = self.net.role(id);
+            if part.moves(role) {
+                let lr = match role {
+                    Role::Actor => c.actor_lr.unwrap_or(c.lr),
+                    Role::Critic => c.critic_lr.unwrap_or(c.lr),
+                    Role::Shared => c.lr,
+                };
+                ids.push(id);
+                groups.push((id, lr));
+            }
+        }
+        let grad_norm = clip_grad_norm(&mut self.net.params, &ids, c.max_grad_norm);
+        if !grad_norm.is_finite() {
+            return Err(diverged("grad_norm", grad_norm, update));
+        }
+        self.optimizer.step(&mut self.net.params, &groups);
+        Ok(grad_norm)
+    }
+}
+
+/// target ← τ·online + (1 − τ)·target
+pub(super) fn soft_update(target: &mut Params, online: &Params, tau: f32) {
+    for id in online.ids() {
+        let t = target.value_mut(id).as_mut_slice();
+        for (t, &p) in t.iter_mut().zip(online.value(id).as_slice()) {
+            *t = tau * p + (1.0 - tau) * *t;
+        }
+    }
+}
+
+fn diverged(name: &str, v: f32, update: u64) -> Error {
+    Error::new(format!(
+        "training diverged: {name} became {v} at update {update}; the weights from before that update are kept; reset() starts afresh"
+    ))
+}
+
+fn check_finite(l: &Losses, update: u64) -> Result<()> {
+    let named = [
+        ("policy_loss", l.policy_loss),
+        ("value_loss", l.value_loss),
+        ("entropy", l.entropy),
+        ("total_loss", l.total_loss),
+    ];
+    match named.iter().find(|(_, v)| !v.is_finite()) {
+        Some(&(name, v)) => Err(diverged(name, v, update)),
+        None => Ok(()),
+    }
+}
+
+pub(super) fn check_batch(batch: &Batch) -> Result<()> {
+    let b = batch.actions.len();
+    if b == 0 {
+        return Err(Error::new("actions: the batch must hold at least one transition"));
+    }
+    if batch.obs.len() != b * OBS_DIM {
+        return Err(Error::new(format!(
+            "obs: expected {} numbers (4 per action, {b} actions), got {}",
+            b * OBS_DIM,
+            batch.obs.len()
+        )));
+    }
+    if let Some(i) = batch.actions.iter().position(|&a| a >= N_ACTIONS) {
+        return Err(Error::new(format!("actions[{i}]: must be 0 or 1, got {}", batch.actions[i])));
+    }
+    for (name, xs) in [("obs", batch.obs), ("advantages", batch.advantages), ("returns", batch.returns)] {
+        if name != "obs" && xs.len() != b {
+            return Err(Error::new(format!("{name}: expected {b} numbers (one per action), got {}", xs.len())));
+        }
+        if let Some(i) = xs.iter().position(|v| !v.is_finite()) {
+            return Err(Error::new(format!("{name}[{i}]: must be finite, got {}", xs[i])));
+        }
+    }
+    Ok(())
+}
