@@ -4,10 +4,14 @@
 //! methods (one per update or per frame). Every error crosses as a JS `Error`
 //! whose message names the argument or key and what is accepted. Inputs are
 //! taken as `JsValue` and checked here, so no JS value can reach a panic.
+use crate::a2c::check::{self, Checked};
 use crate::a2c::config::{self, Config, NetworkConfig};
+use crate::a2c::feed::{page_trace_columns, Finished};
+use crate::a2c::metrics::Metrics;
+use crate::a2c::run::Run;
 use crate::a2c::trainer::{Batch, Trainer as RustTrainer};
 use crate::autodiff::Tape;
-use crate::env::CartPole as RustCartPole;
+use crate::env::{CartPole as RustCartPole, MAX_EPISODE_STEPS};
 use crate::error::Error;
 use crate::nn::ActorCritic;
 use crate::rng;
@@ -17,8 +21,9 @@ use wasm_bindgen::prelude::*;
 
 type JsResult<T> = Result<T, JsValue>;
 
-/// Seeds travel as JS numbers, which hold integers exactly up to 2^53 − 1.
-const MAX_SAFE_INTEGER: f64 = 9_007_199_254_740_991.0;
+/// Seeds and step counts travel as JS numbers, which hold integers exactly
+/// up to 2^53 − 1 (JS's `Number.MAX_SAFE_INTEGER`).
+const MAX_SAFE_INTEGER: u64 = (1 << 53) - 1;
 
 fn js_error(e: Error) -> JsValue {
     js_sys::Error::new(&e.0).into()
@@ -30,14 +35,18 @@ fn err(msg: String) -> JsValue {
 
 /// A JS value as JSON (`undefined` counts as an empty object, so every key takes its default).
 fn to_json(v: &JsValue, what: &str) -> JsResult<Value> {
+    settings_json(v, what).map_err(js_error)
+}
+
+fn settings_json(v: &JsValue, what: &str) -> Result<Value, Error> {
     if v.is_undefined() || v.is_null() {
         return Ok(Value::Object(Default::default()));
     }
     if !v.is_object() || Array::is_array(v) {
-        return Err(err(format!("{what}: expected an object of settings, got {}", describe(v))));
+        return Err(Error::new(format!("{what}: expected an object of settings, got {}", describe(v))));
     }
-    let text = js_sys::JSON::stringify(v).map_err(|_| err(format!("{what}: could not be read as JSON")))?;
-    serde_json::from_str(&String::from(text)).map_err(|e| err(format!("{what}: {e}")))
+    let text = js_sys::JSON::stringify(v).map_err(|_| Error::new(format!("{what}: could not be read as JSON")))?;
+    serde_json::from_str(&String::from(text)).map_err(|e| Error::new(format!("{what}: {e}")))
 }
 
 fn from_json(v: &Value) -> JsValue {
@@ -56,7 +65,7 @@ fn describe(v: &JsValue) -> String {
 
 fn seed_of(v: &JsValue, name: &str) -> JsResult<u64> {
     match v.as_f64() {
-        Some(x) if x.fract() == 0.0 && (0.0..=MAX_SAFE_INTEGER).contains(&x) => Ok(x as u64),
+        Some(x) if x.fract() == 0.0 && (0.0..=MAX_SAFE_INTEGER as f64).contains(&x) => Ok(x as u64),
         _ => Err(err(format!("{name}: expected an integer from 0 to 2^53 − 1, got {}", describe(v)))),
     }
 }
@@ -186,10 +195,18 @@ impl Network {
     }
 }
 
-/// The A2C learner: envs, network, optimiser.
+fn metrics_object(m: &Metrics) -> JsValue {
+    from_json(&m.to_json())
+}
+
+fn strings<'a>(names: impl IntoIterator<Item = &'a str>) -> JsValue {
+    names.into_iter().map(JsValue::from_str).collect::<Array>().into()
+}
+
+/// The A2C learner: envs, network, optimiser, and what the page reads of each update.
 #[wasm_bindgen]
 pub struct Trainer {
-    trainer: RustTrainer,
+    run: Run,
     tape: Tape,
 }
 
@@ -198,59 +215,79 @@ impl Trainer {
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue) -> JsResult<Trainer> {
         let cfg = Config::from_json_value(&to_json(&config, "config")?).map_err(js_error)?;
-        Ok(Trainer { trainer: RustTrainer::new(cfg).map_err(js_error)?, tape: Tape::new() })
+        Ok(Trainer::of(RustTrainer::new(cfg).map_err(js_error)?))
     }
 
     /// One rollout and one update; the metrics.
     pub fn update(&mut self) -> JsResult<JsValue> {
-        Ok(from_json(&self.trainer.update().map_err(js_error)?.to_json()))
+        Ok(metrics_object(self.run.update().map_err(js_error)?))
     }
 
     /// Whole updates until at least `env_steps` more env steps are done; the last metrics.
     pub fn train(&mut self, env_steps: JsValue) -> JsResult<JsValue> {
         let n = match env_steps.as_f64() {
-            Some(x) if x.fract() == 0.0 && (0.0..=MAX_SAFE_INTEGER).contains(&x) => x as u64,
+            Some(x) if x.fract() == 0.0 && (0.0..=MAX_SAFE_INTEGER as f64).contains(&x) => x as u64,
             _ => return Err(err(format!("env_steps: expected a whole number ≥ 0, got {}", describe(&env_steps)))),
         };
-        Ok(from_json(&self.trainer.train(n).map_err(js_error)?.to_json()))
+        Ok(metrics_object(self.run.train(n).map_err(js_error)?))
     }
 
     pub fn metrics(&self) -> JsValue {
-        from_json(&self.trainer.metrics().to_json())
+        metrics_object(self.run.trainer().metrics())
+    }
+
+    /// `metricNames()`, then `layer_grad_norms.<layer>` for each layer of this trainer's network.
+    #[wasm_bindgen(js_name = metricNames)]
+    pub fn metric_names(&self) -> JsValue {
+        strings(self.run.metric_names().iter().map(String::as_str))
+    }
+
+    /// The last update's metrics in `trainer.metricNames()` order; a null metric is NaN.
+    #[wasm_bindgen(js_name = metricsArray)]
+    pub fn metrics_array(&self) -> Float64Array {
+        Float64Array::from(&self.run.metrics_row()[..])
+    }
+
+    /// The CSV of every update since the trainer was made, reset or loaded:
+    /// a header of `trainer.metricNames()`, then one line per kept update
+    /// (every update up to 20,000 lines, then evenly thinned).
+    #[wasm_bindgen(js_name = metricsCsv)]
+    pub fn metrics_csv(&self) -> String {
+        self.run.metrics_csv()
     }
 
     /// The full config in use (every key).
     pub fn config(&self) -> JsValue {
-        from_json(&self.trainer.config().to_json_value())
+        from_json(&self.run.trainer().config().to_json_value())
     }
 
     /// Every finished episode's reward, in order.
     #[wasm_bindgen(js_name = episodeRewards)]
     pub fn episode_rewards(&self) -> Float32Array {
-        Float32Array::from(self.trainer.episode_rewards())
+        Float32Array::from(self.run.trainer().episode_rewards())
     }
 
     pub fn forward(&mut self, obs: JsValue) -> JsResult<JsValue> {
         let obs = f32s(&obs, "obs")?;
-        let (probs, values) = self.trainer.network().forward(&mut self.tape, &obs).map_err(js_error)?;
+        let (probs, values) = self.run.trainer().network().forward(&mut self.tape, &obs).map_err(js_error)?;
         Ok(forward_object(&probs, &values))
     }
 
     pub fn weights(&self) -> String {
-        self.trainer.network().weights_json()
+        self.run.trainer().network().weights_json()
     }
 
     /// Loads weights JSON (all or nothing) and resets the optimiser's state.
     #[wasm_bindgen(js_name = loadWeights)]
     pub fn load_weights(&mut self, json: JsValue) -> JsResult<()> {
         let text = json.as_string().ok_or_else(|| err(format!("weights: expected a JSON string, got {}", describe(&json))))?;
-        self.trainer.load_weights_json(&text).map_err(js_error)
+        self.run.load_weights_json(&text).map_err(js_error)
     }
 
     /// The whole run as JSON (config, seed, step count and every state needed
     /// to resume bit for bit), for `Trainer.fromCheckpoint`.
     pub fn checkpoint(&self) -> String {
-        self.trainer.checkpoint_json()
+        self.run.trainer().checkpoint_json()
     }
 
     /// A trainer that resumes a checkpoint exactly; a bad file throws and changes nothing.
@@ -259,12 +296,12 @@ impl Trainer {
         let text = json
             .as_string()
             .ok_or_else(|| err(format!("checkpoint: expected a JSON string, got {}", describe(&json))))?;
-        Ok(Trainer { trainer: RustTrainer::from_checkpoint_json(&text).map_err(js_error)?, tape: Tape::new() })
+        Ok(Trainer::of(RustTrainer::from_checkpoint_json(&text).map_err(js_error)?))
     }
 
     /// Starts afresh with the same config.
     pub fn reset(&mut self) -> JsResult<()> {
-        self.trainer.reset().map_err(js_error)
+        self.run.reset().map_err(js_error)
     }
 
     /// One optimiser step on `{obs, actions, advantages, returns}`; the metrics.
@@ -292,21 +329,46 @@ impl Trainer {
         let advantages = f32s(&field("advantages"), "advantages")?;
         let returns = f32s(&field("returns"), "returns")?;
         let batch = Batch { obs: &obs, actions: &actions, advantages: &advantages, returns: &returns };
-        Ok(from_json(&self.trainer.update_from_batch(&batch).map_err(js_error)?.to_json()))
+        Ok(metrics_object(self.run.update_from_batch(&batch).map_err(js_error)?))
     }
 
     /// Env 0 over the last rollout: n_steps rows of
     /// [x, x_dot, theta, theta_dot, p_left, p_right, value, flag] (see `rollout::TRACE_WIDTH`).
     #[wasm_bindgen(js_name = env0Trace)]
     pub fn env0_trace(&self) -> Float32Array {
-        Float32Array::from(self.trainer.env0_trace())
+        Float32Array::from(self.run.trainer().env0_trace())
     }
 
-    /// The episodes finished since the last call:
+    /// Env 0 over the last update, a row of `traceColumns()` per step it took:
+    /// env0Trace()'s columns, then its episode number (1-based, counted since
+    /// the trainer was made, reset or loaded) and its return so far in that
+    /// episode, this step's reward included. No rows for an update in which
+    /// env 0 took no step (updateFromBatch, or another A3C worker's turn).
+    #[wasm_bindgen(js_name = pageTrace)]
+    pub fn page_trace(&self) -> Float32Array {
+        Float32Array::from(self.run.page_trace())
+    }
+
+    /// Every episode finished since the last call (none is dropped):
+    /// `{first_episode, global_step, rewards, mean100, scatter}`; see `Finished`.
+    #[wasm_bindgen(js_name = takeFinished)]
+    pub fn take_finished(&mut self) -> JsValue {
+        let Finished { first_episode, global_step, rewards, mean100, scatter } = self.run.take_finished();
+        let obj = Object::new();
+        set(&obj, "first_episode", &JsValue::from(first_episode as f64));
+        set(&obj, "global_step", &JsValue::from(global_step as f64));
+        set(&obj, "rewards", &Float64Array::from(&rewards[..]).into());
+        set(&obj, "mean100", &Float64Array::from(&mean100[..]).into());
+        set(&obj, "scatter", &Float32Array::from(&scatter[..]).into());
+        obj.into()
+    }
+
+    /// The episodes finished since the last call (at most the last 64 per
+    /// simulated worker), apart from takeFinished's:
     /// `{values, rewards, lengths, truncated}`, each episode's steps consecutive.
     #[wasm_bindgen(js_name = takeEpisodes)]
     pub fn take_episodes(&mut self) -> JsValue {
-        let episodes = self.trainer.take_episodes();
+        let episodes = self.run.take_episodes();
         let values: Vec<f32> = episodes.iter().flat_map(|e| e.values.iter().copied()).collect();
         let rewards: Vec<f32> = episodes.iter().flat_map(|e| e.rewards.iter().copied()).collect();
         let lengths: Vec<u32> = episodes.iter().map(|e| e.values.len() as u32).collect();
@@ -326,8 +388,32 @@ impl Trainer {
             Some(x) if x.fract() == 0.0 && x >= 0.0 => x as usize,
             _ => return Err(err(format!("env index: expected a whole number ≥ 0, got {}", describe(&i)))),
         };
-        Ok(Float64Array::from(&self.trainer.env_state(i).map_err(js_error)?[..]))
+        Ok(Float64Array::from(&self.run.trainer().env_state(i).map_err(js_error)?[..]))
     }
+}
+
+impl Trainer {
+    fn of(trainer: RustTrainer) -> Trainer {
+        Trainer { run: Run::new(trainer), tape: Tape::new() }
+    }
+}
+
+/// The scalar metrics' names in a fixed order (the CLI's CSV columns).
+#[wasm_bindgen(js_name = metricNames)]
+pub fn metric_names() -> JsValue {
+    strings(Metrics::NAMES)
+}
+
+/// The columns of `trainer.pageTrace()`.
+#[wasm_bindgen(js_name = traceColumns)]
+pub fn trace_columns() -> JsValue {
+    strings(page_trace_columns())
+}
+
+/// CartPole-v1's time limit: an episode ends after at most this many steps.
+#[wasm_bindgen(js_name = maxEpisodeSteps)]
+pub fn max_episode_steps() -> u32 {
+    MAX_EPISODE_STEPS
 }
 
 /// Every config field: `{name, type, default, min?, max?, choices?, doc}`.
@@ -365,10 +451,30 @@ pub fn validate_config(obj: JsValue) -> JsResult<JsValue> {
     Ok(from_json(&Config::from_json_value(&to_json(&obj, "config")?).map_err(js_error)?.to_json_value()))
 }
 
+/// `{config, errors}` for a form: `config` is what validateConfig returns,
+/// or null; `errors` is `{field: message}` with every wrong field at once,
+/// a rule that ties fields together under the field it is about, and `""`
+/// for an error about no single field. Never throws.
+#[wasm_bindgen(js_name = checkConfig)]
+pub fn check_config(obj: JsValue) -> JsValue {
+    let checked = match settings_json(&obj, "config") {
+        Ok(given) => check::check_config(&given),
+        Err(e) => Checked { config: None, errors: vec![(String::new(), e.0)] },
+    };
+    let errors = Object::new();
+    for (field, message) in &checked.errors {
+        set(&errors, field, &JsValue::from_str(message));
+    }
+    let obj = Object::new();
+    set(&obj, "config", &checked.config.map_or(JsValue::NULL, |c| from_json(&c.to_json_value())));
+    set(&obj, "errors", &errors.into());
+    obj.into()
+}
+
 /// A fresh random seed from the system's random source, below 2^53.
 #[wasm_bindgen(js_name = randomSeed)]
 pub fn random_seed() -> JsResult<f64> {
-    Ok((rng::random_seed().map_err(js_error)? & ((1u64 << 53) - 1)) as f64)
+    Ok((rng::random_seed().map_err(js_error)? & MAX_SAFE_INTEGER) as f64)
 }
 
 /// A panic should never happen; if one does, say where before the trap.

@@ -4,7 +4,8 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use a2c_playground::wasm::{
-    config_fields, preset_config, preset_names, preset_notes, random_seed, validate_config, CartPole, Network, Trainer,
+    check_config, config_fields, max_episode_steps, metric_names, preset_config, preset_names, preset_notes, random_seed,
+    trace_columns, validate_config, CartPole, Network, Trainer,
 };
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
@@ -161,4 +162,102 @@ fn config_fields_and_random_seeds() {
     }
     let (a, b) = (random_seed().unwrap(), random_seed().unwrap());
     assert!(a != b && a.fract() == 0.0 && a < 9_007_199_254_740_992.0);
+}
+
+fn names(v: JsValue) -> Vec<String> {
+    v.dyn_into::<Array>().unwrap().iter().map(|n| n.as_string().unwrap()).collect()
+}
+
+#[test]
+fn metrics_as_a_fixed_order_array() {
+    let scalars = names(metric_names());
+    assert_eq!(scalars[..3], ["global_step", "updates", "episodes"]);
+    let mut t = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2}"#)).unwrap();
+    let all = names(t.metric_names());
+    assert_eq!(all[..scalars.len()], scalars[..]);
+    assert!(all[scalars.len()..].iter().all(|n| n.starts_with("layer_grad_norms.")) && all.len() > scalars.len());
+    let m = t.update().unwrap();
+    let row = t.metrics_array().to_vec();
+    assert_eq!(row.len(), all.len());
+    for (name, x) in all.iter().zip(row) {
+        let want = match name.strip_prefix("layer_grad_norms.") {
+            Some(layer) => get(&get(&m, "layer_grad_norms"), layer),
+            None => get(&m, name),
+        };
+        match want.as_f64() {
+            Some(w) => assert_eq!(x, w, "{name}"),
+            None => assert!(want.is_null() && x.is_nan(), "{name}"),
+        }
+    }
+    assert_eq!(max_episode_steps(), 500);
+}
+
+#[test]
+fn page_trace_and_finished_episodes() {
+    let columns = names(trace_columns());
+    assert_eq!(columns, ["x", "x_dot", "theta", "theta_dot", "p_left", "p_right", "value", "flag", "episode", "ret"]);
+    let mut t = Trainer::new(obj(r#"{"preset": "sb3", "n_envs": 1, "n_steps": 32, "seed": 2}"#)).unwrap();
+    let (mut rewards, mut next) = (Vec::new(), 1.0);
+    for _ in 0..20 {
+        let m = t.update().unwrap();
+        let trace = t.page_trace().to_vec();
+        assert_eq!(trace.len(), 32 * columns.len());
+        assert_eq!(trace.chunks(10).map(|r| r[..8].to_vec()).collect::<Vec<_>>(), t.env0_trace().to_vec().chunks(8).map(<[f32]>::to_vec).collect::<Vec<_>>());
+        let f = t.take_finished();
+        assert_eq!(get(&f, "first_episode").as_f64(), Some(next));
+        assert_eq!(get(&f, "global_step").as_f64(), get(&m, "global_step").as_f64());
+        let r = get(&f, "rewards").dyn_into::<Float64Array>().unwrap().to_vec();
+        let mean100 = get(&f, "mean100").dyn_into::<Float64Array>().unwrap().to_vec();
+        let scatter = get(&f, "scatter").dyn_into::<Float32Array>().unwrap();
+        assert_eq!(mean100.len(), r.len());
+        assert_eq!(scatter.length() % 4, 0);
+        if let Some(&last) = mean100.last() {
+            assert_eq!(Some(last), get(&m, "mean_reward").as_f64());
+        }
+        next += r.len() as f64;
+        rewards.extend(r);
+    }
+    let all: Vec<f64> = t.episode_rewards().to_vec().into_iter().map(f64::from).collect();
+    assert_eq!(rewards, all);
+    // takeEpisodes has its own queue: takeFinished took nothing from it.
+    let lengths = get(&t.take_episodes(), "lengths").dyn_into::<js_sys::Uint32Array>().unwrap();
+    assert_eq!(lengths.length() as usize, all.len().min(64));
+}
+
+#[test]
+fn metrics_csv_has_a_line_per_update() {
+    let mut t = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2}"#)).unwrap();
+    t.update().unwrap();
+    t.train(JsValue::from(200)).unwrap();
+    let csv = t.metrics_csv();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines[0], names(t.metric_names()).join(","));
+    assert_eq!(lines.len() as f64 - 1.0, get(&t.metrics(), "updates").as_f64().unwrap());
+    t.reset().unwrap();
+    assert_eq!(t.metrics_csv().lines().count(), 1);
+}
+
+#[test]
+fn check_config_never_throws() {
+    let errors_of = |v: JsValue| {
+        let checked = check_config(v);
+        let errors = get(&checked, "errors");
+        let keys: Vec<String> = Object::keys(errors.unchecked_ref()).iter().map(|k| k.as_string().unwrap()).collect();
+        assert_eq!(get(&checked, "config").is_null(), !keys.is_empty());
+        (keys, errors, get(&checked, "config"))
+    };
+    let (keys, errors, _) = errors_of(obj(r#"{"gamma": 2, "lr": -1, "preset": "sb3", "hidden_dim": 64}"#));
+    assert_eq!(keys, ["gamma", "lr"]);
+    assert!(get(&errors, "lr").as_string().unwrap().contains("lr must be"));
+    let (keys, _, _) = errors_of(obj(r#"{"n_envs": 256, "n_steps": 100}"#));
+    assert_eq!(keys, ["n_envs"]);
+    for bad in [JsValue::from_str("fast"), JsValue::from(3), obj("[1, 2]"), js_sys::BigInt::from(5).into()] {
+        assert_eq!(errors_of(bad).0, [""]);
+    }
+    let cyclic = Object::new();
+    Reflect::set(&cyclic, &"self".into(), &cyclic).unwrap();
+    assert_eq!(errors_of(cyclic.into()).0, [""]);
+    let (keys, _, config) = errors_of(JsValue::UNDEFINED);
+    assert!(keys.is_empty());
+    assert_eq!(js_sys::JSON::stringify(&config).unwrap(), js_sys::JSON::stringify(&validate_config(JsValue::UNDEFINED).unwrap()).unwrap());
 }

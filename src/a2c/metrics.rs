@@ -1,11 +1,16 @@
 //! What the learner reports after each update, under the tutorial's names.
 use serde_json::{Map, Value};
 use std::collections::VecDeque;
+use crate::autodiff::Params;
 use crate::error::Result;
 use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// How many finished episodes `mean_reward` and `mean_length` average over.
 pub const RECENT_EPISODES: usize = 100;
+
+/// The key of the per-layer gradient norms in the JSON object, and the
+/// prefix of their columns (`layer_grad_norms.<layer>`) in flat tables.
+pub const LAYER_GRAD_NORMS: &str = "layer_grad_norms";
 
 /// One update's metrics. Losses are the f32 values the update computed.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -31,17 +36,31 @@ pub struct Metrics {
     /// of the loss on the shared parameters, from the latest measurement;
     /// none for separate networks.
     pub grad_cosine: Option<f64>,
-    /// The gradient norm of each layer (weight and bias) before clipping.
-    /// In the JSON object only: the CSV's columns do not depend on the architecture.
+    /// The gradient norm of each layer (weight and bias) before clipping, in
+    /// the order of [`layer_names`].
     pub layer_grad_norms: Vec<(String, f32)>,
 }
 
-/// A metric's value, for the JSON object and the CSV row.
-enum Number {
+/// A metric's value as the update computed it (an f32 loss stays f32), for
+/// the JSON object, the CSV row and the page's array.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Number {
     F32(f32),
     F64(f64),
     Int(u64),
     Missing,
+}
+
+impl Number {
+    /// As a JS number: an f32 becomes the f64 of the same value, a missing one NaN.
+    pub fn to_f64(self) -> f64 {
+        match self {
+            Number::F32(x) => x as f64,
+            Number::F64(x) => x,
+            Number::Int(x) => x as f64,
+            Number::Missing => f64::NAN,
+        }
+    }
 }
 
 impl Metrics {
@@ -63,7 +82,8 @@ impl Metrics {
         "grad_cosine",
     ];
 
-    fn numbers(&self) -> [Number; 14] {
+    /// The values of [`Metrics::NAMES`], name for name.
+    pub fn numbers(&self) -> [Number; 14] {
         let opt = |v: Option<f64>| v.map_or(Number::Missing, Number::F64);
         [
             Number::Int(self.global_step),
@@ -83,6 +103,13 @@ impl Metrics {
         ]
     }
 
+    /// [`Metrics::numbers`], then the gradient norm of each of the network's
+    /// `layers` layers (missing before the first update measured them).
+    pub fn row(&self, layers: usize) -> impl Iterator<Item = Number> + '_ {
+        let norms = self.layer_grad_norms.iter().map(|&(_, g)| Number::F32(g));
+        self.numbers().into_iter().chain(norms.chain(std::iter::repeat(Number::Missing)).take(layers))
+    }
+
     /// A JSON object; a missing mean is `null`, and an f32 becomes the f64 of the same value.
     pub fn to_json(&self) -> Value {
         let mut map = Map::new();
@@ -96,27 +123,8 @@ impl Metrics {
             map.insert(name.to_string(), v);
         }
         let layers = self.layer_grad_norms.iter().map(|(n, g)| (n.clone(), Value::from(*g as f64)));
-        map.insert("layer_grad_norms".to_string(), Value::Object(layers.collect()));
+        map.insert(LAYER_GRAD_NORMS.to_string(), Value::Object(layers.collect()));
         Value::Object(map)
-    }
-
-    pub fn csv_header() -> String {
-        Self::NAMES.join(",")
-    }
-
-    /// One CSV row: each float in its shortest round-trip form, a missing mean left empty.
-    pub fn csv_row(&self) -> String {
-        let cells: Vec<String> = self
-            .numbers()
-            .into_iter()
-            .map(|n| match n {
-                Number::F32(x) => format!("{x}"),
-                Number::F64(x) => format!("{x}"),
-                Number::Int(x) => format!("{x}"),
-                Number::Missing => String::new(),
-            })
-            .collect();
-        cells.join(",")
     }
 
     /// Everything but `fps`, which measures the machine rather than the run.
@@ -139,16 +147,42 @@ impl RecentEpisodes {
         self.episodes.push_back((reward, length));
     }
 
-    /// Mean reward and mean length, summed in order, or none before the first episode.
+    /// Mean reward and mean length, or none before the first episode.
     pub fn means(&self) -> (Option<f64>, Option<f64>) {
-        if self.episodes.is_empty() {
-            return (None, None);
-        }
-        let n = self.episodes.len() as f64;
-        let reward: f64 = self.episodes.iter().map(|e| e.0 as f64).sum();
-        let length: f64 = self.episodes.iter().map(|e| e.1 as f64).sum();
-        (Some(reward / n), Some(length / n))
+        let n = self.episodes.len();
+        (mean(self.episodes.iter().map(|e| e.0 as f64), n), mean(self.episodes.iter().map(|e| e.1 as f64), n))
     }
+}
+
+/// `mean_reward` as it stood after each episode from index `first` on, given
+/// every finished episode's reward in order: the same window and the same
+/// sum as [`RecentEpisodes::means`], so the last equals the metric's bits.
+pub fn mean_rewards_since(rewards: &[f32], first: usize) -> Vec<f64> {
+    (first..rewards.len())
+        .map(|k| {
+            let window = &rewards[(k + 1).saturating_sub(RECENT_EPISODES)..=k];
+            mean(window.iter().map(|&r| r as f64), window.len()).unwrap_or(f64::NAN)
+        })
+        .collect()
+}
+
+/// The mean of `n` numbers summed in order; none when there are none.
+fn mean(xs: impl Iterator<Item = f64>, n: usize) -> Option<f64> {
+    (n > 0).then(|| xs.sum::<f64>() / n as f64)
+}
+
+/// The layers of a network in parameter order: a layer's weight and bias
+/// (`actor.0.weight`, `actor.0.bias`) share the name before their last dot.
+pub fn layer_names(params: &Params) -> Vec<String> {
+    let mut layers: Vec<String> = Vec::new();
+    for id in params.ids() {
+        let name = params.name(id);
+        let layer = name.rsplit_once('.').map_or(name, |(l, _)| l);
+        if layers.last().is_none_or(|l| l != layer) {
+            layers.push(layer.to_string());
+        }
+    }
+    layers
 }
 
 impl Snapshot for Metrics {

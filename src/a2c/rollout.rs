@@ -61,9 +61,13 @@ impl RolloutBuffer {
     }
 }
 
-/// Width of one row of [`Env0Trace`]: x, ẋ, θ, θ̇, π(left), π(right), V, flag.
-/// (The page's worker reads rows of this width; keep the two in step.)
+/// The columns of one row of [`Observers::env0_trace`]: the state x, ẋ, θ,
+/// θ̇, then π(left), π(right), V, and the flag of [`TRACE_FLAG`].
+pub const TRACE_COLUMNS: [&str; TRACE_WIDTH] = ["x", "x_dot", "theta", "theta_dot", "p_left", "p_right", "value", "flag"];
 pub const TRACE_WIDTH: usize = 8;
+/// The column that says how the step ended: 0 the episode goes on, 1 this
+/// step terminated it, 2 the time limit truncated it.
+pub const TRACE_FLAG: usize = 7;
 
 /// One episode, finished, as the value-vs-return scatter needs it.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -80,8 +84,7 @@ pub const KEPT_EPISODES: usize = 64;
 /// What the page sees of training: env 0's last rollout and recent episodes.
 #[derive(Clone, Debug, Default)]
 pub struct Observers {
-    /// `n_steps` rows of [`TRACE_WIDTH`] for env 0; the flag is 0 (the episode
-    /// goes on), 1 (this step terminated it) or 2 (the time limit truncated it).
+    /// `n_steps` rows of [`TRACE_COLUMNS`] for env 0.
     pub env0_trace: Vec<f32>,
     running: Vec<FinishedEpisode>,
     pub finished: VecDeque<FinishedEpisode>,
@@ -201,7 +204,7 @@ impl Collector {
                     });
                 }
             }
-            self.observers.env0_trace[t * TRACE_WIDTH + 7] = match (buf.done[t * n], self.envs.terminated()[0]) {
+            self.observers.env0_trace[t * TRACE_WIDTH + TRACE_FLAG] = match (buf.done[t * n], self.envs.terminated()[0]) {
                 (false, _) => 0.0,
                 (true, true) => 1.0,
                 (true, false) => 2.0,

@@ -3,6 +3,7 @@
 //! Every config key is a flag of the same name (`--n_steps 5`, `--gae_lambda 0.9`);
 //! the run's own flags are `--total-timesteps`, `--log-interval` and `--csv FILE`.
 use a2c_playground::a2c::config::{flag_value, Config};
+use a2c_playground::a2c::csv;
 use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::trainer::Trainer;
 use serde_json::{Map, Value};
@@ -69,10 +70,10 @@ fn log_line(m: &Metrics) -> String {
 }
 
 fn run(run: Run) -> Result<(), String> {
-    let mut csv = match &run.csv {
+    let mut csv_file = match &run.csv {
         Some(path) => {
             let mut f = std::fs::File::create(path).map_err(|e| format!("--csv {path}: {e}"))?;
-            writeln!(f, "{}", Metrics::csv_header()).map_err(|e| e.to_string())?;
+            writeln!(f, "{}", csv::header(&[])).map_err(|e| e.to_string())?;
             Some(std::io::BufWriter::new(f))
         }
         None => None,
@@ -80,8 +81,8 @@ fn run(run: Run) -> Result<(), String> {
     let mut trainer = Trainer::new(run.config).map_err(|e| e.to_string())?;
     while trainer.metrics().global_step < run.total_timesteps {
         let m = trainer.update().map_err(|e| e.to_string())?;
-        if let Some(f) = csv.as_mut() {
-            writeln!(f, "{}", m.csv_row()).map_err(|e| e.to_string())?;
+        if let Some(f) = csv_file.as_mut() {
+            writeln!(f, "{}", csv::row(m, 0)).map_err(|e| e.to_string())?;
         }
         if m.updates % run.log_interval == 0 && m.episodes > 0 {
             println!("{}", log_line(m));

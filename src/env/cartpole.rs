@@ -10,6 +10,8 @@ use crate::snapshot::{Reader, Snapshot, Writer};
 pub const OBS_DIM: usize = 4;
 /// Gymnasium's `max_episode_steps` for CartPole-v1.
 pub const MAX_EPISODE_STEPS: u32 = 500;
+/// What every step pays, the terminating one included.
+pub const REWARD: f32 = 1.0;
 
 const GRAVITY: f64 = 9.8;
 const MASSCART: f64 = 1.0;
@@ -30,7 +32,7 @@ const RESET_HIGH: f64 = 0.05;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Step {
     pub obs: [f32; OBS_DIM],
-    /// 1.0 on every step, the terminating one included.
+    /// [`REWARD`], on every step.
     pub reward: f32,
     /// The pole fell or the cart left the track.
     pub terminated: bool,
@@ -130,7 +132,7 @@ impl CartPole {
         self.running = !(terminated || truncated);
         Ok(Step {
             obs: self.obs(),
-            reward: 1.0,
+            reward: REWARD,
             terminated,
             truncated,
         })

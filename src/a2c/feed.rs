@@ -1,0 +1,170 @@
+//! What the page draws of a run, computed once where the data lives: env 0's
+//! trace with its episode number and return so far, and the finished
+//! episodes with their returns, the running 100-episode mean and the
+//! value-vs-return scatter.
+use super::metrics::mean_rewards_since;
+use super::rollout::{FinishedEpisode, KEPT_EPISODES, TRACE_COLUMNS, TRACE_FLAG, TRACE_WIDTH};
+use super::trainer::Trainer;
+use crate::env::cartpole::REWARD;
+use std::collections::VecDeque;
+
+/// Columns of the page's trace: [`TRACE_COLUMNS`], then env 0's episode
+/// number (1-based) and its undiscounted return so far in that episode.
+pub fn page_trace_columns() -> Vec<&'static str> {
+    TRACE_COLUMNS.iter().copied().chain(["episode", "ret"]).collect()
+}
+pub const PAGE_TRACE_WIDTH: usize = TRACE_WIDTH + 2;
+
+/// Columns of one scatter row: G_t, V(s_t), truncated (0 or 1), episode number.
+pub const SCATTER_WIDTH: usize = 4;
+/// At most this many evenly spaced steps of an episode go to the scatter, so
+/// its points span many episodes rather than a few 500-step ones.
+pub const SCATTER_STEPS: usize = 100;
+/// The scatter rows of at most this many episodes wait for [`Feed::take_finished`].
+pub const SCATTER_EPISODES: usize = 256;
+
+/// The episodes finished since the last [`Feed::take_finished`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Finished {
+    /// The number of the first of them, counted over the run as `metrics.episodes` counts.
+    pub first_episode: u64,
+    /// The global step after the last update.
+    pub global_step: u64,
+    /// Each episode's undiscounted return.
+    pub rewards: Vec<f64>,
+    /// `mean_reward` as it stood after each of them.
+    pub mean100: Vec<f64>,
+    /// Rows of [`SCATTER_WIDTH`] (see [`scatter_rows`]) for the most recent of
+    /// them, up to [`SCATTER_EPISODES`] (and up to the trainer's
+    /// [`KEPT_EPISODES`] of one update), in the order they finished.
+    pub scatter: Vec<f32>,
+}
+
+/// What the page is shown of one trainer, fed after each of its rollouts.
+#[derive(Clone, Debug)]
+pub struct Feed {
+    gamma: f64,
+    /// Env 0's steps in the last update, [`PAGE_TRACE_WIDTH`] per row.
+    page_trace: Vec<f32>,
+    /// Env 0's episode number and return, counted since this feed began.
+    env0_episode: u64,
+    env0_return: f32,
+    /// How many episodes of the run [`Feed::take_finished`] has handed over.
+    taken: u64,
+    /// Each waiting episode's scatter rows, oldest first.
+    scatter: VecDeque<Vec<f32>>,
+    /// The episodes [`Feed::take_episodes`] hands over, oldest first.
+    episodes: VecDeque<FinishedEpisode>,
+    kept_episodes: usize,
+}
+
+impl Feed {
+    /// A feed that starts at the trainer's present state; episodes finished
+    /// before it and not yet taken from the trainer go to [`Feed::take_episodes`].
+    pub fn new(trainer: &mut Trainer) -> Feed {
+        let workers = trainer.config().a3c_workers.max(1);
+        let mut feed = Feed {
+            gamma: trainer.config().gamma,
+            page_trace: Vec::new(),
+            env0_episode: 1,
+            env0_return: 0.0,
+            taken: trainer.metrics().episodes,
+            scatter: VecDeque::new(),
+            episodes: VecDeque::new(),
+            kept_episodes: KEPT_EPISODES * workers,
+        };
+        feed.keep(trainer.take_episodes());
+        feed
+    }
+
+    /// Reads what update number `update` (0-based) collected.
+    pub fn record_rollout(&mut self, trainer: &mut Trainer, update: u64) {
+        self.page_trace.clear();
+        // A3C's simulated workers collect in turn, worker 0 (whose env 0 is
+        // the one shown) on every `a3c_workers`-th update.
+        let workers = trainer.config().a3c_workers as u64;
+        if workers == 0 || update % workers == 0 {
+            self.record_trace(trainer.env0_trace());
+        }
+        let finished = trainer.take_episodes();
+        // The trainer keeps the last episodes of the rollout, which are the
+        // last ones counted.
+        let first = (trainer.metrics().episodes + 1).saturating_sub(finished.len() as u64);
+        for (k, ep) in finished.iter().enumerate() {
+            if self.scatter.len() == SCATTER_EPISODES {
+                self.scatter.pop_front();
+            }
+            self.scatter.push_back(scatter_rows(ep, self.gamma, first + k as u64));
+        }
+        self.keep(finished);
+    }
+
+    /// An update that took no env steps (a batch given by hand).
+    pub fn record_batch_update(&mut self) {
+        self.page_trace.clear();
+    }
+
+    fn record_trace(&mut self, trace: &[f32]) {
+        for step in trace.chunks(TRACE_WIDTH) {
+            self.env0_return += REWARD;
+            self.page_trace.extend_from_slice(step);
+            self.page_trace.extend([self.env0_episode as f32, self.env0_return]);
+            if step[TRACE_FLAG] != 0.0 {
+                self.env0_episode += 1;
+                self.env0_return = 0.0;
+            }
+        }
+    }
+
+    fn keep(&mut self, finished: Vec<FinishedEpisode>) {
+        self.episodes.extend(finished);
+        let extra = self.episodes.len().saturating_sub(self.kept_episodes);
+        self.episodes.drain(..extra);
+    }
+
+    /// Env 0 over the last update: a row of [`page_trace_columns`] per step
+    /// it took (none when the update collected in other envs, or none).
+    pub fn page_trace(&self) -> &[f32] {
+        &self.page_trace
+    }
+
+    /// Every episode finished since the last call (since the feed began, at first).
+    pub fn take_finished(&mut self, trainer: &Trainer) -> Finished {
+        let all = trainer.episode_rewards();
+        let first = (self.taken as usize).min(all.len());
+        self.taken = all.len() as u64;
+        Finished {
+            first_episode: first as u64 + 1,
+            global_step: trainer.metrics().global_step,
+            rewards: all[first..].iter().map(|&r| r as f64).collect(),
+            mean100: mean_rewards_since(all, first),
+            scatter: self.scatter.drain(..).flatten().collect(),
+        }
+    }
+
+    /// The episodes finished since the last call, in the order they
+    /// finished, with every step's value and reward: at most the last
+    /// [`KEPT_EPISODES`] per collecting worker.
+    pub fn take_episodes(&mut self) -> Vec<FinishedEpisode> {
+        self.episodes.drain(..).collect()
+    }
+}
+
+/// Rows [G_t, V(s_t), truncated, `number`] of one episode, with
+/// G_t = r_t + γ·G_{t+1} and G = 0 after the last step: the discounted
+/// return actually obtained, censored when the time limit cut the episode.
+/// At most [`SCATTER_STEPS`] evenly spaced steps, always the last one: every
+/// `ceil(len / SCATTER_STEPS)`-th counting back from it, in time order.
+pub fn scatter_rows(ep: &FinishedEpisode, gamma: f64, number: u64) -> Vec<f32> {
+    let len = ep.rewards.len().min(ep.values.len());
+    let mut returns = vec![0.0; len];
+    let mut g = 0.0;
+    for t in (0..len).rev() {
+        g = ep.rewards[t] as f64 + gamma * g;
+        returns[t] = g;
+    }
+    let stride = len.div_ceil(SCATTER_STEPS).max(1);
+    let first = len.saturating_sub(1) % stride;
+    let truncated = if ep.truncated { 1.0 } else { 0.0 };
+    (first..len).step_by(stride).flat_map(|t| [returns[t] as f32, ep.values[t], truncated, number as f32]).collect()
+}
