@@ -242,7 +242,7 @@ fn check_config_never_throws() {
     let errors_of = |v: JsValue| {
         let checked = check_config(v);
         let errors = get(&checked, "errors");
-        let keys: Vec<String> = Object::keys(errors.unchecked_ref()).iter().map(|k| k.as_string().unwrap()).collect();
+        let keys: Vec<String> = Object::keys(errors.unchecked_ref::<Object>()).iter().map(|k| k.as_string().unwrap()).collect();
         assert_eq!(get(&checked, "config").is_null(), !keys.is_empty());
         (keys, errors, get(&checked, "config"))
     };
