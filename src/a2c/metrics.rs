@@ -171,13 +171,17 @@ fn mean(xs: impl Iterator<Item = f64>, n: usize) -> Option<f64> {
     (n > 0).then(|| xs.sum::<f64>() / n as f64)
 }
 
-/// The layers of a network in parameter order: a layer's weight and bias
+/// The layer a parameter belongs to: a layer's weight and bias
 /// (`actor.0.weight`, `actor.0.bias`) share the name before their last dot.
+pub fn layer_of(param: &str) -> &str {
+    param.rsplit_once('.').map_or(param, |(layer, _)| layer)
+}
+
+/// The layers of a network, in parameter order.
 pub fn layer_names(params: &Params) -> Vec<String> {
     let mut layers: Vec<String> = Vec::new();
     for id in params.ids() {
-        let name = params.name(id);
-        let layer = name.rsplit_once('.').map_or(name, |(l, _)| l);
+        let layer = layer_of(params.name(id));
         if layers.last().is_none_or(|l| l != layer) {
             layers.push(layer.to_string());
         }
