@@ -1,7 +1,11 @@
 //! The A2C learner: its validated configuration and the advantage estimate.
+pub mod check;
 pub mod config;
+pub mod csv;
+pub mod feed;
 pub mod gae;
 mod loss;
 pub mod metrics;
 pub mod rollout;
+pub mod run;
 pub mod trainer;
