@@ -349,8 +349,13 @@ impl Trainer {
         Float32Array::from(self.run.page_trace())
     }
 
-    /// Every episode finished since the last call (none is dropped):
-    /// `{first_episode, global_step, rewards, mean100, scatter}`; see `Finished`.
+    /// Every episode finished since the last call, none dropped:
+    /// `{first_episode, global_step, rewards: Float64Array, mean100:
+    /// Float64Array, scatter: Float32Array}`. `first_episode` is the first
+    /// one's number (as `metrics.episodes` counts); `rewards[k]` is episode
+    /// k's return and `mean100[k]` the 100-episode `mean_reward` after it;
+    /// `scatter` holds rows [G_t, V(s_t), truncated, episode] of the most
+    /// recent ones, at most 100 evenly spaced steps each, always the last.
     #[wasm_bindgen(js_name = takeFinished)]
     pub fn take_finished(&mut self) -> JsValue {
         let Finished { first_episode, global_step, rewards, mean100, scatter } = self.run.take_finished();

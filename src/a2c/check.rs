@@ -28,9 +28,9 @@ pub fn check_config(given: &Value) -> Checked {
     let mut errors = Vec::new();
     let mut base = Map::new();
     if let Some(preset) = settings.get(PRESET_KEY) {
-        let alone = Value::Object(Map::from_iter([(PRESET_KEY.to_string(), preset.clone())]));
-        match Config::from_json_value(&alone) {
-            Ok(_) => base = alone.as_object().cloned().unwrap_or_default(),
+        let alone = Map::from_iter([(PRESET_KEY.to_string(), preset.clone())]);
+        match Config::from_json_value(&Value::Object(alone.clone())) {
+            Ok(_) => base = alone,
             Err(e) => errors.push((PRESET_KEY.to_string(), e.0)),
         }
     }
