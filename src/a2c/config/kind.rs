@@ -138,40 +138,26 @@ pub(super) trait Setting: Sized {
     fn from_value(value: &Value) -> Option<Self>;
 }
 
-impl Setting for usize {
-    fn to_value(&self) -> Value {
-        Value::from(*self)
-    }
-    fn from_value(value: &Value) -> Option<Self> {
-        value.as_u64().and_then(|n| usize::try_from(n).ok())
-    }
+/// Numbers and booleans are themselves in JSON; `read` takes a checked value
+/// back to the Rust type.
+macro_rules! plain_settings {
+    ($($ty:ty => $read:expr,)*) => {$(
+        impl Setting for $ty {
+            fn to_value(&self) -> Value {
+                Value::from(*self)
+            }
+            fn from_value(value: &Value) -> Option<Self> {
+                $read(value)
+            }
+        }
+    )*};
 }
 
-impl Setting for u64 {
-    fn to_value(&self) -> Value {
-        Value::from(*self)
-    }
-    fn from_value(value: &Value) -> Option<Self> {
-        value.as_u64()
-    }
-}
-
-impl Setting for f64 {
-    fn to_value(&self) -> Value {
-        Value::from(*self)
-    }
-    fn from_value(value: &Value) -> Option<Self> {
-        value.as_f64()
-    }
-}
-
-impl Setting for bool {
-    fn to_value(&self) -> Value {
-        Value::from(*self)
-    }
-    fn from_value(value: &Value) -> Option<Self> {
-        value.as_bool()
-    }
+plain_settings! {
+    usize => |v: &Value| v.as_u64().and_then(|n| usize::try_from(n).ok()),
+    u64 => Value::as_u64,
+    f64 => Value::as_f64,
+    bool => Value::as_bool,
 }
 
 /// `null` is off.

@@ -6,9 +6,9 @@
 //! after that rounding too.
 use serde_json::{Map, Value};
 
-use super::fields::{Config, Field, NetworkConfig, Table};
+use super::fields::{Config, NetworkConfig, Table};
 use super::presets::{unknown_preset, PRESET_KEY};
-use super::suggest::nearest;
+use super::suggest::suggestion;
 use crate::error::{Error, Result};
 
 /// n_envs × n_steps transitions are one batch; beyond this the activations of
@@ -102,7 +102,8 @@ fn from_json_value<T: Settings>(value: &Value) -> Result<T> {
         .iter()
         .filter(|(key, _)| Some(key.as_str()) != T::BASE_KEY)
     {
-        let field = field_of::<T>(key).ok_or_else(|| T::unknown_key(key))?;
+        let field = T::FIELDS.iter().find(|f| f.name == key);
+        let field = field.ok_or_else(|| T::unknown_key(key))?;
         let checked = field.kind.check(field.name, value)?;
         settings.set(field.name, &checked).ok_or_else(|| {
             Error::new(format!("{}: {} cannot hold {checked}", T::WHAT, field.name))
@@ -128,15 +129,11 @@ fn validate<T: Settings>(settings: &T) -> Result<()> {
     settings.check_together()
 }
 
-fn field_of<T: Table>(key: &str) -> Option<&'static Field> {
-    T::FIELDS.iter().find(|f| f.name == key)
-}
-
 fn unknown_key<'a>(key: &str, valid: impl Iterator<Item = &'a str> + Clone, what: &str) -> Error {
-    let hint = match nearest(key, valid.clone()) {
-        Some(name) => format!("; did you mean \"{name}\"?"),
-        None => format!("; valid keys: {}", valid.collect::<Vec<_>>().join(", ")),
-    };
+    let mut hint = suggestion(key, valid.clone());
+    if hint.is_empty() {
+        hint = format!("; valid keys: {}", valid.collect::<Vec<_>>().join(", "));
+    }
     Error::new(format!(
         "unknown{what} config key {}{hint}",
         Value::from(key)

@@ -12,7 +12,7 @@ pub(super) fn suggestion<'a>(typed: &str, valid: impl Iterator<Item = &'a str>) 
 /// command line writes `gae-lambda`, JS habits give `gaeLambda`); a name that
 /// contains what was typed wins (`lambda` → `gae_lambda`), otherwise the
 /// nearest by edit distance, if that distance is small for the name's length.
-pub(super) fn nearest<'a>(typed: &str, valid: impl Iterator<Item = &'a str>) -> Option<&'a str> {
+fn nearest<'a>(typed: &str, valid: impl Iterator<Item = &'a str>) -> Option<&'a str> {
     let typed = typed.to_lowercase().replace('-', "_");
     let mut containing = None;
     let mut closest: Option<(usize, &str)> = None;
