@@ -196,6 +196,14 @@ fn gather_exact() {
     let (v, g) = exact(&[m(2, 2, &[1.0, 2.0, 3.0, 4.0])], |g, x| g.gather(x[0], &[1, 0]));
     assert_eq!(v.as_slice(), &[2.0, 3.0]);
     assert_eq!(g[0].as_slice(), &[0.0, 1.0, 1.0, 0.0]);
+    // Two gathers on one tape each keep their own indices: x[1, 0] − x[0, 0] and x[0, 1] − x[1, 1].
+    let (v, g) = exact(&[m(2, 2, &[1.0, 2.0, 3.0, 4.0])], |g, x| {
+        let first = g.gather(x[0], &[1, 0]);
+        let second = g.gather(x[0], &[0, 1]);
+        g.sub(first, second)
+    });
+    assert_eq!(v.as_slice(), &[1.0, -1.0]);
+    assert_eq!(g[0].as_slice(), &[-1.0, 1.0, 1.0, -1.0]);
 }
 
 #[test]
@@ -218,6 +226,9 @@ fn elementwise_exact() {
     // a·b: d/da = b = 3, d/db = a = 5.
     let (v, g) = exact(&[m(1, 1, &[5.0]), m(1, 1, &[3.0])], |g, x| g.mul(x[0], x[1]));
     assert_eq!((v[0], g[0][0], g[1][0]), (15.0, 3.0, 5.0));
+    // x·x, one node as both inputs: the two halves add up to 2x = 10.
+    let (v, g) = exact(&[m(1, 1, &[5.0])], |g, x| g.mul(x[0], x[0]));
+    assert_eq!((v[0], g[0][0]), (25.0, 10.0));
     // x² at 3: 9, derivative 2x = 6.
     let (v, g) = exact(&[m(1, 1, &[3.0])], |g, x| g.square(x[0]));
     assert_eq!((v[0], g[0][0]), (9.0, 6.0));
