@@ -1,6 +1,6 @@
 // make bench-web: the playground's targets in headless Chromium, preset
 // "fast" at max speed. Prints numbers; asserts nothing (timing depends on the
-// machine). Targets (issue 4 §5): 100-episode mean ≥ 475 within 3 s of
+// machine). The targets: 100-episode mean ≥ 475 within 3 s of
 // pressing Train, no main-thread task over 50 ms during a 20 s run, ≥ 55
 // frames per second while training, the built site ≤ 300 KB gzipped.
 

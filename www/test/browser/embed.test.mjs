@@ -1,6 +1,6 @@
-// Embedding, sharing and saving (issue 6), in headless Chromium against the
-// built site (www/dist): the lesson page, the strict CSP, links that replay a
-// run, attribute errors, export and import.
+// Embedding, sharing and saving, in headless Chromium against the built
+// site (www/dist): the lesson page, the strict CSP, links that replay a run,
+// attribute errors, export and import.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -289,13 +289,8 @@ test('metrics CSV: a header of metric names and one row per update', TIMEOUT, as
   await page.close();
 });
 
-test('a saved run resumes exactly where it was saved', TIMEOUT, async (t) => {
+test('a saved run resumes exactly where it was saved', TIMEOUT, async () => {
   const { page } = await open(server.url);
-  if (!(await stateOf(page)).canCheckpoint) {
-    t.skip('the wasm package has no Trainer.checkpoint / Trainer.fromCheckpoint yet');
-    await page.close();
-    return;
-  }
   await stepN(page, 20);
   const saved = await page.evaluate(() => document.querySelector('a2c-playground').exportRun());
   const straight = await stepN(page, 10);

@@ -1,6 +1,6 @@
-// The tutorial's diagnostics, failure modes and A3C comparison on the page
-// (issue 5), and playing with the policy (issue 6 §3), in headless Chromium
-// against the built site (www/dist).
+// The tutorial's diagnostics, failure modes and A3C comparison on the page,
+// and playing with the policy, in headless Chromium against the built site
+// (www/dist).
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -68,14 +68,10 @@ test('diagnostics: explained variance, grad_cosine, per-layer gradient norms and
   await page.close();
 });
 
-test('a failure-mode preset explains itself, and "apply the remedy" trains the remedy', TIMEOUT, async (t) => {
+test('a failure-mode preset explains itself, and "apply the remedy" trains the remedy', TIMEOUT, async () => {
   const { page } = await open();
   let state = await stateOf(page);
-  if (!state.notes.includes('entropy-collapse')) {
-    t.skip('the wasm package has no presetNotes() yet');
-    await page.close();
-    return;
-  }
+  assert.ok(state.notes.includes('entropy-collapse'), `notes: ${state.notes}`);
   await page.locator('a2c-playground select[data-ref="preset"]').selectOption('entropy-collapse');
   state = await until(page, (s) => s.note !== null, 5_000, 'expected the preset note');
   for (const ref of ['noteSymptom', 'noteCause', 'noteRemedy']) assert.ok((await shadowText(page, ref)).length > 20, ref);
