@@ -6,9 +6,6 @@
 
 import { TRACE, TRACE_WIDTH, FLAG_TERMINATED, FLAG_TRUNCATED } from './lib/protocol.js';
 
-// CartPole-v1's time limit. Counted here, since a poke's setState restarts
-// the env's own count.
-export const MAX_STEPS = 500;
 // How hard a poke pushes the pole, in rad/s added to theta_dot: about what a
 // pushed cart gives it in a few steps, enough to see the agent catch it.
 export const POKE_THETA_DOT = 0.6;
@@ -19,10 +16,13 @@ export class PolicyPlayer {
   // env, agentEnv: CartPoles ({reset, step, state, setState}); agentEnv replays
   // your start state with the agent in charge, for the score to beat.
   // forward(obs: Float32Array(4)) → {probs, values}; random() → [0, 1).
-  constructor({ env, agentEnv, forward, random = Math.random }) {
+  // maxSteps: CartPole-v1's time limit (the trainer's maxEpisodeSteps()),
+  // counted here, since a poke's setState restarts the env's own count.
+  constructor({ env, agentEnv, forward, maxSteps, random = Math.random }) {
     this.env = env;
     this.agentEnv = agentEnv;
     this.forward = forward;
+    this.maxSteps = maxSteps;
     this.random = random;
     this.mode = null;
     this.greedy = true;
@@ -63,7 +63,7 @@ export class PolicyPlayer {
     this.steps += 1;
     this.ret += result.reward;
     const fell = result.terminated;
-    const flag = fell ? FLAG_TERMINATED : result.truncated || this.steps >= MAX_STEPS ? FLAG_TRUNCATED : 0;
+    const flag = fell ? FLAG_TERMINATED : result.truncated || this.steps >= this.maxSteps ? FLAG_TRUNCATED : 0;
     const row = new Float32Array(TRACE_WIDTH);
     row.set(s.subarray(0, 4), TRACE.x);
     row[TRACE.p_left] = probs[0];
@@ -105,7 +105,7 @@ export class PolicyPlayer {
     this.agentEnv.setState(state);
     let obs = Float32Array.from(state);
     let ret = 0;
-    for (let t = 0; t < MAX_STEPS; t++) {
+    for (let t = 0; t < this.maxSteps; t++) {
       const { probs } = this.forward(obs);
       const result = this.agentEnv.step(probs[1] > probs[0] ? 1 : 0);
       ret += result.reward;

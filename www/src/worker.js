@@ -1,48 +1,15 @@
 // The training worker: owns the wasm Trainer, so the page's main thread only
-// draws. It answers at most one 'pull' (sent once per animation frame) with
-// one 'batch' of everything new, so messages never outnumber frames.
-//
-// Messages in (from the element):
-//   {type: 'reset', config, then, compare}   new Trainer with this config (rejected
-//                                      if invalid); then: 'play' | 'step' | null;
-//                                      compare: a3c_workers of a second run trained
-//                                      beside it at equal env steps (null: none)
-//   {type: 'play'} | {type: 'pause'} | {type: 'step'}   (step = pause + one update)
-//   {type: 'speed', speed}             "1" | "10" | "100" | "max"
-//   {type: 'suspend', on}              the element is off screen or its tab hidden:
-//                                      nothing runs, whatever play state
-//   {type: 'pull'}                     the page is ready for the next batch
-//   {type: 'validate', id, config}     check form values without touching the run
-//   {type: 'randomSeed'}
-//   {type: 'policy', mode, greedy}     mode "watch" | "play" runs the policy in real
-//                                      time with no learning; null goes back
-//   {type: 'key', action}              0 | 1 | null: the arrow key held in "play"
-//   {type: 'poke', direction}          ±1: push the pole (watch or play)
-//   {type: 'call', id, method, arg}    a request answered by a 'reply': exportWeights,
-//                                      importWeights(text), exportRun, importRun(text),
-//                                      metricsCsv, forward(obs), validate(config)
-// Messages out:
-//   {type: 'loaded', fields, presets, notes, canCheckpoint}
-//   {type: 'reset', config, metrics, compare}   a fresh run is in place (config =
-//                                      trainer.config(); compare: the second run's, or null)
-//   {type: 'rejected', message}        a reset's config was invalid; the old run is untouched
-//   {type: 'running', running}         play state changed
-//   {type: 'validated', id, errors, config}   errors: {field | "": message}
-//   {type: 'seed', seed}
-//   {type: 'batch', ...}               see lib/batch.js
-//   {type: 'policy', mode, greedy, ended}   policy mode changed or one of its episodes ended
-//   {type: 'reply', id, ok, value | message}
-//   {type: 'error', message}           wasm failed to load or trapped; training stopped
+// draws. It hosts the trainer and passes on what the trainer computes; the
+// messages it takes and sends are listed in lib/protocol.js. It answers at
+// most one 'pull' (sent once per animation frame) with one 'batch' of
+// everything new, so messages never outnumber frames.
 
 import init, * as wasm from '../pkg/a2c_playground.js';
 import { Batcher } from './lib/batch.js';
 import { Pacer } from './lib/pace.js';
-import { scatterRows, episodeRewards } from './lib/returns.js';
-import { RollingMean } from './lib/stats.js';
-import { MetricsLog } from './lib/csv.js';
-import { fieldNamedIn, normalizeField } from './lib/fields.js';
-import { speedRate, KNOWN_PRESETS, TRACE_WIDTH, TRACE_FROM_TRAINER, TRACE } from './lib/protocol.js';
+import { normalizeField } from './lib/fields.js';
 import { normalizeNote } from './lib/notes.js';
+import { CALL, REPLY, METRIC_COLUMNS, TRACE_COLUMNS, speedRate } from './lib/protocol.js';
 import { PolicyPlayer } from './policy.js';
 
 // Fetched as bytes and instantiated from them, so a server that sends .wasm
@@ -57,10 +24,8 @@ const SPS_WINDOW_MS = 250;
 const POLICY_RATE = speedRate('1');
 
 const batcher = new Batcher();
-const log = new MetricsLog();
 let main = null;
 let companion = null;
-let fieldNames = [];
 let running = false;
 let suspended = false;
 let pullPending = false;
@@ -70,23 +35,27 @@ let policy = null;
 const policyPacer = new Pacer(POLICY_RATE);
 let policyTimer = null;
 
-// One trainer and what the worker tracks about it between updates.
-function track(trainer) {
+// One trainer and what the worker measures of it between updates.
+function host(trainer) {
   const config = trainer.config();
-  const metrics = trainer.metrics();
-  const mean100 = new RollingMean(100);
-  for (const r of trainer.episodeRewards().subarray(-100)) mean100.push(r);
+  const names = trainer.metricNames();
   return {
     trainer,
     config,
-    metrics,
-    mean100,
-    episodesSeen: metrics.episodes,
-    env0Episode: 1,
-    env0Return: 0,
+    names,
+    // Where each chart column is in metricsArray(); sps is measured here.
+    columns: METRIC_COLUMNS.map((name) => names.indexOf(name)),
+    row: new Float64Array(METRIC_COLUMNS.length),
+    stepAt: names.indexOf('global_step'),
+    globalStep: trainer.metricsArray()[names.indexOf('global_step')],
     // NaN until a whole window has been measured: a gap, not a false zero.
-    sps: { t: 0, steps: metrics.global_step, value: NaN },
+    sps: { t: 0, steps: 0, value: NaN },
   };
+}
+
+// What reset and importRun answer (lib/protocol.js).
+function described(run) {
+  return run && { config: run.config, names: run.names, metrics: run.trainer.metricsArray() };
 }
 
 // A zero-delay wake-up that, unlike setTimeout(0), is not clamped to 4 ms.
@@ -103,7 +72,9 @@ self.onmessage = (event) => {
 
 function handleOrReport(message) {
   try {
-    handle(message);
+    if (message.type === CALL) answer(message);
+    else if (Object.hasOwn(notices, message.type)) notices[message.type](message);
+    else post({ type: 'error', message: `worker: unknown message type "${message.type}"` });
   } catch (error) {
     fail(`The worker could not handle "${message.type}"`, error);
   }
@@ -117,8 +88,11 @@ function fail(prefix, error) {
   running = false;
   clearTimeout(timer);
   stopPolicy();
-  const detail = error && error.message ? error.message : String(error);
-  post({ type: 'error', message: `${prefix}: ${detail}` });
+  post({ type: 'error', message: `${prefix}: ${messageOf(error)}` });
+}
+
+function messageOf(error) {
+  return error && error.message ? error.message : String(error);
 }
 
 async function load() {
@@ -129,21 +103,15 @@ async function load() {
     const response = await fetch(WASM_URL);
     if (!response.ok) throw new Error(`${WASM_URL.pathname} answered HTTP ${response.status}`);
     await init({ module_or_path: await response.arrayBuffer() });
-    const fields = wasm.configFields().map(normalizeField);
-    fieldNames = fields.map((f) => f.name);
-    const notes = typeof wasm.presetNotes === 'function' ? wasm.presetNotes().map(normalizeNote) : [];
-    const names = [...new Set([...KNOWN_PRESETS, ...notes.flatMap((n) => [n.name, n.remedy_preset]).filter(Boolean)])];
-    const presets = {};
-    // A name this build of the trainer does not know is left out of the menu.
-    for (const name of names) {
-      try {
-        presets[name] = wasm.presetConfig(name);
-      } catch {
-        continue;
-      }
-    }
-    const canCheckpoint = typeof wasm.Trainer.fromCheckpoint === 'function' && typeof wasm.Trainer.prototype.checkpoint === 'function';
-    post({ type: 'loaded', fields, presets, notes, canCheckpoint });
+    const columns = wasm.traceColumns().join(',');
+    if (columns !== TRACE_COLUMNS.join(',')) throw new Error(`the trainer's trace columns (${columns}) are not the page's (${TRACE_COLUMNS.join(',')})`);
+    post({
+      type: 'loaded',
+      fields: wasm.configFields().map(normalizeField),
+      presets: Object.fromEntries(wasm.presetNames().map((name) => [name, wasm.presetConfig(name)])),
+      notes: wasm.presetNotes().map(normalizeNote),
+      presetsVersion: wasm.presetsVersion(),
+    });
   } catch (error) {
     fail('The training code (WebAssembly) could not be loaded', explainLoadError(error));
     return;
@@ -161,84 +129,57 @@ function explainLoadError(error) {
   return error;
 }
 
-function handle(message) {
-  switch (message.type) {
-    case 'reset':
-      if (reset(message.config, message.compare) && message.then) handle({ type: message.then });
-      break;
-    case 'play':
-      stopPolicy();
-      setRunning(main !== null);
-      break;
-    case 'pause':
-      setRunning(false);
-      break;
-    case 'step':
-      stopPolicy();
-      setRunning(false);
-      if (main) guarded(runUpdate);
-      flush();
-      break;
-    case 'speed':
-      pacer = new Pacer(speedRate(message.speed));
-      pacer.restart(performance.now());
-      schedule();
-      break;
-    case 'suspend':
-      suspended = message.on;
-      if (!suspended) restartClocks();
-      schedule();
-      schedulePolicy();
-      break;
-    case 'pull':
-      pullPending = true;
-      flush();
-      break;
-    case 'validate':
-      post({ type: 'validated', id: message.id, ...validate(message.config) });
-      break;
-    case 'randomSeed':
-      post({ type: 'seed', seed: wasm.randomSeed() });
-      break;
-    case 'policy':
-      if (message.mode === null) stopPolicy();
-      else startPolicy(message.mode, message.greedy);
-      break;
-    case 'key':
-      policy?.setKey(message.action);
-      break;
-    case 'poke':
-      if (policy?.mode) policy.poke(message.direction);
-      break;
-    case 'call':
-      answer(message);
-      break;
-    default:
-      post({ type: 'error', message: `worker: unknown message type "${message.type}"` });
+// --- requests ----------------------------------------------------------------
+
+function answer({ id, method, arg }) {
+  try {
+    if (!Object.hasOwn(requests, method)) throw new Error(`unknown request "${method}"`);
+    post({ type: REPLY, id, ok: true, value: requests[method](arg) });
+  } catch (error) {
+    if (error instanceof WebAssembly.RuntimeError) fail(`The trainer crashed in ${method}`, error);
+    post({ type: REPLY, id, ok: false, message: messageOf(error) });
   }
 }
 
-// Errors per field: each field is checked alone on its preset (so every
-// wrong field is reported at once), then the whole config for rules that
-// tie fields together.
-function validate(config) {
-  const errors = {};
-  const base = config.preset === undefined ? {} : { preset: config.preset };
-  for (const name of Object.keys(config)) {
-    if (name === 'preset') continue;
-    try {
-      wasm.validateConfig({ ...base, [name]: config[name] });
-    } catch (error) {
-      errors[name] = error.message;
-    }
-  }
-  if (Object.keys(errors).length > 0) return { errors, config: null };
-  try {
-    return { errors, config: wasm.validateConfig(config) };
-  } catch (error) {
-    errors[fieldNamedIn(error.message, fieldNames) ?? ''] = error.message;
-    return { errors, config: null };
-  }
+const requests = {
+  reset: ({ config, compare }) => startRun(config, compare),
+  importRun: (text) => {
+    // All or nothing: a file that does not load leaves the run as it was.
+    replaceRun(wasm.Trainer.fromCheckpoint(fileText(text, 'run')), null);
+    return { ...described(main), compare: null };
+  },
+  step: () => {
+    need('step');
+    stopPolicy();
+    setRunning(false);
+    if (!guarded(runUpdate)) throw new Error('step: the trainer crashed');
+    flush();
+  },
+  play: () => {
+    need('play');
+    stopPolicy();
+    setRunning(true);
+  },
+  validate: (config) => wasm.checkConfig(config),
+  randomSeed: () => wasm.randomSeed(),
+  forward: (obs) => need('forward').trainer.forward(obs),
+  exportWeights: () => need('exportWeights').trainer.weights(),
+  importWeights: (text) => {
+    // All or nothing, as importRun.
+    need('importWeights').trainer.loadWeights(fileText(text, 'weights'));
+  },
+  exportRun: () => need('exportRun').trainer.checkpoint(),
+  metricsCsv: () => need('metricsCsv').trainer.metricsCsv(),
+};
+
+function need(method) {
+  if (!main) throw new Error(`${method}: there is no run yet`);
+  return main;
+}
+
+function fileText(arg, what) {
+  if (typeof arg !== 'string') throw new Error(`${what}: expected the text of a JSON file`);
+  return arg;
 }
 
 // The second run of a comparison: the same settings as A3C with `workers`
@@ -247,8 +188,8 @@ function companionConfig(config, workers) {
   return { ...config, a3c_workers: (config.a3c_workers ?? 0) > 0 ? 0 : workers };
 }
 
-// Returns whether the new run is in place.
-function reset(config, compare = null) {
+// A new run with this config (an invalid one throws, and the old run stays).
+function startRun(config, compare) {
   let fresh;
   let second = null;
   try {
@@ -257,11 +198,10 @@ function reset(config, compare = null) {
   } catch (error) {
     fresh?.free();
     if (error instanceof WebAssembly.RuntimeError) fail('The trainer crashed while starting', error);
-    else post({ type: 'rejected', message: error.message });
-    return false;
+    throw error;
   }
   replaceRun(fresh, second);
-  return true;
+  return { ...described(main), compare: described(companion) };
 }
 
 function replaceRun(trainer, second) {
@@ -273,12 +213,12 @@ function replaceRun(trainer, second) {
   policy = null;
   main?.trainer.free();
   companion?.trainer.free();
-  main = track(trainer);
-  companion = second && track(second);
+  main = host(trainer);
+  companion = second && host(second);
   batcher.clear();
-  log.clear();
-  post({ type: 'reset', config: main.config, metrics: main.metrics, compare: companion && companion.config });
 }
+
+// --- training ----------------------------------------------------------------
 
 function setRunning(on) {
   if (on === running) return;
@@ -294,7 +234,7 @@ function restartClocks() {
   const now = performance.now();
   pacer.restart(now);
   policyPacer.restart(now);
-  if (main) main.sps = { t: now, steps: main.metrics.global_step, value: NaN };
+  if (main) main.sps = { t: now, steps: main.globalStep, value: NaN };
 }
 
 function schedule() {
@@ -334,50 +274,28 @@ function guarded(fn) {
 // One update of the main run, and of the compared run until it has caught up
 // in env steps, so both curves stand at equal env steps.
 function runUpdate() {
-  const metrics = main.trainer.update();
-  main.metrics = metrics;
-  recordTrace(main, main.trainer.env0Trace());
-  recordEpisodes(main, (step, reward, mean) => batcher.addEpisode(step, reward, mean), true);
-  batcher.addMetrics(metrics, measureSps(main));
-  log.push(metrics);
-  while (companion && companion.metrics.global_step < metrics.global_step) {
-    companion.metrics = companion.trainer.update();
-    recordEpisodes(companion, (step, reward, mean) => batcher.addCompareEpisode(step, reward, mean), false);
-    batcher.addCompareMetrics(companion.metrics);
+  const latest = update(main);
+  batcher.addTrace(main.trainer.pageTrace());
+  batcher.addEpisodes(main.trainer.takeFinished());
+  batcher.addMetrics(main.globalStep, chartRow(main, latest), latest, measureSps(main));
+  while (companion && companion.globalStep < main.globalStep) {
+    const compareLatest = update(companion);
+    batcher.addCompare(companion.trainer.takeFinished(), compareLatest);
   }
 }
 
-function recordTrace(run, trace) {
-  const steps = trace.length / TRACE_FROM_TRAINER;
-  const rows = new Float32Array(steps * TRACE_WIDTH);
-  for (let t = 0; t < steps; t++) {
-    rows.set(trace.subarray(t * TRACE_FROM_TRAINER, (t + 1) * TRACE_FROM_TRAINER), t * TRACE_WIDTH);
-    // CartPole pays 1 for every step, the last one included.
-    run.env0Return += 1;
-    rows[t * TRACE_WIDTH + TRACE.episode] = run.env0Episode;
-    rows[t * TRACE_WIDTH + TRACE.ret] = run.env0Return;
-    if (trace[t * TRACE_FROM_TRAINER + TRACE.flag] !== 0) {
-      run.env0Episode += 1;
-      run.env0Return = 0;
-    }
-  }
-  batcher.addTrace(rows);
+// One update; returns its metricsArray().
+function update(run) {
+  run.trainer.update();
+  const latest = run.trainer.metricsArray();
+  run.globalStep = latest[run.stepAt];
+  return latest;
 }
 
-// New episodes' rewards go to add(step, reward, mean100); the main run's
-// also feed the value-vs-return scatter.
-function recordEpisodes(run, add, scatter) {
-  const { metrics, trainer } = run;
-  const taken = trainer.takeEpisodes();
-  const finished = metrics.episodes - run.episodesSeen;
-  if (finished <= 0) return;
-  let rewards = episodeRewards(taken);
-  // takeEpisodes keeps at most 64 episodes between calls; should more finish
-  // in one update, the rewards come from the full list instead.
-  if (rewards.length !== finished) rewards = Float64Array.from(trainer.episodeRewards().subarray(run.episodesSeen));
-  for (const reward of rewards) add(metrics.global_step, reward, run.mean100.push(reward));
-  if (scatter) batcher.addScatter(scatterRows(taken, run.config.gamma, metrics.episodes - taken.lengths.length + 1));
-  run.episodesSeen = metrics.episodes;
+function chartRow(run, latest) {
+  const { row, columns } = run;
+  for (let j = 0; j < columns.length; j++) row[j] = latest[columns[j]];
+  return row;
 }
 
 // Env steps per second of wall-clock training time; a single Step has none.
@@ -385,11 +303,10 @@ function measureSps(run) {
   if (!running) return NaN;
   const s = run.sps;
   const now = performance.now();
-  const step = run.metrics.global_step;
   if (now - s.t >= SPS_WINDOW_MS) {
-    s.value = ((step - s.steps) * 1000) / (now - s.t);
+    s.value = ((run.globalStep - s.steps) * 1000) / (now - s.t);
     s.t = now;
-    s.steps = step;
+    s.steps = run.globalStep;
   }
   return s.value;
 }
@@ -400,6 +317,35 @@ function flush() {
   const { message, transfer } = batcher.take();
   post(message, transfer);
 }
+
+// --- notices -----------------------------------------------------------------
+
+const notices = {
+  pause: () => setRunning(false),
+  speed: ({ speed }) => {
+    pacer = new Pacer(speedRate(speed));
+    pacer.restart(performance.now());
+    schedule();
+  },
+  suspend: ({ on }) => {
+    suspended = on;
+    if (!suspended) restartClocks();
+    schedule();
+    schedulePolicy();
+  },
+  pull: () => {
+    pullPending = true;
+    flush();
+  },
+  policy: ({ mode, greedy }) => {
+    if (mode === null) stopPolicy();
+    else startPolicy(mode, greedy);
+  },
+  key: ({ action }) => policy?.setKey(action),
+  poke: ({ direction }) => {
+    if (policy?.mode) policy.poke(direction);
+  },
+};
 
 // --- watch and play ----------------------------------------------------------
 
@@ -412,6 +358,7 @@ function startPolicy(mode, greedy) {
     env: new wasm.CartPole(seed),
     agentEnv: new wasm.CartPole(seed),
     forward: (obs) => main.trainer.forward(obs),
+    maxSteps: wasm.maxEpisodeSteps(),
   });
   policy.start(mode, greedy);
   policyPacer.restart(performance.now());
@@ -448,50 +395,6 @@ function policyTick() {
   }
   flush();
   schedulePolicy();
-}
-
-// --- requests ----------------------------------------------------------------
-
-function answer({ id, method, arg }) {
-  try {
-    const value = call(method, arg);
-    post({ type: 'reply', id, ok: true, value });
-  } catch (error) {
-    if (error instanceof WebAssembly.RuntimeError) fail(`The trainer crashed in ${method}`, error);
-    post({ type: 'reply', id, ok: false, message: error && error.message ? error.message : String(error) });
-  }
-}
-
-function call(method, arg) {
-  if (method === 'validate') return validate(arg);
-  if (!main) throw new Error(`${method}: there is no run yet`);
-  switch (method) {
-    case 'exportWeights':
-      return main.trainer.weights();
-    case 'importWeights':
-      // All or nothing: a file that does not fit leaves the run as it was.
-      main.trainer.loadWeights(text(arg, 'weights'));
-      return undefined;
-    case 'exportRun':
-      if (typeof main.trainer.checkpoint !== 'function') throw new Error('exportRun: this build of the trainer cannot save checkpoints');
-      return main.trainer.checkpoint();
-    case 'importRun': {
-      if (typeof wasm.Trainer.fromCheckpoint !== 'function') throw new Error('importRun: this build of the trainer cannot load checkpoints');
-      replaceRun(wasm.Trainer.fromCheckpoint(text(arg, 'run')), null);
-      return undefined;
-    }
-    case 'metricsCsv':
-      return log.toCsv();
-    case 'forward':
-      return main.trainer.forward(arg);
-    default:
-      throw new Error(`unknown request "${method}"`);
-  }
-}
-
-function text(arg, what) {
-  if (typeof arg !== 'string') throw new Error(`${what}: expected the text of a JSON file`);
-  return arg;
 }
 
 load();

@@ -76,17 +76,6 @@ test('columnsCopy returns fresh arrays and clear empties the series', () => {
   assert.equal(s.columnsCopy()[0].length, 0);
 });
 
-test('pushColumns is the same as pushing row by row', () => {
-  const a = new MinMaxSeries(2, 8);
-  const b = new MinMaxSeries(2, 8);
-  const xs = Float64Array.from({ length: 50 }, (_, i) => i);
-  const y0 = xs.map((v) => Math.cos(v));
-  const y1 = xs.map((v) => v % 5);
-  a.pushColumns(xs, [y0, y1]);
-  for (let i = 0; i < 50; i++) b.push(xs[i], [y0[i], y1[i]]);
-  assert.deepEqual(a.columnsCopy(), b.columnsCopy());
-});
-
 test('bad sizes are rejected with the argument named', () => {
   assert.throws(() => new MinMaxSeries(0), /columns/);
   assert.throws(() => new MinMaxSeries(1, 10), /capacity/);

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { parseFieldValue, fieldNamedIn, changedFields, formatFieldValue, normalizeField } from '../src/lib/fields.js';
+import { parseFieldValue, changedFields, formatFieldValue, normalizeField } from '../src/lib/fields.js';
 
 test('parses each field type and names the field on bad input', () => {
   assert.deepEqual(parseFieldValue({ name: 'n_envs', type: 'int' }, ' 8 '), { value: 8 });
@@ -12,16 +12,6 @@ test('parses each field type and names the field on bad input', () => {
   const choice = { name: 'optimizer', type: 'choice', choices: ['adam', 'rmsprop'] };
   assert.deepEqual(parseFieldValue(choice, 'rmsprop'), { value: 'rmsprop' });
   assert.match(parseFieldValue(choice, 'sgd').error, /optimizer must be one of "adam", "rmsprop"/);
-});
-
-test('finds the field a message is about, preferring the longest whole name', () => {
-  const names = ['gamma', 'gae_lambda', 'lr', 'n_steps', 'adam_eps', 'rmsprop_eps'];
-  assert.equal(fieldNamedIn('gae_lambda must be in [0, 1], got 2', names), 'gae_lambda');
-  assert.equal(fieldNamedIn('config: rmsprop_eps must be > 0', names), 'rmsprop_eps');
-  assert.equal(fieldNamedIn('n_steps × n_envs is too large', names), 'n_steps');
-  assert.equal(fieldNamedIn('something else went wrong', names), null);
-  // "lr" inside another word is not a mention of lr.
-  assert.equal(fieldNamedIn('already started', names), null);
 });
 
 test('lists changed fields; floats are doubles, compared exactly', () => {
@@ -39,7 +29,7 @@ test('a float shown in the form reads back as the same double', () => {
   assert.equal(formatFieldValue({ type: 'int' }, 8), '8');
 });
 
-test('field types spelled as JSON Schema map to the contract names', () => {
+test('field types spelled as JSON Schema map to the four short names', () => {
   assert.equal(normalizeField({ name: 'n_envs', type: 'integer' }).type, 'int');
   assert.equal(normalizeField({ name: 'lr', type: 'number' }).type, 'float');
   assert.equal(normalizeField({ name: 'x', type: 'boolean' }).type, 'bool');

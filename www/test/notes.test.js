@@ -2,11 +2,6 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { normalizeNote } from '../src/lib/notes.js';
 
-test('a flat note (the JS API contract) keeps its fields', () => {
-  const note = { name: 'entropy-collapse', title: 'Entropy collapse', symptom: 's', cause: 'c', remedy: 'r', remedy_preset: 'entropy-collapse-fixed' };
-  assert.deepEqual(normalizeNote(note), { ...note, summary: null });
-});
-
 test("a nested lesson: only the failure preset offers its remedy", () => {
   const lesson = { symptom: 's', cause: 'c', remedy: 'r', failure_preset: 'critic-too-slow', remedy_preset: 'critic-too-slow-fixed' };
   const failure = normalizeNote({ name: 'critic-too-slow', title: 'Critic too slow', summary: 'sum', lesson });

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { PolicyPlayer, MAX_STEPS, POKE_THETA_DOT } from '../src/policy.js';
+import { PolicyPlayer, POKE_THETA_DOT } from '../src/policy.js';
 import { TRACE, FLAG_TERMINATED, FLAG_TRUNCATED } from '../src/lib/protocol.js';
 
 // A toy pole: as in CartPole, pushing the cart right swings the pole left
@@ -17,11 +17,14 @@ class ToyPole {
   setState(s) { this.s = Array.from(s); }
 }
 
+// CartPole-v1's time limit, as the trainer's maxEpisodeSteps() gives it.
+const MAX_STEPS = 500;
+
 // Pushes the way the pole leans (which balances the toy), and says V = 7.
 const balancer = (obs) => ({ probs: obs[2] + 0.5 * obs[3] > 0 ? [0.2, 0.8] : [0.8, 0.2], values: [7] });
 
 test('watch: the greedy agent acts, each step is one trace row of s_t, π(s_t) and V(s_t)', () => {
-  const p = new PolicyPlayer({ env: new ToyPole(), agentEnv: new ToyPole(), forward: balancer });
+  const p = new PolicyPlayer({ env: new ToyPole(), agentEnv: new ToyPole(), forward: balancer, maxSteps: MAX_STEPS });
   p.start('watch', true);
   const { row, ended } = p.step();
   assert.equal(ended, null);
@@ -44,7 +47,7 @@ test('sampled: an action is drawn from π through random()', () => {
     const step = env.step.bind(env);
     const taken = [];
     env.step = (a) => { taken.push(a); return step(a); };
-    const p = new PolicyPlayer({ env, agentEnv: new ToyPole(), forward: () => ({ probs: [0.3, 0.7], values: [0] }), random: () => u });
+    const p = new PolicyPlayer({ env, agentEnv: new ToyPole(), forward: () => ({ probs: [0.3, 0.7], values: [0] }), maxSteps: MAX_STEPS, random: () => u });
     p.start('watch', false);
     p.step();
     return taken;
@@ -55,7 +58,7 @@ test('sampled: an action is drawn from π through random()', () => {
 
 test('play: the held key pushes, none held alternates, and the agent plays your start', () => {
   const env = new ToyPole();
-  const p = new PolicyPlayer({ env, agentEnv: new ToyPole(), forward: balancer });
+  const p = new PolicyPlayer({ env, agentEnv: new ToyPole(), forward: balancer, maxSteps: MAX_STEPS });
   p.start('play');
   p.setKey(1);
   let result;
@@ -74,7 +77,7 @@ test('play: the held key pushes, none held alternates, and the agent plays your 
 
 test('a poke changes theta_dot, and the next row starts from the poked state', () => {
   const env = new ToyPole();
-  const p = new PolicyPlayer({ env, agentEnv: new ToyPole(), forward: balancer });
+  const p = new PolicyPlayer({ env, agentEnv: new ToyPole(), forward: balancer, maxSteps: MAX_STEPS });
   p.start('watch');
   p.step();
   const before = env.s[3];

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { encodeRun, decodePairs } from '../src/lib/share.js';
+import { encodeRun, decodePairs, staleLink, DIFF_LINKS_PRESETS_VERSION } from '../src/lib/share.js';
 import { configFromPairs } from '../src/lib/attributes.js';
 
 const FIELDS = [
@@ -13,18 +13,30 @@ const FIELDS = [
 ];
 const PRESET = { gamma: 0.99, lr: 0.0007, actor_lr: null, normalize_advantage: true, optimizer: 'adam', seed: 42 };
 
-test('a link names the preset, the seed and only what differs from the preset', () => {
-  const text = encodeRun({ ...PRESET, seed: 3, lr: 0.001 }, 'seed', PRESET, FIELDS);
-  assert.equal(text, 'preset=seed&seed=3&lr=0.001');
-  assert.equal(encodeRun({ ...PRESET, actor_lr: 0.01 }, 'fast', { ...PRESET, actor_lr: 0.02 }, FIELDS, { compare: 4, none: null }),
-    'preset=fast&seed=42&actor_lr=0.01&compare=4');
-  assert.equal(encodeRun({ ...PRESET, actor_lr: null }, 'fast', { ...PRESET, actor_lr: 0.02 }, FIELDS), 'preset=fast&seed=42&actor_lr=off');
+test('a link names the preset, the seed and every other field', () => {
+  const text = encodeRun({ ...PRESET, seed: 3, lr: 0.001 }, 'seed', FIELDS);
+  assert.equal(text, 'preset=seed&seed=3&gamma=0.99&lr=0.001&actor_lr=off&normalize_advantage=true&optimizer=adam');
+  assert.equal(encodeRun({ ...PRESET, actor_lr: 0.01 }, 'fast', FIELDS, { compare: 4, none: null }),
+    'preset=fast&seed=42&gamma=0.99&lr=0.0007&actor_lr=0.01&normalize_advantage=true&optimizer=adam&compare=4');
 });
 
 test('decoding a link gives back the exact doubles, nulls and booleans', () => {
   const config = { ...PRESET, gamma: 0.1 + 0.2, lr: 1 / 3, normalize_advantage: false, optimizer: 'rmsprop', seed: 2 ** 53 - 1 };
-  const pairs = decodePairs(`#${encodeRun(config, 'seed', PRESET, FIELDS)}`);
+  const pairs = decodePairs(`#${encodeRun(config, 'seed', FIELDS)}`);
   const back = configFromPairs(pairs, FIELDS);
-  assert.deepEqual(back, { preset: 'seed', seed: 2 ** 53 - 1, gamma: 0.1 + 0.2, lr: 1 / 3, normalize_advantage: false, optimizer: 'rmsprop' });
+  assert.deepEqual(back, { preset: 'seed', ...config });
   assert.deepEqual(decodePairs('?a=1&b=x%20y'), [['a', '1'], ['b', 'x y']]);
+});
+
+test('a link with every field replays whatever the presets are now', () => {
+  const pairs = decodePairs(encodeRun(PRESET, 'seed', FIELDS));
+  assert.equal(staleLink(pairs, FIELDS, DIFF_LINKS_PRESETS_VERSION), null);
+  assert.equal(staleLink(pairs, FIELDS, DIFF_LINKS_PRESETS_VERSION + 1), null);
+});
+
+test('an older link with only the changed fields replays only on the presets it was made with', () => {
+  const pairs = decodePairs('#preset=seed&seed=3&lr=0.001');
+  assert.equal(staleLink(pairs, FIELDS, DIFF_LINKS_PRESETS_VERSION), null);
+  assert.deepEqual(configFromPairs(pairs, FIELDS), { preset: 'seed', seed: 3, lr: 0.001 });
+  assert.match(staleLink(pairs, FIELDS, 2), /made when the presets had other values \(version 1; now 2\).*cannot replay its run exactly/);
 });

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { explainedVariance, RollingMean } from '../src/lib/stats.js';
+import { explainedVariance } from '../src/lib/stats.js';
 
 test('explained variance: 1 for a perfect critic, 0 for the mean, negative for worse', () => {
   const g = [1, 2, 3, 4];
@@ -18,15 +18,4 @@ test('explained variance is NaN without variance and honours the pick', () => {
   const v = [1, 2, 3, 0];
   assert.equal(explainedVariance(g, v, 4, (i) => i < 3), 1);
   assert.ok(explainedVariance(g, v) < 1);
-});
-
-test('rolling mean covers the last window values', () => {
-  const m = new RollingMean(3);
-  assert.ok(Number.isNaN(m.mean()));
-  assert.equal(m.push(3), 3);
-  assert.equal(m.push(6), 4.5);
-  assert.equal(m.push(9), 6);
-  assert.equal(m.push(12), 9);
-  m.clear();
-  assert.ok(Number.isNaN(m.mean()));
 });

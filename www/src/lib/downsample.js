@@ -45,15 +45,6 @@ export class MinMaxSeries {
     }
   }
 
-  // Rows given as columns: xs[i] with ys[j][i].
-  pushColumns(xs, ys) {
-    const row = new Float64Array(this.columns);
-    for (let i = 0; i < xs.length; i++) {
-      for (let j = 0; j < this.columns; j++) row[j] = ys[j][i];
-      this.push(xs[i], row);
-    }
-  }
-
   // Stores one point; only buckets call this.
   append(x, ys) {
     this.x[this.n] = x;

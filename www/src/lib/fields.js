@@ -1,10 +1,10 @@
-// Turning the settings form into a config object and attributing the
-// validator's messages to the field they name. configFields() describes each
-// field as {name, type: "int"|"float"|"bool"|"choice", default, min?, max?,
-// choices?, nullable?, doc}.
+// Turning the settings form into a config object. The trainer's
+// configFields() describes each field as {name, type, default, min?, max?,
+// choices?, nullable, accepts, doc}.
 
-// The package may spell types as JSON Schema does (integer, number, boolean,
-// string with choices); the page works with the contract's four names.
+// configFields() spells types as JSON Schema does (integer, number, boolean,
+// string with choices); the page works with four short names: int, float,
+// bool and choice.
 const TYPE_NAMES = { integer: 'int', number: 'float', boolean: 'bool', string: 'choice' };
 
 export function normalizeField(field) {
@@ -39,16 +39,6 @@ export function parseFieldValue(field, raw) {
     return { value };
   }
   return { error: `${name} has an unknown field type "${type}"` };
-}
-
-// The longest field name that appears as a whole word in `message`, or null.
-export function fieldNamedIn(message, names) {
-  let best = null;
-  for (const name of names) {
-    const re = new RegExp(`(^|[^A-Za-z0-9_])${name}($|[^A-Za-z0-9_])`);
-    if (re.test(message) && (best === null || name.length > best.length)) best = name;
-  }
-  return best;
 }
 
 // Names of the fields (configFields() entries) whose values differ between

@@ -1,21 +1,77 @@
-// What the worker and the element agree on: column orders of the batched
-// typed arrays and the speed settings. Message shapes are listed in worker.js.
+// How the element and its worker talk, and the layouts of the typed arrays
+// they pass. Three kinds of message, each a {type, ...} object:
+//
+// - a request, {type: 'call', id, method, arg}: the element's client makes it
+//   a promise, which the worker's {type: 'reply', id, ok, value | message}
+//   resolves or rejects;
+// - a notice, {type: name, ...}: element → worker, never answered (frequent,
+//   or nothing to wait for);
+// - a push, {type: name, ...}: worker → element, unasked.
 
-// Metric columns after x = global_step, in the learner's names; `sps` is env
-// steps per second measured by the worker over wall-clock training time.
+export const CALL = 'call';
+export const REPLY = 'reply';
+
+// method: arg → value
+export const REQUESTS = [
+  'reset', //        {config, compare: A3C workers of a second run beside it, or null} → a run (below)
+  'importRun', //    the text of an exported run → a run
+  'step', //         pause, then one update
+  'play', //         train until paused
+  'validate', //     a config → {config: normalised or null, errors: {field | "": message}}
+  'randomSeed', //   → a fresh seed
+  'forward', //      obs → {probs, values}
+  'exportWeights', // → JSON text
+  'importWeights', // JSON text; all or nothing
+  'exportRun', //    → JSON text
+  'metricsCsv', //   → CSV text
+];
+// A run, as reset and importRun answer: {config, names, metrics, compare:
+// {config, names, metrics} | null}, where metrics is a Float64Array in the
+// order of names (the trainer's metricNames(), sent once per run).
+
+export const NOTICES = [
+  'pause', //   {}
+  'speed', //   {speed: "1" | "10" | "100" | "max"}
+  'suspend', // {on}: the element is off screen or its tab hidden, so nothing runs
+  'pull', //    {}: the page is ready for the next batch
+  'policy', //  {mode: "watch" | "play" | null, greedy}: run the policy in real time, no learning
+  'key', //     {action: 0 | 1 | null}: the arrow key held in "play"
+  'poke', //    {direction: ±1}: push the pole (watch or play)
+];
+
+export const PUSHES = [
+  'loaded', //  {fields, presets: {name: config}, notes, presetsVersion}, presets in menu order
+  'batch', //   everything new since the last pull (lib/batch.js), at most one per pull
+  'running', // {running}
+  'policy', //  {mode, greedy, ended}: policy mode changed or one of its episodes ended
+  'error', //   {message}: wasm failed to load or trapped; training stopped
+];
+
+// The charts' metric columns after x = global_step, in the learner's names;
+// `sps` is env steps per second measured by the worker over wall-clock
+// training time.
 export const METRIC_COLUMNS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'sps', 'explained_variance', 'grad_cosine', 'entropy_coef'];
 
 // Episode columns after x = global_step at the update the episode ended in.
 export const EPISODE_COLUMNS = ['reward', 'mean100'];
 
-// One env-0 row as env0Trace() gives it (s_t, π(·|s_t), V(s_t), end flag),
-// followed by what the worker adds: env 0's episode number and its return so
-// far including the reward of this step.
-export const TRACE = { x: 0, x_dot: 1, theta: 2, theta_dot: 3, p_left: 4, p_right: 5, value: 6, flag: 7, episode: 8, ret: 9 };
-export const TRACE_WIDTH = 10;
-export const TRACE_FROM_TRAINER = 8;
+// One env-0 row, as the trainer's pageTrace() gives it (the columns of its
+// traceColumns(), which the worker checks against these): s_t, π(·|s_t),
+// V(s_t), the end flag, env 0's episode number and its return so far
+// including this step's reward.
+export const TRACE_COLUMNS = ['x', 'x_dot', 'theta', 'theta_dot', 'p_left', 'p_right', 'value', 'flag', 'episode', 'ret'];
+export const TRACE = Object.fromEntries(TRACE_COLUMNS.map((name, i) => [name, i]));
+export const TRACE_WIDTH = TRACE_COLUMNS.length;
 export const FLAG_TERMINATED = 1;
 export const FLAG_TRUNCATED = 2;
+
+// One value-vs-return scatter row, as the trainer's takeFinished() gives it:
+// [G_t, V(s_t), truncated (0/1), episode number].
+export const SCATTER_WIDTH = 4;
+export const SCATTER_RETURN = 0;
+export const SCATTER_VALUE = 1;
+export const SCATTER_TRUNCATED = 2;
+export const SCATTER_EPISODE = 3;
 
 // Env-0 steps per second for each speed setting: real time is 1 / tau with
 // CartPole's tau = 0.02 s.
@@ -26,13 +82,3 @@ export function speedRate(speed) {
   if (!Object.hasOwn(SPEEDS, key)) throw new Error(`speed must be one of ${Object.keys(SPEEDS).map((s) => `"${s}"`).join(', ')}, got "${speed}"`);
   return SPEEDS[key];
 }
-
-// Presets the menu offers, in this order, when the trainer knows them: the
-// three base ones, then the failure modes of the tutorial and their remedies
-// (issue 5). Names in presetNotes() are added after these.
-export const KNOWN_PRESETS = [
-  'fast', 'seed', 'sb3', 'online',
-  'entropy-collapse', 'entropy-collapse-fixed',
-  'critic-too-slow', 'critic-too-slow-fixed',
-  'coupling-instability', 'coupling-instability-fixed',
-];

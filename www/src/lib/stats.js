@@ -21,30 +21,3 @@ export function explainedVariance(returns, values, n = returns.length, pick = ()
   }
   return varG === 0 ? NaN : 1 - varD / varG;
 }
-
-// Mean of the last `window` values pushed: the 100-episode mean reward line.
-export class RollingMean {
-  constructor(window) {
-    this.buf = new Float64Array(window);
-    this.clear();
-  }
-
-  clear() {
-    this.count = 0;
-    this.sum = 0;
-    this.buf.fill(0);
-  }
-
-  push(v) {
-    const slot = this.count % this.buf.length;
-    this.sum += v - this.buf[slot];
-    this.buf[slot] = v;
-    this.count += 1;
-    return this.mean();
-  }
-
-  mean() {
-    const n = Math.min(this.count, this.buf.length);
-    return n === 0 ? NaN : this.sum / n;
-  }
-}

@@ -4,9 +4,9 @@
 
 import uPlot from 'uplot';
 import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../lib/protocol.js';
+import { formatNumber } from '../lib/format.js';
 
 const MEAN = 1 + EPISODE_COLUMNS.indexOf('mean100');
-import { formatNumber } from '../lib/format.js';
 
 // A policy over two actions has at most ln 2 nats of entropy.
 const MAX_ENTROPY = Math.LN2;

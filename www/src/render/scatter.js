@@ -6,7 +6,7 @@
 import { fitCanvas } from './canvas.js';
 import { niceTicks } from '../lib/ticks.js';
 import { explainedVariance } from '../lib/stats.js';
-import { SCATTER_RETURN, SCATTER_VALUE, SCATTER_TRUNCATED, SCATTER_EPISODE } from '../lib/returns.js';
+import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_TRUNCATED, SCATTER_EPISODE } from '../lib/protocol.js';
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 34 };
 const AGE_SHADES = 12;
@@ -15,30 +15,30 @@ export class ScatterView {
   constructor(canvas) {
     this.canvas = canvas;
     this.ctx = canvas.getContext('2d');
-    this.ring = null;
+    this.rows = new Float32Array(0);
     this.colors = null;
     this.hover = null;
     canvas.addEventListener('pointermove', (e) => this.pointAt(e.offsetX, e.offsetY));
     canvas.addEventListener('pointerleave', () => this.pointAt(null, null));
   }
 
-  // ring: a RowRing of scatter rows. Returns what it drew: the number of
-  // points and the explained variance over all of them and over the
+  // rows: flat scatter rows, oldest first. Returns what it drew: the number
+  // of points and the explained variance over all of them and over the
   // uncensored (pole fell) ones.
-  draw(ring, colors) {
-    this.ring = ring;
+  draw(rows, colors) {
+    this.rows = rows;
     this.colors = colors;
     const { canvas, ctx } = this;
     const { width, height } = fitCanvas(canvas, ctx);
 
-    const n = ring.length;
+    const n = rows.length / SCATTER_WIDTH;
     const g = new Float64Array(n);
     const v = new Float64Array(n);
     const censored = new Uint8Array(n);
     const episode = new Float64Array(n);
     let lo = Infinity, hi = -Infinity, newest = -Infinity, oldest = Infinity;
     for (let i = 0; i < n; i++) {
-      const row = ring.row(i);
+      const row = this.row(i);
       g[i] = row[SCATTER_RETURN];
       v[i] = row[SCATTER_VALUE];
       censored[i] = row[SCATTER_TRUNCATED];
@@ -123,18 +123,22 @@ export class ScatterView {
 
   // Hover: the nearest point within 10 px shows its values.
   pointAt(x, y) {
-    if (x === null || !this.ring || !this.transform) {
+    if (x === null || !this.colors || !this.transform) {
       this.hover = null;
     } else {
       let best = null, bestD = 100;
-      for (let i = 0; i < this.ring.length; i++) {
-        const row = this.ring.row(i);
+      for (let i = 0; i < this.rows.length / SCATTER_WIDTH; i++) {
+        const row = this.row(i);
         const d = (this.transform.px(row[SCATTER_RETURN]) - x) ** 2 + (this.transform.py(row[SCATTER_VALUE]) - y) ** 2;
         if (d < bestD) { bestD = d; best = Array.from(row); }
       }
       this.hover = best;
     }
-    if (this.ring) this.draw(this.ring, this.colors);
+    if (this.colors) this.draw(this.rows, this.colors);
+  }
+
+  row(i) {
+    return this.rows.subarray(i * SCATTER_WIDTH, (i + 1) * SCATTER_WIDTH);
   }
 
   drawHover() {

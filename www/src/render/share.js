@@ -9,28 +9,25 @@ import { setText } from './text.js';
 export const MAX_FILE_BYTES = 64 * 1024 * 1024;
 
 export class SharePanel {
-  // host: the element, for call(method, arg), shareLink, state and emitError.
+  // host: the element, for its export and import methods, shareLink, metrics,
+  // run and emitError.
   constructor(ui, host) {
     this.ui = ui;
     this.host = host;
     ui.copyLink.addEventListener('click', () => this.copyLink());
-    ui.saveWeights.addEventListener('click', () => this.save('exportWeights', 'weights', 'json', 'application/json'));
-    ui.saveRun.addEventListener('click', () => this.save('exportRun', 'run', 'json', 'application/json'));
-    ui.saveCsv.addEventListener('click', () => this.save('metricsCsv', 'metrics', 'csv', 'text/csv'));
+    ui.saveWeights.addEventListener('click', () => this.save(() => host.exportWeights(), 'weights', 'json', 'application/json'));
+    ui.saveRun.addEventListener('click', () => this.save(() => host.exportRun(), 'run', 'json', 'application/json'));
+    ui.saveCsv.addEventListener('click', () => this.save(() => host.metricsCsv(), 'metrics', 'csv', 'text/csv'));
     ui.loadWeights.addEventListener('click', () => ui.weightsFile.click());
     ui.loadRun.addEventListener('click', () => ui.runFile.click());
-    ui.weightsFile.addEventListener('change', () => this.load(ui.weightsFile, 'importWeights', 'weights'));
-    ui.runFile.addEventListener('change', () => this.load(ui.runFile, 'importRun', 'run'));
+    ui.weightsFile.addEventListener('change', () => this.load(ui.weightsFile, (text) => host.importWeights(text), 'weights'));
+    ui.runFile.addEventListener('change', () => this.load(ui.runFile, (text) => host.importRun(text), 'run'));
   }
 
-  // run: whether there is a run to share; canCheckpoint: whether the trainer saves whole runs.
-  enable(run, canCheckpoint) {
+  // run: whether there is a run to share.
+  enable(run) {
     const ui = this.ui;
-    for (const b of [ui.copyLink, ui.saveWeights, ui.loadWeights, ui.saveCsv]) b.disabled = !run;
-    for (const b of [ui.saveRun, ui.loadRun]) {
-      b.disabled = !run || !canCheckpoint;
-      if (!canCheckpoint) b.title = 'This build of the trainer cannot save or load whole runs yet';
-    }
+    for (const b of [ui.copyLink, ui.saveWeights, ui.loadWeights, ui.saveRun, ui.loadRun, ui.saveCsv]) b.disabled = !run;
   }
 
   say(text) {
@@ -54,24 +51,26 @@ export class SharePanel {
     );
   }
 
-  async save(method, what, ext, type) {
-    const s = this.host.state;
+  // exported(): a promise of the file's text.
+  async save(exported, what, ext, type) {
     try {
-      const text = await this.host.call(method);
-      const step = s.metrics ? s.metrics.global_step : 0;
-      download(text, `a2c-${s.runPreset}-seed${s.runConfig.seed}-step${step}-${what}.${ext}`, type);
+      const text = await exported();
+      const { run, metrics } = this.host;
+      const step = metrics ? metrics.global_step : 0;
+      download(text, `a2c-${run.preset}-seed${run.config.seed}-step${step}-${what}.${ext}`, type);
       this.say(`Saved the ${what} at env step ${step}.`);
     } catch (error) {
       this.say(`Could not save the ${what}: ${error.message}`);
     }
   }
 
-  async load(input, method, what) {
+  // imported(text): a promise that the file is in place.
+  async load(input, imported, what) {
     let name = 'the file';
     try {
       const file = await chosenText(input);
       name = file.name;
-      await this.host.call(method, file.text);
+      await imported(file.text);
       this.say(what === 'weights'
         ? `Loaded the weights from ${name}; training goes on from them with a fresh optimiser. A copied link still describes a fresh run of these settings.`
         : `Resumed the run from ${name}.`);

@@ -1,0 +1,71 @@
+// The element's animation-frame loop. Each frame it asks the worker for the
+// next batch unless one is still on its way, so batches never outnumber
+// frames and a busy page slows the messages, not the training; it redraws at
+// most one of the views with new data, in turn (each canvas that changes
+// costs the compositor a copy); and it lets the element draw what changes
+// every frame (the cart).
+
+export class FrameLoop {
+  // views: the ids of the views that take turns. hooks: drawView(id),
+  // everyFrame(now, dt), pull() (asks for a batch), canPull() and
+  // suspended() (off screen: nothing is asked for or drawn).
+  constructor(views, hooks) {
+    this.views = views;
+    this.hooks = hooks;
+    this.stale = new Set(views);
+    this.hidden = new Set();
+    this.turn = 0;
+    this.lastFrame = null;
+    this.pullOutstanding = false;
+    this.frame = (now) => this.onFrame(now);
+  }
+
+  start() {
+    this.raf = requestAnimationFrame(this.frame);
+  }
+
+  stop() {
+    cancelAnimationFrame(this.raf);
+  }
+
+  // The batch asked for has come: the next frame may ask again.
+  arrived() {
+    this.pullOutstanding = false;
+  }
+
+  // Every view has data it has not drawn yet.
+  invalidate() {
+    for (const id of this.views) this.stale.add(id);
+  }
+
+  // Views the page hides are not drawn; one shown again is drawn afresh.
+  setHidden(ids) {
+    for (const id of this.hidden) if (!ids.has(id)) this.stale.add(id);
+    this.hidden = ids;
+  }
+
+  onFrame(now) {
+    this.raf = requestAnimationFrame(this.frame);
+    const dt = this.lastFrame === null ? 0 : Math.min(now - this.lastFrame, 250);
+    this.lastFrame = now;
+    if (this.hooks.suspended()) return;
+    if (!this.pullOutstanding && this.hooks.canPull()) {
+      this.pullOutstanding = true;
+      this.hooks.pull();
+    }
+    this.drawNextView();
+    this.hooks.everyFrame(now, dt);
+  }
+
+  // The next view, in turn, that has new data since it was drawn.
+  drawNextView() {
+    for (let i = 0; i < this.views.length; i++) {
+      const id = this.views[(this.turn + i) % this.views.length];
+      if (!this.stale.has(id) || this.hidden.has(id)) continue;
+      this.stale.delete(id);
+      this.turn = (this.turn + i + 1) % this.views.length;
+      this.hooks.drawView(id);
+      return;
+    }
+  }
+}

@@ -1,0 +1,126 @@
+// What the element shows of a run: the charts and the scatter as the
+// worker's batches bring them, env 0's cart played back at the speed it was
+// simulated, and the readouts of the latest metrics.
+
+import { CHART_IDS } from './render/charts.js';
+import { CartPoleView } from './render/cartpole.js';
+import { ScatterView } from './render/scatter.js';
+import { DiagnosticsView } from './render/diagnostics.js';
+import { setText, setMeter, formatEv } from './render/text.js';
+import { TracePlayer } from './lib/playback.js';
+import { formatNumber } from './lib/format.js';
+import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, FLAG_TERMINATED } from './lib/protocol.js';
+
+// The views that take turns to redraw, one per frame: the charts and the scatter.
+export const VIEWS = [...CHART_IDS, 'scatter'];
+// The panel each view sits in, for the charts and hide attributes.
+export const PANEL_OF = { ev_cosine: 'diagnostics', entropy_coef: 'diagnostics' };
+// How long the "pole fell" / "time limit" marker stays up.
+const MARKER_MS = 1200;
+
+export class RunView {
+  constructor(ui) {
+    this.ui = ui;
+    this.cartpole = new CartPoleView(ui.cartpole);
+    this.scatter = new ScatterView(ui.scatter);
+    this.diagnostics = new DiagnosticsView(ui);
+    this.player = new TracePlayer(TRACE_WIDTH, TRACE.flag);
+    this.charts = null;
+    this.clear();
+  }
+
+  // A new run: nothing to show yet.
+  clear() {
+    this.series = { metrics: null, episodes: null, compare: null };
+    this.scatterRows = new Float32Array(0);
+    this.player.clear();
+    this.sps = NaN;
+    this.shownRow = null;
+    this.markerUntil = 0;
+    this.ui.marker.textContent = '';
+    this.ui.score.textContent = '';
+  }
+
+  // A batch from the worker (lib/batch.js); its series and scatter replace
+  // what is shown, its trace rows queue up for playback.
+  take(batch) {
+    for (const name of ['metrics', 'episodes', 'compare']) if (batch[name]) this.series[name] = batch[name];
+    if (batch.scatter) this.scatterRows = batch.scatter;
+    if (batch.latest) this.sps = batch.sps;
+    this.player.push(batch.trace);
+  }
+
+  // run: the element's run (null before the first); for the compare chart,
+  // which of the two runs is the A3C one.
+  drawView(id, run, colors) {
+    if (id === 'scatter') {
+      const drawn = this.scatter.draw(this.scatterRows, colors);
+      setText(this.ui.ev, formatEv(drawn.explainedVariance));
+      setText(this.ui.evFell, formatEv(drawn.explainedVarianceFell));
+      return;
+    }
+    const { metrics, episodes, compare } = this.series;
+    const a3cIsMain = run?.compare?.a3cIsMain;
+    this.charts.update(id, {
+      metrics,
+      episodes,
+      compare: run?.compare ? { a2c: a3cIsMain ? compare : episodes, a3c: a3cIsMain ? episodes : compare } : null,
+    });
+  }
+
+  get scatterPoints() {
+    return this.scatterRows.length / SCATTER_WIDTH;
+  }
+
+  get compareEpisodes() {
+    return this.series.compare ? this.series.compare[0].length : 0;
+  }
+
+  drawEnv(now, dt, colors) {
+    const { row, ended } = this.player.advance(dt);
+    const ui = this.ui;
+    if (ended) {
+      const fell = ended[TRACE.flag] === FLAG_TERMINATED;
+      ui.marker.textContent = `${fell ? 'pole fell' : 'time limit'} (return ${ended[TRACE.ret]})`;
+      ui.marker.className = `marker ${fell ? 'fell' : 'time'}`;
+      this.markerUntil = now + MARKER_MS;
+    } else if (now > this.markerUntil) {
+      setText(ui.marker, '');
+    }
+    if (!row) {
+      if (!this.cartpole.last) this.cartpole.draw(0, 0, colors);
+      return;
+    }
+    this.cartpole.draw(row[TRACE.x], row[TRACE.theta], colors);
+    this.shownRow = { theta: row[TRACE.theta], theta_dot: row[TRACE.theta_dot], value: row[TRACE.value], episode: row[TRACE.episode] };
+    setText(ui.envEpisode, String(row[TRACE.episode]));
+    setText(ui.envReturn, String(row[TRACE.ret]));
+    setText(ui.envValue, row[TRACE.value].toFixed(2));
+    setMeter(ui.leftMeter, ui.leftBar, ui.leftText, row[TRACE.p_left]);
+    setMeter(ui.rightMeter, ui.rightBar, ui.rightText, row[TRACE.p_right]);
+  }
+
+  // The stats bar, the diagnostics and the comparison, for the run's latest metrics.
+  showStats(run) {
+    const m = run?.metrics;
+    if (!m) return;
+    const ui = this.ui;
+    setText(ui.statStep, String(m.global_step));
+    setText(ui.statUpdates, String(m.updates));
+    setText(ui.statEpisodes, String(m.episodes));
+    setText(ui.statMean, m.mean_reward == null ? '—' : m.mean_reward.toFixed(1));
+    setText(ui.statSps, Number.isFinite(this.sps) ? formatNumber(Math.round(this.sps)) : '—');
+    this.diagnostics.show(m, run.config);
+    this.showComparison(run);
+  }
+
+  showComparison(run) {
+    const compare = run?.compare;
+    if (!compare) {
+      this.diagnostics.showComparison(null, null, null);
+      return;
+    }
+    const [a2c, a3c] = compare.a3cIsMain ? [compare.metrics, run.metrics] : [run.metrics, compare.metrics];
+    this.diagnostics.showComparison(a2c, a3c, compare.a3cIsMain ? run.config.a3c_workers : compare.workers);
+  }
+}

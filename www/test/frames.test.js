@@ -1,0 +1,60 @@
+import { test, beforeEach } from 'node:test';
+import assert from 'node:assert/strict';
+import { FrameLoop } from '../src/frames.js';
+
+// A hand-cranked requestAnimationFrame: frame(now) runs the callback queued.
+let queued = null;
+globalThis.requestAnimationFrame = (callback) => { queued = callback; return 1; };
+globalThis.cancelAnimationFrame = () => { queued = null; };
+const frame = (now) => queued(now);
+
+function loop(views, extra = {}) {
+  const log = { pulls: 0, drawn: [], frames: [] };
+  const hooks = {
+    drawView: (id) => log.drawn.push(id),
+    everyFrame: (now, dt) => log.frames.push(dt),
+    pull: () => { log.pulls += 1; },
+    canPull: () => true,
+    suspended: () => false,
+    ...extra,
+  };
+  const l = new FrameLoop(views, hooks);
+  l.start();
+  return { l, log };
+}
+
+beforeEach(() => { queued = null; });
+
+test('one pull until its batch arrives, however many frames pass', () => {
+  const { l, log } = loop(['a']);
+  frame(0);
+  frame(16);
+  frame(32);
+  assert.equal(log.pulls, 1);
+  l.arrived();
+  frame(48);
+  assert.equal(log.pulls, 2);
+  assert.deepEqual(log.frames, [0, 16, 16, 16]);
+});
+
+test('at most one view per frame, in turn, and only those with new data', () => {
+  const { l, log } = loop(['a', 'b', 'c']);
+  for (let t = 0; t < 5; t++) frame(t * 16);
+  assert.deepEqual(log.drawn, ['a', 'b', 'c']);
+  l.invalidate();
+  l.setHidden(new Set(['b']));
+  for (let t = 5; t < 9; t++) frame(t * 16);
+  assert.deepEqual(log.drawn, ['a', 'b', 'c', 'a', 'c']);
+  // Shown again, a hidden view is drawn afresh.
+  l.setHidden(new Set());
+  frame(200);
+  assert.deepEqual(log.drawn.at(-1), 'b');
+});
+
+test('suspended: nothing is asked for or drawn', () => {
+  const { log } = loop(['a'], { suspended: () => true });
+  frame(0);
+  frame(16);
+  assert.equal(log.pulls, 0);
+  assert.deepEqual(log.drawn, []);
+});

@@ -1,0 +1,13 @@
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { metricsObject } from '../src/lib/metrics.js';
+
+test('a metrics array becomes the object update() returns, NaN as null', () => {
+  const names = ['global_step', 'updates', 'mean_reward', 'entropy', 'layer_grad_norms.shared.0', 'layer_grad_norms.actor_head'];
+  const metrics = metricsObject(names, Float64Array.from([40, 1, NaN, 0.5, 1.5, 0.25]));
+  assert.deepEqual(metrics, { global_step: 40, updates: 1, mean_reward: null, entropy: 0.5, layer_grad_norms: { 'shared.0': 1.5, actor_head: 0.25 } });
+});
+
+test('a network without layer norms still has the nested object', () => {
+  assert.deepEqual(metricsObject(['updates'], [0]), { updates: 0, layer_grad_norms: {} });
+});
