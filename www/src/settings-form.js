@@ -8,6 +8,9 @@ import { FormState } from './lib/form.js';
 import { parseFieldValue } from './lib/fields.js';
 import { configFromPairs } from './lib/attributes.js';
 
+// The preset a figure starts from when its settings name none.
+const DEFAULT_PRESET = 'fast';
+
 export class SettingsForm {
   // catalog: the worker's {fields, presets}; check(config): the validator.
   // onVerdict(): the form's state has changed; onPreset(): the preset shown
@@ -87,8 +90,7 @@ export class SettingsForm {
   applyPairs(present, removed, base) {
     const config = configFromPairs(present, this.fields);
     let seedText = present.find(([name]) => name === 'seed')?.[1];
-    // With no preset named, a whole run starts from the menu's first (fast).
-    const presetName = config.preset ?? (base ? Object.keys(this.presets)[0] : this.preset);
+    const presetName = config.preset ?? (base ? DEFAULT_PRESET : this.preset);
     const preset = this.presets[presetName];
     if (preset && (base || 'preset' in config)) {
       this.ui.preset.value = presetName;

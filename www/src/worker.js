@@ -43,7 +43,7 @@ function host(trainer) {
     trainer,
     config,
     names,
-    // Where each chart column is in metricsArray(); sps is measured here.
+    // Where each chart column is in metricsArray(), or -1 for sps.
     columns: METRIC_COLUMNS.map((name) => names.indexOf(name)),
     row: new Float64Array(METRIC_COLUMNS.length),
     stepAt: names.indexOf('global_step'),
@@ -277,7 +277,8 @@ function runUpdate() {
   const latest = update(main);
   batcher.addTrace(main.trainer.pageTrace());
   batcher.addEpisodes(main.trainer.takeFinished());
-  batcher.addMetrics(main.globalStep, chartRow(main, latest), latest, measureSps(main));
+  const sps = measureSps(main);
+  batcher.addMetrics(main.globalStep, chartRow(main, latest, sps), latest, sps);
   while (companion && companion.globalStep < main.globalStep) {
     const compareLatest = update(companion);
     batcher.addCompare(companion.trainer.takeFinished(), compareLatest);
@@ -292,9 +293,11 @@ function update(run) {
   return latest;
 }
 
-function chartRow(run, latest) {
+// The chart columns (METRIC_COLUMNS) of one update: the trainer's metrics,
+// and sps, which only the worker measures.
+function chartRow(run, latest, sps) {
   const { row, columns } = run;
-  for (let j = 0; j < columns.length; j++) row[j] = latest[columns[j]];
+  for (let j = 0; j < columns.length; j++) row[j] = columns[j] < 0 ? sps : latest[columns[j]];
   return row;
 }
 

@@ -8,6 +8,6 @@ test('a metrics array becomes the object update() returns, NaN as null', () => {
   assert.deepEqual(metrics, { global_step: 40, updates: 1, mean_reward: null, entropy: 0.5, layer_grad_norms: { 'shared.0': 1.5, actor_head: 0.25 } });
 });
 
-test('a network without layer norms still has the nested object', () => {
-  assert.deepEqual(metricsObject(['updates'], [0]), { updates: 0, layer_grad_norms: {} });
+test('before the first update there are no layer norms, but the nested object is there', () => {
+  assert.deepEqual(metricsObject(['updates', 'layer_grad_norms.actor.0'], [0, NaN]), { updates: 0, layer_grad_norms: {} });
 });

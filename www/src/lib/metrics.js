@@ -5,14 +5,16 @@
 const LAYER = 'layer_grad_norms.';
 
 // names: the trainer's metricNames() (scalars, then layer_grad_norms.<layer>);
-// values: its metricsArray(), where NaN stands for null (no value yet).
+// values: its metricsArray(), where NaN stands for no value yet: null for a
+// scalar, and no entry for a layer (before the first update update() has no
+// layer norms at all).
 export function metricsObject(names, values) {
   const metrics = {};
   const layers = {};
   for (let i = 0; i < names.length; i++) {
     const value = Number.isNaN(values[i]) ? null : values[i];
-    if (names[i].startsWith(LAYER)) layers[names[i].slice(LAYER.length)] = value;
-    else metrics[names[i]] = value;
+    if (!names[i].startsWith(LAYER)) metrics[names[i]] = value;
+    else if (value !== null) layers[names[i].slice(LAYER.length)] = value;
   }
   metrics.layer_grad_norms = layers;
   return metrics;
