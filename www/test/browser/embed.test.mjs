@@ -174,6 +174,18 @@ test('a copied link reproduces the same metrics after 50 updates', TIMEOUT, asyn
   await page.close();
 });
 
+test('a link from before links named every field still replays, and the address bar then names every field', TIMEOUT, async () => {
+  const { page, problems } = await open(`${server.url}#preset=fast&seed=5&n_envs=4`);
+  const state = await stateOf(page);
+  const fast = pkg.presetConfig('fast');
+  assert.deepEqual(state.config, pkg.validateConfig({ ...fast, seed: 5, n_envs: 4 }));
+  const named = new Set(new URLSearchParams((await page.evaluate(() => location.hash)).slice(1)).keys());
+  for (const field of pkg.configFields()) assert.ok(named.has(field.name), `the hash names ${field.name}`);
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('attribute errors surface as a2c-error with the validator\'s message', TIMEOUT, async () => {
   // embed.html hands its URL parameters to the element as attributes.
   const page = await browser.context.newPage();
