@@ -1,6 +1,6 @@
-// Embedding, sharing and saving (issue 6), in headless Chromium against the
-// built site (www/dist): the lesson page, the strict CSP, links that replay a
-// run, attribute errors, export and import.
+// Embedding, sharing and saving, in headless Chromium against the built
+// site (www/dist): the lesson page, the strict CSP, links that replay a run,
+// attribute errors, export and import.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -174,6 +174,18 @@ test('a copied link reproduces the same metrics after 50 updates', TIMEOUT, asyn
   await page.close();
 });
 
+test('a link from before links named every field still replays, and the address bar then names every field', TIMEOUT, async () => {
+  const { page, problems } = await open(`${server.url}#preset=fast&seed=5&n_envs=4`);
+  const state = await stateOf(page);
+  const fast = pkg.presetConfig('fast');
+  assert.deepEqual(state.config, pkg.validateConfig({ ...fast, seed: 5, n_envs: 4 }));
+  const named = new Set(new URLSearchParams((await page.evaluate(() => location.hash)).slice(1)).keys());
+  for (const field of pkg.configFields()) assert.ok(named.has(field.name), `the hash names ${field.name}`);
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('attribute errors surface as a2c-error with the validator\'s message', TIMEOUT, async () => {
   // embed.html hands its URL parameters to the element as attributes.
   const page = await browser.context.newPage();
@@ -289,13 +301,8 @@ test('metrics CSV: a header of metric names and one row per update', TIMEOUT, as
   await page.close();
 });
 
-test('a saved run resumes exactly where it was saved', TIMEOUT, async (t) => {
+test('a saved run resumes exactly where it was saved', TIMEOUT, async () => {
   const { page } = await open(server.url);
-  if (!(await stateOf(page)).canCheckpoint) {
-    t.skip('the wasm package has no Trainer.checkpoint / Trainer.fromCheckpoint yet');
-    await page.close();
-    return;
-  }
   await stepN(page, 20);
   const saved = await page.evaluate(() => document.querySelector('a2c-playground').exportRun());
   const straight = await stepN(page, 10);
