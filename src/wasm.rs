@@ -5,7 +5,7 @@
 //! whose message names the argument or key and what is accepted. Inputs are
 //! taken as `JsValue` and checked here, so no JS value can reach a panic.
 use crate::a2c::check::{self, Checked};
-use crate::a2c::config::{self, Config, NetworkConfig};
+use crate::a2c::config::{self, Config, NetworkConfig, MAX_SAFE_INTEGER};
 use crate::a2c::feed::{page_trace_columns, Finished};
 use crate::a2c::metrics::Metrics;
 use crate::a2c::run::Run;
@@ -20,10 +20,6 @@ use serde_json::Value;
 use wasm_bindgen::prelude::*;
 
 type JsResult<T> = Result<T, JsValue>;
-
-/// Seeds and step counts travel as JS numbers, which hold integers exactly
-/// up to 2^53 − 1 (JS's `Number.MAX_SAFE_INTEGER`).
-const MAX_SAFE_INTEGER: u64 = (1 << 53) - 1;
 
 fn js_error(e: Error) -> JsValue {
     js_sys::Error::new(&e.0).into()
@@ -448,6 +444,14 @@ pub fn preset_notes() -> JsResult<JsValue> {
 #[wasm_bindgen(js_name = presetNames)]
 pub fn preset_names() -> JsValue {
     from_json(&Value::from(config::preset_names().to_vec()))
+}
+
+/// The version of the presets' values, raised whenever a preset's values
+/// change: a run link that names only what differs from its preset replays
+/// exactly only at the version it was made with, 1.
+#[wasm_bindgen(js_name = presetsVersion)]
+pub fn presets_version() -> u32 {
+    config::PRESETS_VERSION
 }
 
 /// The full, normalised config for `obj`, or an Error naming the field.

@@ -1,10 +1,7 @@
 //! Checking a config as a form does: every wrong field at once, each error
 //! keyed by the field it is about.
-use super::config::Config;
+use super::config::{Config, PRESET_KEY};
 use serde_json::{Map, Value};
-
-/// The key that names the base config rather than a field.
-const PRESET_KEY: &str = "preset";
 
 /// What [`check_config`] finds.
 #[derive(Clone, Debug, PartialEq)]

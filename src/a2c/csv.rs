@@ -2,8 +2,9 @@
 //!
 //! Columns are [`Metrics::NAMES`], then `layer_grad_norms.<layer>` for each
 //! layer asked for (the command line asks for none). Each cell is the
-//! shortest decimal that reads back as the same number of its own type (an
-//! f32 loss as an f32); a missing value is an empty cell.
+//! shortest decimal that reads back as the same f64 (an f32 loss as the f64
+//! of the same value, which is also what the JS API reports, so any reader
+//! gets the exact number); a missing value is an empty cell.
 use super::metrics::{Metrics, Number, LAYER_GRAD_NORMS};
 
 /// The header line, without its newline.
@@ -24,7 +25,7 @@ fn line(cells: impl Iterator<Item = Number>) -> String {
 
 fn cell(n: Number) -> String {
     match n {
-        Number::F32(x) => x.to_string(),
+        Number::F32(x) => (x as f64).to_string(),
         Number::F64(x) => x.to_string(),
         Number::Int(x) => x.to_string(),
         Number::Missing => String::new(),

@@ -80,10 +80,8 @@ impl Feed {
     /// Reads what update number `update` (0-based) collected.
     pub fn record_rollout(&mut self, trainer: &mut Trainer, update: u64) {
         self.page_trace.clear();
-        // A3C's simulated workers collect in turn, worker 0 (whose env 0 is
-        // the one shown) on every `a3c_workers`-th update.
-        let workers = trainer.config().a3c_workers as u64;
-        if workers == 0 || update % workers == 0 {
+        // Under A3C only worker 0's turns collect with the env 0 shown.
+        if trainer.a3c_worker_of(update).unwrap_or(0) == 0 {
             self.record_trace(trainer.env0_trace());
         }
         let finished = trainer.take_episodes();

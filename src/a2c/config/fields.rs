@@ -116,8 +116,9 @@ macro_rules! settings {
     };
 }
 
-/// The largest integer a JS number holds exactly, so a seed survives the page.
-const MAX_SEED: u64 = (1 << 53) - 1;
+/// The largest integer a JS number holds exactly (`Number.MAX_SAFE_INTEGER`),
+/// so a seed or a step count survives the page.
+pub const MAX_SAFE_INTEGER: u64 = (1 << 53) - 1;
 
 const fn unit(min_exclusive: bool) -> Kind {
     Kind::Float {
@@ -182,7 +183,7 @@ settings! {
             "When set, V(s_{t+1}) in GAE comes from a target copy of the critic, soft-updated by τ after each update.";
         entropy_coef_final: Option<f64> = None, Kind::Optional(&non_negative(false)),
             "When set, the entropy coefficient goes linearly from entropy_coef to this over entropy_decay_steps env steps.";
-        entropy_decay_steps: u64 = 0, Kind::Int { min: 0, max: MAX_SEED },
+        entropy_decay_steps: u64 = 0, Kind::Int { min: 0, max: MAX_SAFE_INTEGER },
             "Env steps over which the entropy coefficient decays to entropy_coef_final.";
         diagnostics_every: u64 = 10, Kind::Int { min: 1, max: 1_000_000 },
             "Updates between measurements of grad_cosine, which costs two extra backward passes.";
@@ -205,7 +206,7 @@ settings! {
             "Width of the hybrid network's actor and critic layers.";
         activation: Activation = Activation::Relu, Kind::Choice(Activation::NAMES),
             "Hidden-layer nonlinearity: relu (the tutorial's) or tanh (Stable-Baselines3's).";
-        seed: u64 = 42, Kind::Int { min: 0, max: MAX_SEED },
+        seed: u64 = 42, Kind::Int { min: 0, max: MAX_SAFE_INTEGER },
             "Seeds the weights, the environments and the action sampling: same seed, same run, on every platform.";
     }
 }

@@ -41,8 +41,14 @@ pub(super) fn gradient_source<'a>(
 impl Trainer {
     /// The worker whose turn it is; none for A2C.
     pub(super) fn a3c_turn(&self) -> Option<usize> {
+        self.a3c_worker_of(self.metrics.updates)
+    }
+
+    /// The worker that collects update number `update` (0-based): the
+    /// workers take turns in order. None for A2C.
+    pub fn a3c_worker_of(&self, update: u64) -> Option<usize> {
         let workers = self.snapshots.len() as u64;
-        (workers > 0).then(|| (self.metrics.updates % workers) as usize)
+        (workers > 0).then(|| (update % workers) as usize)
     }
 
     /// The worker's gradient becomes the network's, for the optimiser to apply.

@@ -1,6 +1,7 @@
 //! What an update measures beside its losses, to tell the failure modes
 //! apart: how much of the returns the critic explains, whether the actor and
 //! critic pull the shared layers the same way, and each layer's gradient.
+use crate::a2c::metrics::layer_of;
 use crate::autodiff::{ParamId, Params, Tape, Var};
 use crate::nn::{ActorCritic, Role};
 
@@ -40,7 +41,7 @@ pub(super) fn layer_grad_norms(params: &Params) -> Vec<(String, f32)> {
     let mut layers: Vec<(String, f64)> = Vec::new();
     for id in params.ids() {
         let name = params.name(id);
-        let layer = name.rsplit_once('.').map_or(name, |(l, _)| l);
+        let layer = layer_of(name);
         let sq: f64 = params.grad(id).iter().map(|&g| g as f64 * g as f64).sum();
         match layers.last_mut() {
             Some((l, s)) if l == layer => *s += sq,

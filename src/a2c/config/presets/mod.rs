@@ -13,7 +13,7 @@ mod table;
 pub use table::PRESETS_VERSION;
 
 /// The key that names a base configuration; the other keys override it.
-pub(super) const PRESET_KEY: &str = "preset";
+pub const PRESET_KEY: &str = "preset";
 
 /// What the page says about a preset.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
