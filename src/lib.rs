@@ -16,6 +16,5 @@ pub mod categorical;
 pub mod optim;
 pub mod a2c;
 pub mod wasm;
-// What the benchmark binaries share; native only: it runs on threads.
-#[cfg(not(target_arch = "wasm32"))]
+// What the benchmark binaries share.
 pub mod bench;

@@ -1,4 +1,5 @@
-//! The A2C learner: its validated configuration and the advantage estimate.
+//! The A2C learner: its configuration, rollouts, advantage estimate, loss and
+//! trainer, and what the page and the CSV read after each update.
 pub mod check;
 pub mod config;
 pub mod csv;
