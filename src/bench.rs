@@ -1,11 +1,26 @@
 //! What the benchmark binaries (`bench` and `failure_modes`) share: their
 //! command-line flags, the config of one run, the runs spread over threads,
-//! the solve test on finished episodes, and how numbers are written.
+//! the solve test on finished episodes, and how numbers are written; and
+//! the `main` of every binary, `a2c` included.
 use crate::a2c::config::{flag_value, Config};
 use crate::a2c::trainer::Trainer;
 use serde_json::{Map, Value};
+use std::process::ExitCode;
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+
+/// A binary's `main`: `run` gets the command line's arguments; its error is
+/// printed to standard error and the exit status is 1.
+pub fn main_with(run: impl FnOnce(&[String]) -> Result<(), String>) -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(msg) => {
+            eprintln!("{msg}");
+            ExitCode::FAILURE
+        }
+    }
+}
 
 /// The solve test: the mean of the last `SOLVE_WINDOW` finished episodes
 /// reaches `SOLVE_REWARD` (CartPole-v1's solved threshold, of 500).

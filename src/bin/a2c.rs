@@ -6,6 +6,7 @@ use a2c_playground::a2c::config::{flag_value, Config};
 use a2c_playground::a2c::csv;
 use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::trainer::Trainer;
+use a2c_playground::bench::main_with;
 use serde_json::{Map, Value};
 use std::io::Write;
 use std::process::ExitCode;
@@ -94,12 +95,5 @@ fn run(run: Run) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match parse_args(&args).and_then(run) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
-            eprintln!("{msg}");
-            ExitCode::FAILURE
-        }
-    }
+    main_with(|args| parse_args(args).and_then(run))
 }

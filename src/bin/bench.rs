@@ -10,7 +10,7 @@
 use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::trainer::Trainer;
 use a2c_playground::bench::{
-    number_flag, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW,
+    main_with, number_flag, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW,
 };
 use serde_json::{Map, Value};
 use std::process::{Command, ExitCode};
@@ -325,12 +325,5 @@ fn run(args: Args) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match parse_args(&args).and_then(run) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
-            eprintln!("{msg}");
-            ExitCode::FAILURE
-        }
-    }
+    main_with(|args| parse_args(args).and_then(run))
 }

@@ -11,7 +11,7 @@
 //! become a preset; a report written with overrides says so.
 use a2c_playground::a2c::config::{preset_names, preset_notes, Config};
 use a2c_playground::a2c::trainer::Trainer;
-use a2c_playground::bench::{read_flags, seeds_text, thousands, Episodes, Runs};
+use a2c_playground::bench::{main_with, read_flags, seeds_text, thousands, Episodes, Runs};
 use serde_json::Map;
 use std::process::ExitCode;
 
@@ -289,12 +289,5 @@ fn run(args: Runs) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    match parse_args(&args).and_then(run) {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(msg) => {
-            eprintln!("{msg}");
-            ExitCode::FAILURE
-        }
-    }
+    main_with(|args| parse_args(args).and_then(run))
 }
