@@ -7,11 +7,16 @@
 //! gets the exact number); a missing value is an empty cell.
 use super::metrics::{Metrics, Number, LAYER_GRAD_NORMS};
 
+/// The column names: [`Metrics::NAMES`], then `layer_grad_norms.<layer>`
+/// for each of `layers` (also the order of [`Metrics::row`]).
+pub fn columns(layers: &[String]) -> Vec<String> {
+    let names = Metrics::NAMES.iter().map(|n| n.to_string());
+    names.chain(layers.iter().map(|l| format!("{LAYER_GRAD_NORMS}.{l}"))).collect()
+}
+
 /// The header line, without its newline.
 pub fn header(layers: &[String]) -> String {
-    let names = Metrics::NAMES.iter().map(|n| n.to_string());
-    let layers = layers.iter().map(|l| format!("{LAYER_GRAD_NORMS}.{l}"));
-    names.chain(layers).collect::<Vec<_>>().join(",")
+    columns(layers).join(",")
 }
 
 /// One update's line, without its newline, for a header of `layers` layers.

@@ -1,8 +1,8 @@
 //! A trainer together with what is read of it after every update: the
 //! page's [`Feed`] and the [`MetricsLog`] behind its CSV export.
-use super::csv::MetricsLog;
+use super::csv::{self, MetricsLog};
 use super::feed::{Feed, Finished};
-use super::metrics::{layer_names, Metrics, LAYER_GRAD_NORMS};
+use super::metrics::{layer_names, Metrics};
 use super::rollout::FinishedEpisode;
 use super::trainer::{Batch, Trainer};
 use crate::error::Result;
@@ -29,8 +29,7 @@ impl Run {
     /// [`Metrics::NAMES`], then `layer_grad_norms.<layer>` for each layer of
     /// the network: the order of [`Run::metrics_row`] and of the CSV.
     pub fn metric_names(&self) -> Vec<String> {
-        let layers = self.log.layers().iter().map(|l| format!("{LAYER_GRAD_NORMS}.{l}"));
-        Metrics::NAMES.iter().map(|n| n.to_string()).chain(layers).collect()
+        csv::columns(self.log.layers())
     }
 
     /// The last update's metrics in [`Run::metric_names`] order; a missing one is NaN.
