@@ -238,6 +238,15 @@ impl Trainer {
         strings(self.run.metric_names().iter().map(String::as_str))
     }
 
+    /// One update, as update(), answering with metricsArray() rather than
+    /// the metrics object: what the page's worker calls every update, so no
+    /// object is built for it to throw away.
+    #[wasm_bindgen(js_name = updateArray)]
+    pub fn update_array(&mut self) -> JsResult<Float64Array> {
+        self.run.update().map_err(js_error)?;
+        Ok(self.metrics_array())
+    }
+
     /// The last update's metrics in `trainer.metricNames()` order; a null metric is NaN.
     #[wasm_bindgen(js_name = metricsArray)]
     pub fn metrics_array(&self) -> Float64Array {

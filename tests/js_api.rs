@@ -190,6 +190,22 @@ fn metrics_as_a_fixed_order_array() {
         }
     }
     assert_eq!(max_episode_steps(), 500);
+    // updateArray() is update() answered as metricsArray(): a twin trainer
+    // gives the same numbers, all but fps (the machine's speed).
+    let mut twin = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2}"#)).unwrap();
+    let fps = all.iter().position(|n| n == "fps").unwrap();
+    for update in 1..=3 {
+        if update > 1 {
+            t.update().unwrap();
+        }
+        let (want, got) = (t.metrics_array().to_vec(), twin.update_array().unwrap().to_vec());
+        assert_eq!(got.len(), want.len());
+        for (k, (g, w)) in got.iter().zip(&want).enumerate().filter(|(k, _)| *k != fps) {
+            assert!(g == w || (g.is_nan() && w.is_nan()), "update {update}, {}: {g} vs {w}", all[k]);
+        }
+        let bits = |v: Vec<f64>| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(got), bits(twin.metrics_array().to_vec()), "updateArray() is the metricsArray() after it");
+    }
 }
 
 #[test]

@@ -287,8 +287,7 @@ function runUpdate() {
 
 // One update; returns its metricsArray().
 function update(run) {
-  run.trainer.update();
-  const latest = run.trainer.metricsArray();
+  const latest = run.trainer.updateArray();
   run.globalStep = latest[run.stepAt];
   return latest;
 }
