@@ -1,6 +1,7 @@
 import { defineConfig } from 'vite';
 import { readdir, readFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
+import { uplotLocaleGuard, originCheck, singleFile, inlineWasm } from './vite-plugins.js';
 
 const here = (path) => fileURLToPath(new URL(path, import.meta.url));
 
@@ -30,11 +31,42 @@ function examples() {
   };
 }
 
+// The single file, built by a second pass (`vite build --mode single`):
+// embed.html's page as one HTML file with every script, style, the worker and
+// the wasm inline, for file:// and sandboxed iframes. Only the worker's and
+// the wasm's sources differ from the site's.
+const SINGLE_FILE = `${ELEMENT}.html`;
+const single = {
+  base: './',
+  plugins: [uplotLocaleGuard(), singleFile(SINGLE_FILE)],
+  resolve: {
+    alias: [
+      { find: /^\.\/worker-source\.js$/, replacement: here('src/single/worker-source.js') },
+      { find: /^\.\/wasm-source\.js$/, replacement: here('src/single/wasm-source.js') },
+    ],
+  },
+  build: {
+    outDir: 'dist',
+    // Written after the site's pass, beside it.
+    emptyOutDir: false,
+    target: 'es2022',
+    modulePreload: false,
+    cssCodeSplit: false,
+    rollupOptions: {
+      input: here('src/single.js'),
+      output: { codeSplitting: false },
+    },
+  },
+  // A classic worker: Chromium will not start a module worker from a blob
+  // made in a file:// page, but starts a classic one.
+  worker: { format: 'iife', plugins: () => [inlineWasm(here('pkg/a2c_playground_bg.wasm'))] },
+};
+
 // base './' makes every URL in the built site relative, so www/dist works from
 // any static server and any sub-path.
-export default defineConfig({
+const site = {
   base: './',
-  plugins: [examples()],
+  plugins: [examples(), uplotLocaleGuard(), originCheck()],
   build: {
     outDir: 'dist',
     emptyOutDir: true,
@@ -55,4 +87,6 @@ export default defineConfig({
   server: {
     host: '127.0.0.1',
   },
-});
+};
+
+export default defineConfig(({ mode }) => (mode === 'single' ? single : site));

@@ -3,6 +3,7 @@
 // worker's reply, notice() expects none, and pushes go to onPush.
 
 import { CALL, REPLY, REQUESTS, NOTICES, PUSHES } from './lib/protocol.js';
+import { createWorker } from './worker-source.js';
 
 export class WorkerClient {
   // onPush(message): a push from the worker, or an {type: 'error', message}
@@ -13,11 +14,13 @@ export class WorkerClient {
     this.calls = new Map();
     this.lastId = 0;
     this.stopped = 'no worker';
+    // Whether the worker has said 'loaded': a failure after that is a crash, not a failed load.
+    this.loaded = false;
   }
 
   start() {
     try {
-      this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+      this.worker = createWorker();
     } catch (error) {
       this.failed(`The training worker could not be created: ${error.message}`);
       return;
@@ -25,7 +28,9 @@ export class WorkerClient {
     this.worker.onmessage = (e) => this.receive(e.data);
     this.worker.onerror = (e) => {
       e.preventDefault();
-      this.failed(`The training worker failed${e.message ? `: ${e.message}` : ' to load'}. Serve this page over http(s) with its built files next to it.`);
+      this.failed(this.loaded
+        ? `The training worker stopped: ${e.message || 'the browser ended it (out of memory?)'}`
+        : `The training worker failed${e.message ? `: ${e.message}` : ' to load'}. Serve this page over http(s) with its built files next to it.`);
     };
   }
 
@@ -38,8 +43,10 @@ export class WorkerClient {
     this.calls.clear();
   }
 
+  // The worker could not start or has failed: it is ended (an uncaught error
+  // alone would leave it running, half-broken) and the element told.
   failed(message) {
-    this.stopped = message;
+    this.stop(message);
     this.onPush({ type: 'error', message });
   }
 
@@ -65,6 +72,7 @@ export class WorkerClient {
       if (message.ok) call?.resolve(message.value);
       else call?.reject(new Error(message.message));
     } else if (PUSHES.includes(message.type)) {
+      if (message.type === 'loaded') this.loaded = true;
       this.onPush(message);
     } else {
       this.onPush({ type: 'error', message: `Unexpected message from the worker: ${message.type}` });

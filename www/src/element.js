@@ -21,8 +21,10 @@
 //   shareLink (a link that reproduces the current run).
 // Events: a2c-update (detail = metrics, at most once per frame),
 //         a2c-error (detail = message).
-// Test hooks: debugState (a snapshot of what is shown) and debugDraw(x, theta)
-// (draws that cart-pole state now and returns the geometry drawn).
+// Test hooks: debugState (a snapshot of what is shown), debugDraw(x, theta)
+// (draws that cart-pole state now and returns the geometry drawn) and
+// debugCrashWorker() (the worker throws an uncaught error, as a crash would).
+// A worker that fails after loading leaves a Restart button (restart()).
 //
 // Off screen or in a hidden tab the element pauses its worker, and resumes
 // when seen again.
@@ -30,10 +32,12 @@
 import css from './style.css?inline';
 import uplotCss from 'uplot/dist/uPlot.min.css?inline';
 import { TEMPLATE } from './template.js';
-import { ChartSet, CHART_IDS } from './render/charts.js';
+import { CHART_IDS } from './render/chart-specs.js';
+import { LazyCharts } from './render/lazy-charts.js';
 import { SharePanel } from './render/share.js';
 import { RunView, VIEWS, PANEL_OF } from './run-view.js';
 import { setText } from './render/text.js';
+import { showFailure } from './render/failure.js';
 import { WorkerClient } from './client.js';
 import { FrameLoop } from './frames.js';
 import { SettingsForm } from './settings-form.js';
@@ -100,7 +104,7 @@ export class A2cPlayground extends HTMLElement {
   connectedCallback() {
     this.connection();
     this.colors = readColors(this);
-    this.view.charts = new ChartSet(this.chartSlots, this.colors);
+    this.view.charts = new LazyCharts(this.chartSlots, this.colors, () => this.frames.invalidate());
     this.scheme = matchMedia('(prefers-color-scheme: dark)');
     this.onScheme = () => {
       this.colors = readColors(this);
@@ -110,6 +114,7 @@ export class A2cPlayground extends HTMLElement {
     this.scheme.addEventListener('change', this.onScheme);
     this.frames = new FrameLoop(VIEWS, {
       drawView: (id) => this.view.drawView(id, this.run, this.colors),
+      viewFailed: (id, error) => this.view.failView(id, error),
       everyFrame: (now, dt) => this.everyFrame(now, dt),
       pull: () => this.client.notice('pull'),
       canPull: () => this.catalog !== null && !this.trainer.error,
@@ -254,6 +259,10 @@ export class A2cPlayground extends HTMLElement {
     return this.view.cartpole.draw(x, theta, this.colors);
   }
 
+  debugCrashWorker() {
+    this.client.notice('crash');
+  }
+
   // The worker itself (the tests watch what the element sends it).
   get worker() {
     return this.client.worker;
@@ -266,6 +275,21 @@ export class A2cPlayground extends HTMLElement {
     this.client = new WorkerClient((message) => this.onPush(message));
     this.client.start();
     this.setSpeed(this.getAttribute('speed') ?? 'max');
+  }
+
+  // A fresh worker after one failed: it loads again and starts a run from
+  // the attributes, as on connecting.
+  restart() {
+    const { onScreen } = this.own;
+    this.client.stop('the worker was restarted');
+    this.ui.error.hidden = true;
+    this.connection();
+    this.own.onScreen = onScreen;
+    this.frames.arrived();
+    this.ui.status.textContent = 'Loading the trainer…';
+    this.startWorker();
+    this.updateSuspended();
+    this.updateControls();
   }
 
   onPush(m) {
@@ -653,8 +677,8 @@ export class A2cPlayground extends HTMLElement {
   showError(message) {
     this.trainer.error = message;
     this.trainer.running = false;
-    this.ui.error.hidden = false;
-    this.ui.error.textContent = message;
+    // Starting afresh helps where the worker had loaded and then failed.
+    showFailure(this.ui.error, message, this.catalog ? () => this.restart() : null);
     this.ui.status.textContent = '';
     this.updateControls();
     this.emitError(message);

@@ -7,13 +7,14 @@
 
 export class FrameLoop {
   // views: the ids of the views that take turns. hooks: drawView(id),
-  // everyFrame(now, dt), pull() (asks for a batch), canPull() and
+  // viewFailed(id, error) (drawView threw: the view is drawn no more), everyFrame(now, dt), pull() (asks for a batch), canPull() and
   // suspended() (off screen: nothing is asked for or drawn).
   constructor(views, hooks) {
     this.views = views;
     this.hooks = hooks;
     this.stale = new Set(views);
     this.hidden = new Set();
+    this.failed = new Set();
     this.turn = 0;
     this.lastFrame = null;
     this.pullOutstanding = false;
@@ -61,10 +62,15 @@ export class FrameLoop {
   drawNextView() {
     for (let i = 0; i < this.views.length; i++) {
       const id = this.views[(this.turn + i) % this.views.length];
-      if (!this.stale.has(id) || this.hidden.has(id)) continue;
+      if (!this.stale.has(id) || this.hidden.has(id) || this.failed.has(id)) continue;
       this.stale.delete(id);
       this.turn = (this.turn + i + 1) % this.views.length;
-      this.hooks.drawView(id);
+      try {
+        this.hooks.drawView(id);
+      } catch (error) {
+        this.failed.add(id);
+        this.hooks.viewFailed(id, error);
+      }
       return;
     }
   }

@@ -2,10 +2,11 @@
 // worker's batches bring them, env 0's cart played back at the speed it was
 // simulated, and the readouts of the latest metrics.
 
-import { CHART_IDS } from './render/charts.js';
+import { CHART_IDS } from './render/chart-specs.js';
 import { CartPoleView } from './render/cartpole.js';
 import { ScatterView } from './render/scatter.js';
 import { DiagnosticsView } from './render/diagnostics.js';
+import { showFallback } from './render/fallback.js';
 import { setText, setMeter, formatEv } from './render/text.js';
 import { TracePlayer } from './lib/playback.js';
 import { formatNumber } from './lib/format.js';
@@ -26,6 +27,7 @@ export class RunView {
     this.diagnostics = new DiagnosticsView(ui);
     this.player = new TracePlayer(TRACE_WIDTH, TRACE.flag);
     this.charts = null;
+    this.cartFailed = false;
     this.clear();
   }
 
@@ -68,6 +70,13 @@ export class RunView {
     });
   }
 
+  // A view whose drawing threw (a canvas this browser will not give): its
+  // place says so, and the frame loop draws it no more.
+  failView(id, error) {
+    if (id === 'scatter') showFallback(this.ui.scatter, 'The value-vs-return scatter', error);
+    else this.charts.fail(id, error);
+  }
+
   get scatterPoints() {
     return this.scatterRows.length / SCATTER_WIDTH;
   }
@@ -88,16 +97,28 @@ export class RunView {
       setText(ui.marker, '');
     }
     if (!row) {
-      if (!this.cartpole.last) this.cartpole.draw(0, 0, colors);
+      if (!this.cartpole.last) this.drawCart(0, 0, colors);
       return;
     }
-    this.cartpole.draw(row[TRACE.x], row[TRACE.theta], colors);
+    this.drawCart(row[TRACE.x], row[TRACE.theta], colors);
     this.shownRow = { theta: row[TRACE.theta], theta_dot: row[TRACE.theta_dot], value: row[TRACE.value], episode: row[TRACE.episode] };
     setText(ui.envEpisode, String(row[TRACE.episode]));
     setText(ui.envReturn, String(row[TRACE.ret]));
     setText(ui.envValue, row[TRACE.value].toFixed(2));
     setMeter(ui.leftMeter, ui.leftBar, ui.leftText, row[TRACE.p_left]);
     setMeter(ui.rightMeter, ui.rightBar, ui.rightText, row[TRACE.p_right]);
+  }
+
+  // The cart and pole, unless its canvas has failed: then its place says so
+  // and the readouts beside it go on.
+  drawCart(x, theta, colors) {
+    if (this.cartFailed) return;
+    try {
+      this.cartpole.draw(x, theta, colors);
+    } catch (error) {
+      this.cartFailed = true;
+      showFallback(this.ui.cartpole, 'The cart and pole', error);
+    }
   }
 
   // The stats bar, the diagnostics and the comparison, for the run's latest metrics.

@@ -11,10 +11,8 @@ import { normalizeField } from './lib/fields.js';
 import { normalizeNote } from './lib/notes.js';
 import { CALL, REPLY, METRIC_COLUMNS, TRACE_COLUMNS, speedRate } from './lib/protocol.js';
 import { PolicyPlayer } from './policy.js';
-
-// Fetched as bytes and instantiated from them, so a server that sends .wasm
-// with the wrong MIME type (which breaks instantiateStreaming) still works.
-const WASM_URL = new URL('../pkg/a2c_playground_bg.wasm', import.meta.url);
+import { checkWasmSupport } from './lib/wasm-support.js';
+import { wasmBytes } from './wasm-source.js';
 // Updates run in slices this long before the worker yields to read messages
 // (a pause must take effect promptly) and to post a batch.
 const SLICE_MS = 10;
@@ -97,12 +95,8 @@ function messageOf(error) {
 
 async function load() {
   try {
-    if (typeof WebAssembly !== 'object') {
-      throw new Error('this browser does not run WebAssembly (it is missing or switched off), and the trainer is WebAssembly. A current Chrome, Edge, Firefox or Safari runs it');
-    }
-    const response = await fetch(WASM_URL);
-    if (!response.ok) throw new Error(`${WASM_URL.pathname} answered HTTP ${response.status}`);
-    await init({ module_or_path: await response.arrayBuffer() });
+    checkWasmSupport();
+    await init({ module_or_path: await wasmBytes() });
     const columns = wasm.traceColumns().join(',');
     if (columns !== TRACE_COLUMNS.join(',')) throw new Error(`the trainer's trace columns (${columns}) are not the page's (${TRACE_COLUMNS.join(',')})`);
     post({
@@ -123,7 +117,7 @@ async function load() {
 // A page whose Content-Security-Policy forbids compiling wasm gets a
 // CompileError whose text is about eval; say what the host must allow.
 function explainLoadError(error) {
-  if (error instanceof WebAssembly.CompileError && /unsafe-eval|Content Security Policy/i.test(error.message)) {
+  if (typeof WebAssembly === 'object' && error instanceof WebAssembly.CompileError && /unsafe-eval|Content Security Policy|CSP/i.test(error.message)) {
     return new Error(`this page's Content-Security-Policy does not let WebAssembly run; it needs script-src 'wasm-unsafe-eval' (${error.message})`);
   }
   return error;
@@ -266,7 +260,7 @@ function guarded(fn) {
   } catch (error) {
     main = null;
     companion = null;
-    fail('Training stopped because the trainer crashed (press Reset to start again)', error);
+    fail('Training stopped because the trainer crashed (press Restart to start again)', error);
     return false;
   }
 }
@@ -346,6 +340,11 @@ const notices = {
   key: ({ action }) => policy?.setKey(action),
   poke: ({ direction }) => {
     if (policy?.mode) policy.poke(direction);
+  },
+  crash: () => {
+    setTimeout(() => {
+      throw new Error('the crash a test asked for');
+    });
   },
 };
 

@@ -57,3 +57,13 @@ test('stopping rejects what is still waiting, and what is asked later', async ()
   await assert.rejects(waiting, /a2c-playground: the element was removed from the page/);
   await assert.rejects(c.request('exportRun'), /exportRun: the trainer is not running \(the element was removed from the page\)/);
 });
+
+test('a worker that fails after loading is ended, and the failure is a crash, not a failed load', async () => {
+  const { c, pushes, worker } = client();
+  worker.send({ type: 'loaded' });
+  const waiting = c.request('exportRun');
+  worker.onerror({ message: 'Uncaught Error: boom', preventDefault() {} });
+  assert.equal(worker.terminated, true);
+  assert.deepEqual(pushes.at(-1), { type: 'error', message: 'The training worker stopped: Uncaught Error: boom' });
+  await assert.rejects(waiting, /a2c-playground: The training worker stopped/);
+});

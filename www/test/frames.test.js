@@ -58,3 +58,22 @@ test('suspended: nothing is asked for or drawn', () => {
   assert.equal(log.pulls, 0);
   assert.deepEqual(log.drawn, []);
 });
+
+test('a view whose drawing throws is reported once and drawn no more; the others go on', () => {
+  const failed = [];
+  const drawn = [];
+  const { l, log } = loop(['a', 'b'], {
+    drawView: (id) => {
+      if (id === 'a') throw new Error('no 2d context');
+      drawn.push(id);
+    },
+    viewFailed: (id, error) => failed.push([id, error.message]),
+  });
+  for (let t = 0; t < 6; t++) {
+    l.invalidate();
+    frame(t * 16);
+  }
+  assert.deepEqual(failed, [['a', 'no 2d context']]);
+  assert.ok(drawn.length >= 3 && drawn.every((id) => id === 'b'), JSON.stringify(drawn));
+  assert.equal(log.frames.length, 6, 'every frame still runs');
+});

@@ -37,6 +37,7 @@ export const NOTICES = [
   'policy', //  {mode: "watch" | "play" | null, greedy}: run the policy in real time, no learning
   'key', //     {action: 0 | 1 | null}: the arrow key held in "play"
   'poke', //    {direction: ±1}: push the pole (watch or play)
+  'crash', //   {}: throw an uncaught error (the tests' way to kill a worker; element.debugCrashWorker())
 ];
 
 export const PUSHES = [
