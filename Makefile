@@ -25,7 +25,7 @@ RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
 
-.PHONY: help play test test-native test-wasm test-example test-web dist bench bench-web clean \
+.PHONY: help play test test-native test-wasm test-example test-web test-browser-stress dist bench bench-web soak clean \
 	tools browser-tools npm-packages
 
 help:
@@ -34,6 +34,8 @@ help:
 	@echo "make dist       static site in www/dist/ (works from any static server or sub-path)"
 	@echo "make bench      native and wasm throughput and learning benchmarks"
 	@echo "make bench-web  the playground's targets in headless Chromium"
+	@echo "make soak       10M env steps at max speed in headless Chromium: throughput, memory, fps"
+	@echo "make test-browser-stress  the browser suite 3 times in a row beside two busy processes"
 	@echo "make clean      remove www/pkg, www/dist and test artifacts (not cargo's target/)"
 
 tools:
@@ -76,8 +78,12 @@ test-example: $(PKG_WASM)
 test-web: dist browser-tools
 	$(HEADER) "Web app unit tests (Node's test runner): npm --prefix www test"
 	npm --prefix www test
-	$(HEADER) "Browser tests (headless Chromium via playwright-core) against www/dist/"
+	$(HEADER) "Browser tests against www/dist/: Chromium (playwright-core), Firefox ESR and WebKitGTK (engines.test.mjs)"
 	npm --prefix www run test:browser
+
+test-browser-stress: dist browser-tools
+	$(HEADER) "The browser suite 3 times in a row beside two busy processes: npm --prefix www run test:browser-stress"
+	npm --prefix www run test:browser-stress
 
 dist: npm-packages
 	$(HEADER) "Building the static site into www/dist/"
@@ -95,6 +101,10 @@ bench:
 bench-web: dist browser-tools
 	$(HEADER) "Playground benchmarks in headless Chromium: npm --prefix www run bench"
 	npm --prefix www run bench
+
+soak: dist browser-tools
+	$(HEADER) "Soak: the page at max speed for 10,000,000 env steps in headless Chromium: npm --prefix www run soak"
+	npm --prefix www run soak
 
 clean:
 	$(HEADER) "Removing www/pkg, www/dist and test artifacts (cargo clean removes Rust's build cache)"

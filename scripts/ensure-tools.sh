@@ -4,7 +4,7 @@
 # cannot install something it stops and says exactly what to install by hand.
 #
 #   scripts/ensure-tools.sh wasm      wasm32 target, wasm-pack, wasm-bindgen-cli, node, binaryen (npm)
-#   scripts/ensure-tools.sh browser   Chromium and ChromeDriver (browser tests)
+#   scripts/ensure-tools.sh browser   the browser tests' engines: Chromium, Firefox ESR, WebKitGTK (with xvfb)
 #   scripts/ensure-tools.sh npm       www/node_modules (npm ci) when missing or stale
 #
 # With no argument it does `wasm`. Several arguments may be given.
@@ -165,15 +165,25 @@ ensure_node() {
   say "found node $v, npm $(npm --version)"
 }
 
+# The three engines the browser tests run in, from Debian, since Playwright's
+# and Puppeteer's own browser downloads cannot be fetched here: Chromium
+# (driven by playwright-core), Firefox ESR (puppeteer-core over WebDriver
+# BiDi) and WebKitGTK (its WebKitWebDriver drives the MiniBrowser that
+# libwebkit2gtk-4.1-0 ships, on a virtual display from xvfb-run). No locale
+# package is needed: WebKitGTK takes navigator.language from LANG itself.
 ensure_browser() {
-  if command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1; then
-    say "found $(chromium --version 2>/dev/null | head -n 1)"
+  local missing=() command package
+  for pair in chromium:chromium chromedriver:chromium-driver firefox-esr:firefox-esr \
+    WebKitWebDriver:webkit2gtk-driver xvfb-run:xvfb; do
+    command=${pair%%:*}
+    package=${pair#*:}
+    command -v "$command" >/dev/null 2>&1 || missing+=("$package")
+  done
+  if [ ${#missing[@]} -eq 0 ]; then
+    say "found $(chromium --version 2>/dev/null | head -n 1), $(firefox-esr --version 2>/dev/null | head -n 1), WebKitWebDriver, xvfb-run"
     return
   fi
-  # Debian's Chromium: the browser tests drive it through playwright-core with
-  # executablePath /usr/bin/chromium, since Playwright's own browser download
-  # cannot be fetched here.
-  apt_install "chromium and chromium-driver" chromium chromium-driver
+  apt_install "${missing[*]}" "${missing[@]}"
 }
 
 ensure_npm_packages() {
@@ -195,7 +205,7 @@ for part in "$@"; do
       ensure_binaryen
       ;;
     browser)
-      printf 'Checking the browser for browser tests...\n'
+      printf 'Checking the browsers for browser tests...\n'
       ensure_browser
       ;;
     npm)

@@ -44,7 +44,7 @@ function exact({ fps, ...rest }) {
 function loadedState(selector) {
   const el = document.querySelector(selector);
   const s = el?.debugState;
-  return s && (s.loaded || s.error) ? s : null;
+  return s && ((s.loaded && s.metrics) || s.error) ? s : null;
 }
 
 function allConfigured(count) {
