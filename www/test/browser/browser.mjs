@@ -59,6 +59,16 @@ export function stateOf(page, selector = 'a2c-playground') {
   return page.evaluate((sel) => document.querySelector(sel).debugState, selector);
 }
 
+// Resolves after the page has drawn n more animation frames: time measured
+// in the page's own progress, so a busy machine makes it longer, never too short.
+export function afterFrames(page, n) {
+  return page.evaluate((count) => new Promise((resolve) => {
+    let left = count;
+    const frame = () => (--left <= 0 ? resolve() : requestAnimationFrame(frame));
+    requestAnimationFrame(frame);
+  }), n);
+}
+
 // Polls stateOf until predicate(state) holds; fails saying `what` was expected.
 export async function until(page, predicate, timeoutMs, what, selector = 'a2c-playground') {
   const end = Date.now() + timeoutMs;

@@ -55,16 +55,26 @@ function tagFigures() {
   });
 }
 
+// The timeouts are generous bounds on conditions, not waits: three figures
+// loading their wasm at once on a loaded machine can take a while.
 async function open(url, context = browser.context, count = 1) {
   const opened = await openPage(context, url, { init: tagFigures });
   await opened.page.waitForFunction((n) => {
     const els = [...document.querySelectorAll('a2c-playground')];
     return els.length >= n && els.every((el) => el.debugState.loaded && el.debugState.config);
-  }, count, { timeout: 20_000 });
+  }, count, { timeout: 60_000 });
   return opened;
 }
 
 const steps = (state) => state.metrics.global_step;
+
+// Waits until figure `selector` has trained `more` env steps beyond where it
+// is now: time measured in another figure's progress, so that a batch still
+// on its way to a paused figure has landed, however busy the machine.
+async function trainOn(page, selector, more) {
+  const from = steps(await stateOf(page, selector));
+  return until(page, (s) => steps(s) >= from + more, 30_000, `expected ${selector} to train ${more} more env steps`, selector);
+}
 
 // Runs n updates through the element's own Step and waits for them.
 async function stepN(page, n, selector = 'a2c-playground') {
@@ -89,9 +99,10 @@ test('the lesson page: three figures train independently, and nothing leaves the
   // Pausing one leaves the other two training.
   await page.evaluate(() => document.querySelector('#fig1').pause());
   await until(page, (s) => !s.running, 5_000, 'expected #fig1 to pause', '#fig1');
-  await page.waitForTimeout(300);
+  await trainOn(page, '#fig2', 2000);
   const paused = await Promise.all(FIGURES.map((sel) => stateOf(page, sel)));
-  await page.waitForTimeout(1500);
+  await trainOn(page, '#fig2', 2000);
+  await trainOn(page, '#fig3', 2000);
   const later = await Promise.all(FIGURES.map((sel) => stateOf(page, sel)));
   assert.equal(steps(later[0]), steps(paused[0]), 'the paused figure stays put');
   assert.ok(steps(later[1]) > steps(paused[1]) && steps(later[2]) > steps(paused[2]), 'the others go on');
@@ -105,10 +116,10 @@ test('a figure scrolled out of view pauses, and resumes when seen again', TIMEOU
   await until(page, (s) => steps(s) > 0 && !s.suspended, 20_000, 'expected the first figure to train', '#fig1');
   await page.evaluate(() => document.querySelector('#fig3').scrollIntoView());
   await until(page, (s) => s.suspended, 5_000, 'expected the first figure to be suspended off screen', '#fig1');
-  await page.waitForTimeout(300);
-  const hidden = steps(await stateOf(page, '#fig1'));
   await until(page, (s) => steps(s) > 0, 20_000, 'expected the figure scrolled to to train', '#fig3');
-  await page.waitForTimeout(1500);
+  await trainOn(page, '#fig3', 2000);
+  const hidden = steps(await stateOf(page, '#fig1'));
+  await trainOn(page, '#fig3', 4000);
   const off = await stateOf(page, '#fig1');
   assert.equal(steps(off), hidden, 'no training off screen');
   assert.equal(off.running, true, 'the figure still means to train');
@@ -121,7 +132,7 @@ test('under the strict CSP, with the wasm sent as application/octet-stream, the 
   const strict = await serve(undefined, { headers: { 'content-security-policy': STRICT_CSP }, types: { '.wasm': 'application/octet-stream' } });
   try {
     const { page, problems } = await open(strict.url + LESSON, tall.context, 3);
-    for (const sel of FIGURES) await until(page, (s) => steps(s) > 0, 20_000, `expected ${sel} to train under the CSP`, sel);
+    for (const sel of FIGURES) await until(page, (s) => steps(s) > 0, 60_000, `expected ${sel} to train under the CSP`, sel);
     assert.deepEqual(await page.evaluate(() => window.violations), []);
     assert.deepEqual(problems, []);
     await page.close();
@@ -236,7 +247,7 @@ test('embed.html takes its settings as URL parameters; controls, charts and hide
   state = await until(page, (s) => s.hidden.includes('reward') && !s.hidden.includes('losses'), 5_000, 'expected the charts attribute to apply');
   // The figure fills the frame's width, whatever it is.
   await page.setViewportSize({ width: 500, height: 700 });
-  await page.waitForTimeout(300);
+  await page.waitForFunction(() => document.querySelector('a2c-playground').shadowRoot.querySelector('[data-chart="losses"] canvas').getBoundingClientRect().width <= 500);
   const widths = await page.evaluate(() => {
     const el = document.querySelector('a2c-playground');
     return { el: el.getBoundingClientRect().width, chart: el.shadowRoot.querySelector('[data-chart="losses"] canvas').getBoundingClientRect().width, page: document.documentElement.scrollWidth };

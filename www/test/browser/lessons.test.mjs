@@ -106,12 +106,8 @@ test('watch the policy, poke the pole, play yourself against the agent: no learn
   const trained = await stepN(page, 3);
   await button(page, 'watch').click();
   await until(page, (s) => s.policy === 'watch' && s.envRow !== null, 5_000, 'expected the policy to be watched');
-  const rows = [];
-  for (let i = 0; i < 5; i++) {
-    rows.push((await stateOf(page)).envRow);
-    await page.waitForTimeout(150);
-  }
-  assert.ok(new Set(rows.map((r) => r.theta)).size > 1, 'the pole moves in real time');
+  const first = (await stateOf(page)).envRow;
+  await until(page, (s) => s.envRow.theta !== first.theta, 5_000, 'expected the pole to move in real time');
   // A click beside the pole pushes it away from the click.
   await page.evaluate(() => {
     const el = document.querySelector('a2c-playground');

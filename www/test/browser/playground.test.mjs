@@ -5,7 +5,7 @@ import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { serve } from './serve.mjs';
-import { launch, openPage, stateOf, until } from './browser.mjs';
+import { launch, openPage, stateOf, until, afterFrames } from './browser.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 90_000 };
@@ -33,7 +33,9 @@ const button = (page, ref) => page.locator(`a2c-playground button[data-ref="${re
 
 test('loads with no console errors and no request leaving the origin', TIMEOUT, async () => {
   const { page, problems } = await open();
-  await page.waitForTimeout(1000);
+  // The first run is in place and the page has drawn for a while.
+  await until(page, (s) => s.metrics !== null && s.cartpole !== null, 10_000, 'expected the first run to be shown');
+  await afterFrames(page, 30);
   const state = await stateOf(page);
   assert.equal(state.error, null);
   assert.equal(state.metrics.global_step, 0);
@@ -64,8 +66,8 @@ test('Train: 50 episodes plotted within 20 s, mean reward rising, scatter filled
     return s.episodesPlotted >= 50 && firstMean !== null && mean > firstMean * 1.5 && mean > firstMean + 10;
   }, 20_000, 'expected ≥ 50 episodes plotted and the 100-episode mean reward rising by half');
   assert.ok(state.scatterPoints > 0, 'the value-vs-return scatter has points');
-  // Charts redraw on a timer; give them one more interval before the picture.
-  await page.waitForTimeout(300);
+  // The charts take turns to redraw: wait until each has drawn before the picture.
+  await until(page, (s) => Object.entries(s.chartPoints).every(([id, n]) => id === 'compare' || n > 0), 10_000, 'expected every chart to have drawn');
   await mkdir(RESULTS, { recursive: true });
   await page.screenshot({ path: `${RESULTS}playground.png`, fullPage: true });
   assert.deepEqual(problems, []);
@@ -79,9 +81,9 @@ test('Pause stops global_step', TIMEOUT, async () => {
   await button(page, 'train').click();
   await until(page, (s) => !s.running, 5_000, 'expected the run to pause');
   // A batch already on its way may still land; after that nothing moves.
-  await page.waitForTimeout(300);
+  await afterFrames(page, 20);
   const paused = (await stateOf(page)).metrics.global_step;
-  await page.waitForTimeout(1500);
+  await afterFrames(page, 60);
   assert.equal((await stateOf(page)).metrics.global_step, paused);
   assert.equal(await button(page, 'train').textContent(), 'Train');
   await page.close();
@@ -99,7 +101,7 @@ test('an invalid field shows its error and does not start a run', TIMEOUT, async
   assert.ok(await button(page, 'reset').isDisabled(), 'Reset is disabled');
   // The methods refuse too.
   await page.evaluate(() => document.querySelector('a2c-playground').play());
-  await page.waitForTimeout(1000);
+  await afterFrames(page, 60);
   const state = await stateOf(page);
   assert.equal(state.running, false);
   assert.equal(state.metrics.global_step, 0);
@@ -119,9 +121,11 @@ test('real time steps env 0 at about 50 steps per second', TIMEOUT, async () => 
   await page.locator('a2c-playground select[data-ref="speed"]').selectOption('1');
   await button(page, 'train').click();
   const start = await until(page, (s) => s.metrics.updates > 0, 10_000, 'expected training to start');
-  await page.waitForTimeout(4000);
-  const end = await stateOf(page);
-  const rate = ((end.metrics.updates - start.metrics.updates) * end.config.n_steps) / 4;
+  const startedAt = Date.now();
+  // About 4 s of real time at 50 env steps per second.
+  const end = await until(page, (s) => (s.metrics.updates - start.metrics.updates) * s.config.n_steps >= 200, 20_000, 'expected 200 env steps at real time');
+  const seconds = (Date.now() - startedAt) / 1000;
+  const rate = ((end.metrics.updates - start.metrics.updates) * end.config.n_steps) / seconds;
   // CartPole's tau = 0.02 s makes real time 50 steps/s; the margin is for a busy machine.
   assert.ok(rate > 35 && rate < 65, `env 0 ran ${rate.toFixed(1)} steps/s at real time`);
   await page.close();
@@ -197,7 +201,7 @@ test('a2c-update fires at most once per animation frame', TIMEOUT, async () => {
     requestAnimationFrame(tick);
     el.setAttribute('speed', 'max');
     el.play();
-    await new Promise((r) => setTimeout(r, 2000));
+    await new Promise((resolve) => el.addEventListener('a2c-update', () => updates >= 60 && resolve()));
     on = false;
     el.pause();
     return { updates, frames };
