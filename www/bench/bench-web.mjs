@@ -13,11 +13,15 @@ import { launch, openPage } from '../test/browser/browser.mjs';
 
 const RUN_MS = Number(process.env.BENCH_RUN_MS ?? 20_000);
 
+// The single file (a2c-playground.html) repeats the whole site in one page,
+// so it is counted on its own line, not in the site's total.
+const SINGLE_FILE = 'a2c-playground.html';
+
 async function siteSize(dir) {
   let raw = 0, gzipped = 0;
   const files = [];
   for (const entry of await readdir(dir, { recursive: true, withFileTypes: true })) {
-    if (!entry.isFile()) continue;
+    if (!entry.isFile() || entry.name === SINGLE_FILE) continue;
     const path = join(entry.parentPath ?? entry.path, entry.name);
     const body = await readFile(path);
     const gz = gzipSync(body, { level: 9 }).length;
@@ -129,6 +133,8 @@ try {
   console.log(`  env steps done after 1/2/3/5/10 s : ${r.stepsBy.join(' / ')}`);
   console.log(`  built site (www/dist)           : ${kb(size.gzipped)} gzipped, ${kb(size.raw)} raw   target <= 300 KB gzipped`);
   for (const f of size.files.sort((a, b) => b.gz - a.gz)) console.log(`      ${f.path.padEnd(44)} ${kb(f.gz).padStart(10)} gzipped`);
+  const single = await readFile(join(DIST, SINGLE_FILE));
+  console.log(`  the single file (${SINGLE_FILE})  : ${kb(gzipSync(single, { level: 9 }).length)} gzipped, ${kb(single.length)} raw`);
   if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);
 } finally {
   await browser.close();

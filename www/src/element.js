@@ -15,7 +15,7 @@
 //                       env steps (starts both afresh; absent or 0: none)
 //   sync-hash           keep the run's settings in the page's URL hash and start from it
 // Methods: play(), pause(), reset(), step() (one update), watch({greedy}),
-//   playYourself(), stopPolicy(), poke(direction); promises: forward(obs),
+//   playYourself(), stopPolicy(), poke(direction), restart() (a fresh worker); promises: forward(obs),
 //   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv().
 // Properties: metrics (the latest metrics object, in the learner's names),
 //   shareLink (a link that reproduces the current run).
@@ -23,7 +23,8 @@
 //         a2c-error (detail = message).
 // Test hooks: debugState (a snapshot of what is shown), debugDraw(x, theta)
 // (draws that cart-pole state now and returns the geometry drawn) and
-// debugCrashWorker() (the worker throws an uncaught error, as a crash would).
+// debugCrashWorker() (the worker throws an uncaught error, as a crash would)
+// and debugMemory() (a promise of {wasmBytes}, the trainer's wasm memory).
 // A worker that fails after loading leaves a Restart button (restart()).
 //
 // Off screen or in a hidden tab the element pauses its worker, and resumes
@@ -35,7 +36,7 @@ import { TEMPLATE } from './template.js';
 import { CHART_IDS } from './render/chart-specs.js';
 import { LazyCharts } from './render/lazy-charts.js';
 import { SharePanel } from './render/share.js';
-import { RunView, VIEWS, PANEL_OF } from './run-view.js';
+import { RunView, VIEWS, PANEL_OF, VIEW_REDRAW_MS } from './run-view.js';
 import { setText } from './render/text.js';
 import { showFailure } from './render/failure.js';
 import { WorkerClient } from './client.js';
@@ -119,7 +120,7 @@ export class A2cPlayground extends HTMLElement {
       pull: () => this.client.notice('pull'),
       canPull: () => this.catalog !== null && !this.trainer.error,
       suspended: () => this.own.suspended,
-    });
+    }, { redrawEveryMs: VIEW_REDRAW_MS });
     this.applyLayout();
     this.startWorker();
     // Until the observer has seen the element on screen it counts as off screen.
@@ -261,6 +262,10 @@ export class A2cPlayground extends HTMLElement {
 
   debugCrashWorker() {
     this.client.notice('crash');
+  }
+
+  debugMemory() {
+    return this.client.request('debugMemory');
   }
 
   // The worker itself (the tests watch what the element sends it).
@@ -658,7 +663,8 @@ export class A2cPlayground extends HTMLElement {
     const blocked = !this.catalog || Boolean(trainer.error);
     const invalid = Boolean(form?.invalid);
     const noRun = blocked || !run;
-    ui.train.textContent = trainer.running ? 'Pause' : 'Train';
+    // Called on every batch: text is written only when it changes, which costs no layout otherwise.
+    setText(ui.train, trainer.running ? 'Pause' : 'Train');
     ui.train.disabled = blocked || (!trainer.running && invalid);
     ui.step.disabled = blocked || invalid;
     ui.reset.disabled = blocked || invalid;
@@ -669,9 +675,9 @@ export class A2cPlayground extends HTMLElement {
     this.share.enable(!noRun);
     if (blocked) return;
     const status = this.own.linkWarning ?? form.status(run);
-    ui.status.textContent = status;
+    setText(ui.status, status);
     ui.status.classList.toggle('notice', status !== '');
-    ui.settingsHint.textContent = form.hint();
+    setText(ui.settingsHint, form.hint());
   }
 
   showError(message) {

@@ -14,6 +14,10 @@ import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, FLAG_TERMINATED } from './lib/protoc
 
 // The views that take turns to redraw, one per frame: the charts and the scatter.
 export const VIEWS = [...CHART_IDS, 'scatter'];
+// Each view redraws at most this often: a chart over a whole run changes
+// little in a quarter of a second, and redrawing less leaves the main thread
+// (and on a small machine, the worker's core) to training.
+export const VIEW_REDRAW_MS = 250;
 // The panel each view sits in, for the charts and hide attributes.
 export const PANEL_OF = { ev_cosine: 'diagnostics', entropy_coef: 'diagnostics' };
 // How long the "pole fell" / "time limit" marker stays up.

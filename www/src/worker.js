@@ -32,6 +32,8 @@ let timer = null;
 let policy = null;
 const policyPacer = new Pacer(POLICY_RATE);
 let policyTimer = null;
+// The wasm module's exports, once loaded (for its memory's size).
+let wasmExports = null;
 
 // One trainer and what the worker measures of it between updates.
 function host(trainer) {
@@ -96,7 +98,7 @@ function messageOf(error) {
 async function load() {
   try {
     checkWasmSupport();
-    await init({ module_or_path: await wasmBytes() });
+    wasmExports = await init({ module_or_path: await wasmBytes() });
     const columns = wasm.traceColumns().join(',');
     if (columns !== TRACE_COLUMNS.join(',')) throw new Error(`the trainer's trace columns (${columns}) are not the page's (${TRACE_COLUMNS.join(',')})`);
     post({
@@ -164,6 +166,7 @@ const requests = {
   },
   exportRun: () => need('exportRun').trainer.checkpoint(),
   metricsCsv: () => need('metricsCsv').trainer.metricsCsv(),
+  debugMemory: () => ({ wasmBytes: wasmExports.memory.buffer.byteLength }),
 };
 
 function need(method) {

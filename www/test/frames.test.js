@@ -77,3 +77,22 @@ test('a view whose drawing throws is reported once and drawn no more; the others
   assert.ok(drawn.length >= 3 && drawn.every((id) => id === 'b'), JSON.stringify(drawn));
   assert.equal(log.frames.length, 6, 'every frame still runs');
 });
+
+test('each view redraws at most once per redrawEveryMs, however often its data changes', () => {
+  const log = { drawn: [] };
+  const l = new FrameLoop(['a', 'b'], {
+    drawView: (id) => log.drawn.push(id),
+    everyFrame: () => {},
+    pull: () => {},
+    canPull: () => true,
+    suspended: () => false,
+  }, { redrawEveryMs: 100 });
+  l.start();
+  for (let t = 0; t <= 200; t += 10) {
+    l.invalidate();
+    frame(t);
+  }
+  // Frames at 0..200 ms: each view at 0 (or 10), 100 (or 110) and 200 at the most.
+  assert.equal(log.drawn.filter((id) => id === 'a').length, 3);
+  assert.equal(log.drawn.filter((id) => id === 'b').length, 2);
+});

@@ -24,6 +24,7 @@ export const REQUESTS = [
   'importWeights', // JSON text; all or nothing
   'exportRun', //    → JSON text
   'metricsCsv', //   → CSV text
+  'debugMemory', //  → {wasmBytes}: the size of the trainer's wasm memory (make soak watches it)
 ];
 // A run, as reset and importRun answer: {config, names, metrics, compare:
 // {config, names, metrics} | null}, where metrics is a Float64Array in the
