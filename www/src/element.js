@@ -6,7 +6,7 @@
 // the form's):
 //   every config field, by its name (entropy_coef="0.05"), validated as the form is
 //   preset, seed        the settings' base and the seed
-//   speed               "1" | "10" | "100" | "max" (default), at once
+//   speed               "1" | "5" | "10" | "100" | "max" (default), at once
 //   autoplay            train on load (read once, when the element connects)
 //   controls            "full" (default) | "minimal" (Train and Reset) | "none"
 //   hide                comma list of config fields or panels (lib/attributes.js PANELS)
@@ -16,10 +16,12 @@
 //   sync-hash           keep the run's settings in the page's URL hash and start from it
 // Methods: play(), pause(), reset(), step() (one update), watch({greedy}),
 //   playYourself(), stopPolicy(), poke(direction); promises: forward(obs),
-//   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv().
+//   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv(),
+//   lastUpdate() (the trainer's lastUpdate(): the batch the "Inside one update" panel shows).
 // Properties: metrics (the latest metrics object, in the learner's names),
-//   shareLink (a link that reproduces the current run).
+//   config (the run's full config), shareLink (a link that reproduces the current run).
 // Events: a2c-update (detail = metrics, at most once per frame),
+//         a2c-run (detail = config: a new run is in place),
 //         a2c-error (detail = message).
 // Test hooks: debugState (a snapshot of what is shown) and debugDraw(x, theta)
 // (draws that cart-pole state now and returns the geometry drawn).
@@ -33,6 +35,7 @@ import { TEMPLATE } from './template.js';
 import { ChartSet, CHART_IDS } from './render/charts.js';
 import { SharePanel } from './render/share.js';
 import { RunView, VIEWS, PANEL_OF } from './run-view.js';
+import { Inspector } from './inspect.js';
 import { setText } from './render/text.js';
 import { WorkerClient } from './client.js';
 import { FrameLoop } from './frames.js';
@@ -42,6 +45,7 @@ import { isConfigName, layoutFrom } from './lib/attributes.js';
 import { encodeRun, decodePairs, staleLink } from './lib/share.js';
 import { metricsObject } from './lib/metrics.js';
 import { speedRate } from './lib/protocol.js';
+import { CompareGate } from './lib/compare.js';
 
 const COLOR_NAMES = ['bg', 'fg', 'muted', 'grid', 'accent', 'second', 'pole', 'ref', 'old', 'new'];
 // Watch and play are drawn in real time whatever the training speed.
@@ -71,6 +75,7 @@ export class A2cPlayground extends HTMLElement {
     this.panels = [...root.querySelectorAll('[data-panel]')];
     this.view = new RunView(this.ui);
     this.share = new SharePanel(this.ui, this);
+    this.inspect = new Inspector(this.ui, (method, arg) => this.client.request(method, arg));
     this.bindControls();
     this.connection();
     this.attributeWatch = new MutationObserver((records) => this.onAttributes(records));
@@ -94,7 +99,7 @@ export class A2cPlayground extends HTMLElement {
     this.actions = Promise.resolve();
     this.newMetrics = false;
     // What the element decides for itself.
-    this.own = { onScreen: false, suspended: false, compare: null, key: null, layoutErrors: '', hashWritten: null, linkWarning: null };
+    this.own = { onScreen: false, suspended: false, compare: null, key: null, layoutErrors: '', hashWritten: null, linkWarning: null, runNotice: null };
   }
 
   connectedCallback() {
@@ -143,6 +148,10 @@ export class A2cPlayground extends HTMLElement {
 
   get metrics() {
     return this.run?.metrics ?? null;
+  }
+
+  get config() {
+    return this.run ? { ...this.run.config } : null;
   }
 
   play() {
@@ -208,6 +217,10 @@ export class A2cPlayground extends HTMLElement {
     return this.client.request('metricsCsv');
   }
 
+  lastUpdate() {
+    return this.client.request('lastUpdate');
+  }
+
   get shareLink() {
     if (!this.run) return null;
     const hash = encodeRun(this.run.config, this.run.preset, this.catalog.fields, { compare: this.run.compare?.workers });
@@ -233,6 +246,8 @@ export class A2cPlayground extends HTMLElement {
       chartPoints: charts ? Object.fromEntries(CHART_IDS.map((id) => [id, charts.pointCount(id)])) : {},
       compareEpisodes: this.view.compareEpisodes,
       scatterPoints: this.view.scatterPoints,
+      scatterCompleted: this.view.scatterCompleted,
+      mapDraws: this.inspect.mapDraws,
       formErrors: { ...form?.errors },
       changed: [...(form?.changed ?? [])],
       config: run && { ...run.config },
@@ -291,8 +306,13 @@ export class A2cPlayground extends HTMLElement {
 
   onLoaded({ fields, presets, notes, presetsVersion }) {
     this.catalog = { fields, presets, notes: new Map(notes.map((n) => [n.name, n])), presetsVersion };
-    this.form = new SettingsForm(this.ui, this.catalog, (config) => this.client.request('validate', config), {
-      onVerdict: () => this.updateControls(),
+    const check = (config) => this.client.request('validate', config);
+    this.compareGate = new CompareGate(check);
+    this.form = new SettingsForm(this.ui, this.catalog, check, {
+      onVerdict: () => {
+        this.updateControls();
+        this.checkCompare();
+      },
       onPreset: () => this.showNote(),
     });
     this.ui.status.textContent = '';
@@ -329,21 +349,25 @@ export class A2cPlayground extends HTMLElement {
       compare: compare && { workers, a3cIsMain: config.a3c_workers > 0, names: compare.names, metrics: null },
     };
     this.own.linkWarning = null;
+    this.own.runNotice = null;
     this.clearRun();
     this.form.state.runChanged(config);
     this.form.showConfig(config);
     this.view.showStats(this.run);
     this.writeHash();
     this.updateControls();
+    this.dispatchEvent(new CustomEvent('a2c-run', { detail: this.config, bubbles: true }));
   }
 
   clearRun() {
     this.view.clear();
+    this.inspect.clear();
     this.frames?.invalidate();
   }
 
   everyFrame(now, dt) {
     this.view.drawEnv(now, dt, this.colors);
+    this.inspect.frame(now, this.run, this.trainer.running, this.view.shownRow, this.colors);
     if (!this.newMetrics) return;
     this.newMetrics = false;
     this.view.showStats(this.run);
@@ -380,16 +404,23 @@ export class A2cPlayground extends HTMLElement {
     const { settings, errors } = await this.form.state.settled();
     if (Object.keys(errors).length > 0 || settings === null) return;
     if (action === 'start' && this.run) return;
-    if (this.form.state.takesForm(action, this.run)) await this.startRun(settings);
+    if (this.form.state.takesForm(action, this.run)) await this.startRun(settings, action);
     if (action === 'play' || action === 'restart' || action === 'step') {
       this.run.fresh = false;
       await this.client.request(action === 'step' ? 'step' : 'play');
     }
   }
 
-  // A fresh run of the form's settings; one the trainer refuses changes nothing.
-  async startRun(settings) {
-    const workers = this.own.compare;
+  // A fresh run of the form's settings; one the trainer refuses changes
+  // nothing. Settings that have no A3C form start alone, and the page says
+  // so where the run was asked for (the status line, or beside the remedy).
+  async startRun(settings, action) {
+    let workers = this.own.compare;
+    const alone = workers === null ? null : await this.compareGate.reason(settings, workers);
+    if (alone) {
+      this.setCompare(null, false);
+      workers = null;
+    }
     let run;
     try {
       run = await this.client.request('reset', { config: settings, compare: workers });
@@ -398,6 +429,24 @@ export class A2cPlayground extends HTMLElement {
       throw error;
     }
     this.showRun(run, settings.preset, workers);
+    if (alone) {
+      this.own.runNotice = `${settings.preset} runs without the A3C comparison: ${alone}.`;
+      if (action === 'restart') this.ui.remedyNote.textContent = this.own.runNotice;
+      this.updateControls();
+    }
+  }
+
+  // The comparison switch is off limits, with the reason beside it, for
+  // settings that have no A3C form; if it is on, it says that the next run
+  // goes without it.
+  async checkCompare() {
+    const { settings, invalid } = this.form.state;
+    const ui = this.ui;
+    const workers = this.own.compare ?? (Number(ui.compareWorkers.value) || 2);
+    const reason = settings && !invalid ? await this.compareGate.reason(settings, workers) : null;
+    ui.compareOn.disabled = reason !== null && !ui.compareOn.checked;
+    ui.compareBlocked.textContent = reason === null ? ''
+      : `${ui.compareOn.checked ? 'The next run goes without the A3C comparison' : 'No A3C comparison for these settings'}: ${reason}.`;
   }
 
   // --- attributes, links and layout -----------------------------------------
@@ -480,6 +529,7 @@ export class A2cPlayground extends HTMLElement {
     this.ui.compareOn.checked = workers !== null;
     if (workers !== null) this.ui.compareWorkers.value = String(workers);
     this.applyLayout();
+    if (this.form) this.checkCompare();
     if (restart && this.run) this.act('reset');
   }
 
@@ -522,7 +572,8 @@ export class A2cPlayground extends HTMLElement {
   // The failure mode (or remedy) the chosen preset demonstrates.
   showNote() {
     const { notes, presets } = this.catalog;
-    const note = notes.get(this.ui.preset.value);
+    const note = notes.get(this.form.preset);
+    this.ui.remedyNote.textContent = '';
     this.view.diagnostics.showNote(note, note?.remedy_preset && presets[note.remedy_preset] ? note.remedy_preset : null);
   }
 
@@ -579,6 +630,7 @@ export class A2cPlayground extends HTMLElement {
     ui.step.addEventListener('click', () => this.step());
     ui.reset.addEventListener('click', () => this.reset());
     ui.speed.addEventListener('change', () => this.setSpeed(ui.speed.value));
+    ui.speedMax.addEventListener('click', () => this.setSpeed('max'));
     ui.random.addEventListener('click', () => this.drawSeed());
     ui.seed.addEventListener('input', () => this.form?.changed());
     ui.preset.addEventListener('change', () => this.choosePreset(ui.preset.value));
@@ -606,6 +658,7 @@ export class A2cPlayground extends HTMLElement {
       return;
     }
     this.ui.speed.value = String(speed);
+    this.ui.speedMax.hidden = String(speed) === 'max';
     if (!this.trainer.policy) this.view.player.setRate(rate);
     this.client.notice('speed', { speed: String(speed) });
   }
@@ -644,9 +697,10 @@ export class A2cPlayground extends HTMLElement {
     ui.stopPolicy.hidden = !trainer.policy;
     this.share.enable(!noRun);
     if (blocked) return;
-    const status = this.own.linkWarning ?? form.status(run);
+    const status = this.own.linkWarning ?? (form.status(run) || (this.own.runNotice ?? ''));
     ui.status.textContent = status;
     ui.status.classList.toggle('notice', status !== '');
+    ui.status.classList.toggle('failed', Boolean(form.errors.preset));
     ui.settingsHint.textContent = form.hint();
   }
 

@@ -6,10 +6,10 @@ import { CHART_IDS } from './render/charts.js';
 import { CartPoleView } from './render/cartpole.js';
 import { ScatterView } from './render/scatter.js';
 import { DiagnosticsView } from './render/diagnostics.js';
-import { setText, setMeter, formatEv } from './render/text.js';
+import { setText, setMeter } from './render/text.js';
 import { TracePlayer } from './lib/playback.js';
-import { formatNumber } from './lib/format.js';
-import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, FLAG_TERMINATED } from './lib/protocol.js';
+import { formatNumber, fixed } from './lib/format.js';
+import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_COMPLETED, FLAG_TERMINATED } from './lib/protocol.js';
 
 // The views that take turns to redraw, one per frame: the charts and the scatter.
 export const VIEWS = [...CHART_IDS, 'scatter'];
@@ -55,8 +55,7 @@ export class RunView {
   drawView(id, run, colors) {
     if (id === 'scatter') {
       const drawn = this.scatter.draw(this.scatterRows, colors);
-      setText(this.ui.ev, formatEv(drawn.explainedVariance));
-      setText(this.ui.evFell, formatEv(drawn.explainedVarianceFell));
+      setText(this.ui.ev, fixed(drawn.explainedVariance, 2));
       return;
     }
     const { metrics, episodes, compare } = this.series;
@@ -70,6 +69,13 @@ export class RunView {
 
   get scatterPoints() {
     return this.scatterRows.length / SCATTER_WIDTH;
+  }
+
+  // Points whose return the trainer completed past the time limit.
+  get scatterCompleted() {
+    let count = 0;
+    for (let i = SCATTER_COMPLETED; i < this.scatterRows.length; i += SCATTER_WIDTH) count += this.scatterRows[i];
+    return count;
   }
 
   get compareEpisodes() {
@@ -92,10 +98,10 @@ export class RunView {
       return;
     }
     this.cartpole.draw(row[TRACE.x], row[TRACE.theta], colors);
-    this.shownRow = { theta: row[TRACE.theta], theta_dot: row[TRACE.theta_dot], value: row[TRACE.value], episode: row[TRACE.episode] };
+    this.shownRow = { x: row[TRACE.x], x_dot: row[TRACE.x_dot], theta: row[TRACE.theta], theta_dot: row[TRACE.theta_dot], value: row[TRACE.value], episode: row[TRACE.episode] };
     setText(ui.envEpisode, String(row[TRACE.episode]));
     setText(ui.envReturn, String(row[TRACE.ret]));
-    setText(ui.envValue, row[TRACE.value].toFixed(2));
+    setText(ui.envValue, fixed(row[TRACE.value], 2));
     setMeter(ui.leftMeter, ui.leftBar, ui.leftText, row[TRACE.p_left]);
     setMeter(ui.rightMeter, ui.rightBar, ui.rightText, row[TRACE.p_right]);
   }
@@ -108,7 +114,7 @@ export class RunView {
     setText(ui.statStep, String(m.global_step));
     setText(ui.statUpdates, String(m.updates));
     setText(ui.statEpisodes, String(m.episodes));
-    setText(ui.statMean, m.mean_reward == null ? '—' : m.mean_reward.toFixed(1));
+    setText(ui.statMean, fixed(m.mean_reward, 1));
     setText(ui.statSps, Number.isFinite(this.sps) ? formatNumber(Math.round(this.sps)) : '—');
     this.diagnostics.show(m, run.config);
     this.showComparison(run);

@@ -23,12 +23,17 @@ export class SettingsForm {
     this.onPreset = onPreset;
     this.state = new FormState(check, fields);
     this.seedField = fields.find((f) => f.name === 'seed');
+    // A preset name given by an attribute, a URL parameter or a link that
+    // names no preset. The fields keep a real preset's values (the menu's),
+    // so the check reports the name once, not every field as empty.
+    this.unknownPreset = null;
     ui.preset.replaceChildren(...Object.keys(presets).map((name) => new Option(name, name)));
     this.panel = new SettingsPanel(ui.fields, fields, 'field', () => this.changed());
   }
 
+  // The preset the form's settings name (perhaps one that does not exist).
   get preset() {
-    return this.ui.preset.value;
+    return this.unknownPreset ?? this.ui.preset.value;
   }
 
   // The form as read goes to the state machine, which has the validator
@@ -48,7 +53,8 @@ export class SettingsForm {
     const names = this.panel.names;
     this.panel.showErrors(errors);
     ui.seedErr.textContent = errors.seed ?? '';
-    ui.presetErr.textContent = errors.preset ?? '';
+    // The status line says what is wrong with the preset (lib/form.js).
+    ui.preset.setAttribute('aria-invalid', String('preset' in errors));
     const shown = new Set([...names, 'seed', 'preset']);
     ui.formErr.textContent = Object.entries(errors).filter(([k]) => !shown.has(k)).map(([, v]) => v).join('\n');
     if (Object.keys(errors).some((k) => names.includes(k))) ui.settings.open = true;
@@ -66,6 +72,7 @@ export class SettingsForm {
   // message if there is no such preset, else null.
   choosePreset(name) {
     if (!this.presets[name]) return `preset must be one of ${Object.keys(this.presets).map((p) => `"${p}"`).join(', ')}, got "${name}"`;
+    this.unknownPreset = null;
     this.ui.preset.value = name;
     this.panel.setValues(this.presets[name]);
     this.onPreset();
@@ -92,12 +99,14 @@ export class SettingsForm {
     let seedText = present.find(([name]) => name === 'seed')?.[1];
     const presetName = config.preset ?? (base ? DEFAULT_PRESET : this.preset);
     const preset = this.presets[presetName];
-    if (preset && (base || 'preset' in config)) {
-      this.ui.preset.value = presetName;
-      this.panel.setValues(preset);
-      seedText ??= String(preset.seed);
+    if (base || 'preset' in config) {
+      this.unknownPreset = preset ? null : presetName;
+      if (preset) this.ui.preset.value = presetName;
+      const shown = preset ?? this.presets[this.ui.preset.value];
+      this.panel.setValues(shown);
+      seedText ??= String(shown.seed);
     }
-    const formPreset = this.presets[this.preset];
+    const formPreset = this.presets[this.ui.preset.value];
     for (const name of removed) {
       if (name === 'seed') seedText = String(formPreset.seed);
       else if (name in formPreset) this.panel.setValues({ [name]: formPreset[name] });

@@ -1,6 +1,9 @@
 // The static markup of one <a2c-playground>. Ids are unique within its
 // shadow root, so several elements on a page never clash. data-panel names
-// what the charts and hide attributes can hide (lib/attributes.js).
+// what the charts and hide attributes can hide (lib/attributes.js). The
+// texts of the "What am I seeing?" disclosures are in lib/explain.js.
+
+import { explainHtml, differencesHtml } from './lib/explain.js';
 
 export const TEMPLATE = `
 <div class="bar" role="toolbar" aria-label="Training controls" data-panel="controls">
@@ -13,10 +16,12 @@ export const TEMPLATE = `
     <label for="speed">Speed</label>
     <select id="speed" data-ref="speed" title="Real time is 50 env steps per second (CartPole's tau = 0.02 s); max trains flat out">
       <option value="1">real time</option>
+      <option value="5">×5</option>
       <option value="10">×10</option>
       <option value="100">×100</option>
       <option value="max">max</option>
     </select>
+    <button type="button" data-ref="speedMax" title="Train flat out">max</button>
   </div>
   <div class="group full-only">
     <label for="seed">Seed</label>
@@ -25,14 +30,13 @@ export const TEMPLATE = `
   </div>
   <div class="group full-only">
     <label for="preset">Preset</label>
-    <select id="preset" data-ref="preset" aria-describedby="preset-err" title="A named set of settings: fast (quick to learn), seed (the tutorial's), sb3 (Stable-Baselines3's A2C defaults), and the tutorial's failure modes with their remedies">
+    <select id="preset" data-ref="preset" aria-describedby="status" title="A named set of settings: fast (quick to learn), seed (the tutorial's), sb3 (Stable-Baselines3's A2C defaults), and the tutorial's failure modes with their remedies">
       <option value="fast">fast</option>
     </select>
   </div>
   <span class="err form-error" id="seed-err" data-ref="seedErr" aria-live="polite"></span>
-  <span class="err form-error" id="preset-err" data-ref="presetErr" aria-live="polite"></span>
 </div>
-<p class="status" data-ref="status" role="status">Loading the trainer…</p>
+<p class="status" id="status" data-ref="status" role="status">Loading the trainer…</p>
 <div class="error" data-ref="error" role="alert" hidden></div>
 <div data-panel="notes"><section class="note" data-ref="note" aria-labelledby="note-title" hidden>
   <h2 id="note-title" data-ref="noteTitle"></h2>
@@ -43,6 +47,7 @@ export const TEMPLATE = `
     <dt>The remedy</dt><dd data-ref="noteRemedy"></dd>
   </dl>
   <button type="button" class="controls-only" data-ref="applyRemedy" hidden>Apply the remedy</button>
+  <p class="hint notice" data-ref="remedyNote" role="status"></p>
 </section></div>
 <ul class="stats" aria-label="Run statistics" data-panel="stats">
   <li><span>env steps</span><b data-ref="statStep">0</b></li>
@@ -82,39 +87,68 @@ export const TEMPLATE = `
         <p class="hint" data-ref="policyHint">Watch the policy or play yourself; while either runs, click the pole to push it.</p>
         <p class="score" data-ref="score" aria-live="polite"></p>
       </div>
+      ${explainHtml('cartpole')}
     </section>
+    <details class="panel" data-panel="maps" data-ref="mapsPanel" open>
+      <summary>What the critic and the actor have learned</summary>
+      <div class="map-bar">
+        <label for="map-plane">Slice</label>
+        <select id="map-plane" data-ref="mapPlane">
+          <option value="theta">θ × θ̇ (x, ẋ held)</option>
+          <option value="x">x × ẋ (θ, θ̇ held)</option>
+        </select>
+        <label class="map-slider"><span data-ref="mapFixedALabel">x = 0.00</span><input type="range" data-ref="mapFixedA" min="-1" max="1" step="0.02" value="0"></label>
+        <label class="map-slider"><span data-ref="mapFixedBLabel">ẋ = 0.00</span><input type="range" data-ref="mapFixedB" min="-1" max="1" step="0.02" value="0"></label>
+      </div>
+      <div class="maps">
+        <figure class="map">
+          <figcaption>V(s), the critic</figcaption>
+          <div class="map-box"><canvas data-ref="mapValue" role="img" aria-label="Heatmap of the critic's V(s) over the chosen slice of states"></canvas><span class="map-marker" data-ref="mapValueMarker" hidden></span></div>
+          <div class="map-legend"><b data-ref="mapValueLo">—</b><i data-ref="mapValueLegend"></i><b data-ref="mapValueHi">—</b></div>
+        </figure>
+        <figure class="map">
+          <figcaption>π(right | s), the actor</figcaption>
+          <div class="map-box"><canvas data-ref="mapPolicy" role="img" aria-label="Heatmap of the actor's probability of pushing right over the chosen slice of states"></canvas><span class="map-marker" data-ref="mapPolicyMarker" hidden></span></div>
+          <div class="map-legend"><b data-ref="mapPolicyLo">—</b><i data-ref="mapPolicyLegend"></i><b data-ref="mapPolicyHi">—</b><span>left … right</span></div>
+        </figure>
+      </div>
+      <p class="hint" data-ref="mapsNote">The ring marks env 0's state now (at the edge when it is outside the slice).</p>
+      ${explainHtml('maps')}
+    </details>
     <section aria-labelledby="scatter-title" data-panel="scatter">
       <h2 id="scatter-title">Critic: predicted value vs return obtained</h2>
       <canvas class="scatter" data-ref="scatter" role="img" aria-label="Scatter of V(s_t) against the discounted return G_t over recently finished episodes"></canvas>
       <div class="legend">
-        <span><i class="swatch filled"></i>pole fell</span>
-        <span><i class="swatch hollow"></i>time limit (return censored)</span>
+        <span><i class="swatch filled"></i>pole fell (G_t exact)</span>
+        <span><i class="swatch hollow"></i>time limit (G_t completed past the limit)</span>
         <span><i class="swatch ramp"></i>older → newer</span>
         <span>- - y = x</span>
       </div>
-      <p class="hint">explained variance <b data-ref="ev">—</b> (pole-fell episodes <b data-ref="evFell">—</b>)</p>
+      <p class="hint">scatter explained variance <b data-ref="ev">—</b> (over all points shown)</p>
+      ${explainHtml('scatter')}
     </section>
     <section aria-labelledby="diag-title" data-panel="diagnostics">
       <h2 id="diag-title">Diagnostics</h2>
       <ul class="stats diag">
-        <li><span>explained variance</span><b data-ref="diagEv">—</b></li>
+        <li><span>batch explained variance</span><b data-ref="diagEv">—</b></li>
         <li><span>grad_cosine</span><b data-ref="diagCosine">—</b></li>
         <li><span>entropy_coef</span><b data-ref="diagCoef">—</b></li>
       </ul>
-      <div class="chart"><h3>Explained variance of each batch and gradient cosine</h3><div data-chart="ev_cosine"></div></div>
+      <div class="chart"><h3>Batch explained variance and gradient cosine</h3><div data-chart="ev_cosine"></div></div>
       <p class="hint" data-ref="cosineHint">grad_cosine compares the policy part's gradient with the value part's on the parameters they share: near 1 they pull the same way, near −1 against each other.</p>
       <div class="chart"><h3>Entropy coefficient</h3><div data-chart="entropy_coef"></div></div>
       <p class="hint" data-ref="schedule"></p>
       <h3>Gradient norm of each layer (last update, log scale)</h3>
       <div class="layers" data-ref="layers"></div>
+      ${explainHtml('diagnostics')}
     </section>
   </div>
   <section class="charts" aria-label="Training curves">
-    <div class="chart" data-panel="reward"><h3>Episode reward</h3><div data-chart="reward"></div></div>
-    <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div></div>
-    <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div></div>
-    <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div></div>
-    <div class="chart" data-panel="sps"><h3>Env steps per second</h3><div data-chart="sps"></div></div>
+    <div class="chart" data-panel="reward"><h3>Episode reward</h3><div data-chart="reward"></div>${explainHtml('reward')}</div>
+    <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div>${explainHtml('losses')}</div>
+    <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div>${explainHtml('entropy')}</div>
+    <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div>${explainHtml('grad_norm')}</div>
+    <div class="chart" data-panel="sps"><h3>Env steps per second</h3><div data-chart="sps"></div>${explainHtml('sps')}</div>
     <div class="chart" data-panel="compare">
       <h3>A2C vs A3C at equal env steps</h3>
       <div class="compare-bar controls-only">
@@ -124,13 +158,28 @@ export const TEMPLATE = `
         <input type="text" inputmode="numeric" id="compare-workers" data-ref="compareWorkers" value="4" aria-describedby="compare-err">
         <span>workers (starts both afresh)</span>
         <span class="err" id="compare-err" data-ref="compareErr" aria-live="polite"></span>
+        <span class="hint blocked" data-ref="compareBlocked" aria-live="polite"></span>
       </div>
       <div data-chart="compare"></div>
       <p class="hint" data-ref="compareNow"></p>
       <p class="hint" data-ref="compareHint">A3C's workers each compute a gradient on parameters copied when they started, so each gradient is up to workers − 1 updates stale; A2C's are always fresh.</p>
+      ${explainHtml('compare')}
     </div>
   </section>
 </div>
+<details class="panel inside" data-panel="update" data-ref="updatePanel">
+  <summary>Inside one update</summary>
+  <div class="update-bar">
+    <label for="update-env">Show</label>
+    <select id="update-env" data-ref="updateEnv"><option value="all">all envs</option></select>
+    <span class="hint" data-ref="updateSummary"></span>
+  </div>
+  <div class="table-scroll" tabindex="0" role="region" aria-label="The last update's batch, one row per step">
+    <table class="update"><thead data-ref="updateHead"></thead><tbody data-ref="updateBody"></tbody></table>
+  </div>
+  <p class="loss" data-ref="updateLoss"></p>
+  ${explainHtml('update')}
+</details>
 <details class="share" data-panel="share">
   <summary>Share and save</summary>
   <div class="share-bar">
@@ -151,5 +200,9 @@ export const TEMPLATE = `
   <summary>Settings <span class="hint" data-ref="settingsHint">(apply on Reset)</span></summary>
   <div class="fields" data-ref="fields"></div>
   <p class="form-error" data-ref="formErr" aria-live="polite"></p>
+</details>
+<details class="differences" data-panel="differences">
+  <summary>Differences from the tutorial</summary>
+  <dl>${differencesHtml()}</dl>
 </details>
 `;

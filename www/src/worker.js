@@ -170,6 +170,8 @@ const requests = {
   },
   exportRun: () => need('exportRun').trainer.checkpoint(),
   metricsCsv: () => need('metricsCsv').trainer.metricsCsv(),
+  lastUpdate: () => need('lastUpdate').trainer.lastUpdate(),
+  stateMap: (spec) => need('stateMap').trainer.stateMap(spec),
 };
 
 function need(method) {

@@ -84,3 +84,11 @@ test('which actions take the form\'s settings first', async () => {
   assert.equal(form.takesForm('play', { fresh: true }), true, 'an untrained run takes the edits');
   assert.equal(form.takesForm('step', { fresh: false }), false, 'a trained run waits for Reset');
 });
+
+test('a preset that does not exist is the status line, whatever else is wrong', async () => {
+  const message = 'preset must be one of "fast", "seed", got "fsat" (did you mean "fast"?)';
+  const form = new FormState(() => Promise.resolve({ config: null, errors: { preset: message, n_envs: 'n_envs must be ≥ 1' } }), FIELDS);
+  await form.edit({ preset: 'fsat', seed: 1, n_envs: 0, lr: 0.001 }, {});
+  assert.equal(form.invalid, true);
+  assert.equal(form.status(null), message);
+});

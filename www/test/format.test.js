@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { formatNumber } from '../src/lib/format.js';
+import { formatNumber, fixed } from '../src/lib/format.js';
 
 test('numbers are short enough for an axis', () => {
   assert.equal(formatNumber(0), '0');
@@ -9,4 +9,13 @@ test('numbers are short enough for an axis', () => {
   assert.equal(formatNumber(2500000), '2.5M');
   assert.equal(formatNumber(-0.693147), '-0.693');
   assert.equal(formatNumber(0.000123), '1.23e-4');
+});
+
+test('fixed decimals never print a signed zero', () => {
+  assert.equal(fixed(-0.001, 2), '0.00');
+  assert.equal(fixed(-0, 1), '0.0');
+  assert.equal(fixed(-0.005, 2), '-0.01');
+  assert.equal(fixed(0.938, 2), '0.94');
+  assert.equal(fixed(null, 2), '—');
+  assert.equal(fixed(NaN, 2), '—');
 });

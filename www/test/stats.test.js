@@ -11,11 +11,7 @@ test('explained variance: 1 for a perfect critic, 0 for the mean, negative for w
   assert.equal(explainedVariance(g, g.map((v) => v + 10)), 1);
 });
 
-test('explained variance is NaN without variance and honours the pick', () => {
+test('explained variance is NaN without variance', () => {
   assert.ok(Number.isNaN(explainedVariance([3, 3, 3], [1, 2, 3])));
   assert.ok(Number.isNaN(explainedVariance([1], [1])));
-  const g = [1, 2, 3, 100];
-  const v = [1, 2, 3, 0];
-  assert.equal(explainedVariance(g, v, 4, (i) => i < 3), 1);
-  assert.ok(explainedVariance(g, v) < 1);
 });

@@ -7,8 +7,8 @@
 import { parseFieldValue } from './fields.js';
 
 // What the `charts` attribute can list, and what `hide` can hide besides fields.
-export const CHARTS = ['cartpole', 'reward', 'losses', 'entropy', 'grad_norm', 'sps', 'scatter', 'diagnostics', 'compare'];
-export const PANELS = [...CHARTS, 'controls', 'stats', 'policy', 'notes', 'share', 'settings'];
+export const CHARTS = ['cartpole', 'reward', 'losses', 'entropy', 'grad_norm', 'sps', 'scatter', 'diagnostics', 'compare', 'maps', 'update'];
+export const PANELS = [...CHARTS, 'controls', 'stats', 'policy', 'notes', 'share', 'settings', 'differences'];
 export const CONTROLS = ['full', 'minimal', 'none'];
 
 // HTML's own attributes never contain "_", config fields mostly do: such a
@@ -57,8 +57,8 @@ export function layoutFrom({ controls, charts, hide }, fieldNames) {
   const errors = [];
   const level = controls ?? 'full';
   if (!CONTROLS.includes(level)) errors.push(`controls must be one of ${CONTROLS.map((c) => `"${c}"`).join(', ')}, got "${controls}"`);
-  if (level === 'minimal') for (const p of ['settings', 'share', 'policy']) panels.add(p);
-  if (level === 'none') for (const p of ['controls', 'settings', 'share', 'policy']) panels.add(p);
+  if (level === 'minimal') for (const p of ['settings', 'share', 'policy', 'differences']) panels.add(p);
+  if (level === 'none') for (const p of ['controls', 'settings', 'share', 'policy', 'differences']) panels.add(p);
   if (charts != null) {
     const shown = parseList(charts, CHARTS, 'charts');
     if (shown.error) errors.push(shown.error);

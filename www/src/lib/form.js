@@ -75,8 +75,10 @@ export class FormState {
     return action === 'reset' || action === 'restart' || !run || (run.fresh && this.changed.length > 0);
   }
 
-  // The status line: what stops training, or what waits for Reset.
+  // The status line: what stops training, or what waits for Reset. A preset
+  // that does not exist is the one thing to fix, whatever else is wrong.
   status(run) {
+    if (this.errors.preset) return this.errors.preset;
     if (this.invalid) return 'Fix the highlighted settings to train.';
     if (this.changed.length > 0) return `Changed settings (${this.changed.join(', ')}) apply when you press ${run?.fresh ? 'Train or ' : ''}Reset.`;
     return '';

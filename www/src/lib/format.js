@@ -8,3 +8,11 @@ export function formatNumber(v) {
   if (a !== 0 && a < 1e-3) return v.toExponential(2);
   return String(+v.toPrecision(3));
 }
+
+// v with `digits` decimals, "—" when it is missing or not finite; a value
+// that rounds to zero prints without a sign ("0.00", never "−0.00").
+export function fixed(v, digits) {
+  if (v == null || !Number.isFinite(v)) return '—';
+  const text = v.toFixed(digits);
+  return Number(text) === 0 ? (0).toFixed(digits) : text;
+}

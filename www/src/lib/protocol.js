@@ -24,6 +24,8 @@ export const REQUESTS = [
   'importWeights', // JSON text; all or nothing
   'exportRun', //    → JSON text
   'metricsCsv', //   → CSV text
+  'lastUpdate', //   → the trainer's lastUpdate(): the last update's batch and losses, or null
+  'stateMap', //     {plane, fixed, size} → the trainer's stateMap(): V(s) and π(right|s) over a grid of states
 ];
 // A run, as reset and importRun answer: {config, names, metrics, compare:
 // {config, names, metrics} | null}, where metrics is a Float64Array in the
@@ -66,16 +68,19 @@ export const FLAG_TERMINATED = 1;
 export const FLAG_TRUNCATED = 2;
 
 // One value-vs-return scatter row, as the trainer's takeFinished() gives it:
-// [G_t, V(s_t), truncated (0/1), episode number].
+// [G_t, V(s_t), completed (0/1), episode number]. completed = 1: the episode
+// hit the time limit and G_t is its return completed past the limit; 0: the
+// pole fell and G_t is exact.
 export const SCATTER_WIDTH = 4;
 export const SCATTER_RETURN = 0;
 export const SCATTER_VALUE = 1;
-export const SCATTER_TRUNCATED = 2;
+export const SCATTER_COMPLETED = 2;
 export const SCATTER_EPISODE = 3;
 
 // Env-0 steps per second for each speed setting: real time is 1 / tau with
-// CartPole's tau = 0.02 s.
-export const SPEEDS = { 1: 50, 10: 500, 100: 5000, max: Infinity };
+// CartPole's tau = 0.02 s. ×5 is the playground page's first pace, at which
+// the default preset's learning takes about half a minute to watch.
+export const SPEEDS = { 1: 50, 5: 250, 10: 500, 100: 5000, max: Infinity };
 
 export function speedRate(speed) {
   const key = String(speed);

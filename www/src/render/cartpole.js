@@ -60,9 +60,13 @@ export class CartPoleView {
     ctx.stroke();
     ctx.fillStyle = colors.muted;
     ctx.font = '11px system-ui, sans-serif';
-    ctx.textAlign = 'center';
-    ctx.fillText('−2.4 m', g.trackLeft, g.trackY + 0.2 * g.scale);
-    ctx.fillText('+2.4 m', g.trackRight, g.trackY + 0.2 * g.scale);
+    // Under the track, inside the ticks, so no tick crosses them.
+    ctx.textBaseline = 'top';
+    ctx.textAlign = 'left';
+    ctx.fillText('−2.4 m', g.trackLeft + 4, g.trackY + 2);
+    ctx.textAlign = 'right';
+    ctx.fillText('+2.4 m', g.trackRight - 4, g.trackY + 2);
+    ctx.textBaseline = 'alphabetic';
 
     ctx.fillStyle = colors.fg;
     ctx.fillRect(g.cart.x, g.cart.y, g.cart.w, g.cart.h);

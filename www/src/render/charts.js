@@ -1,6 +1,6 @@
 // The training curves, all against env steps, drawn with uPlot: each chart
 // is built once and updated in place with setData; the legend shows the
-// values under the cursor.
+// values under the cursor, or the latest ones when the cursor is elsewhere.
 
 import uPlot from 'uplot';
 import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../lib/protocol.js';
@@ -51,7 +51,7 @@ const CHARTS = [
   {
     id: 'ev_cosine', source: 'metrics', yLabel: 'EV, cosine',
     series: [
-      { col: 'explained_variance', label: 'explained variance', color: 'accent', spanGaps: true },
+      { col: 'explained_variance', label: 'batch explained variance', color: 'accent', spanGaps: true },
       { col: 'grad_cosine', label: 'grad_cosine', color: 'second', spanGaps: true },
     ],
     refs: [{ value: 0, label: '0' }],
@@ -64,7 +64,7 @@ const CHARTS = [
   },
   // The A2C run and the A3C run trained beside it, at equal env steps.
   {
-    id: 'compare', source: 'compare', yLabel: 'reward (100-ep. mean)',
+    id: 'compare', source: 'compare', yLabel: 'mean reward',
     series: [
       { label: 'A2C', color: 'accent', spanGaps: true },
       { label: 'A3C', color: 'second', spanGaps: true },
@@ -186,19 +186,30 @@ function options(spec, colors, width) {
     cursor: { drag: { x: false, y: false }, points: { size: 6 } },
     legend: { live: true },
     series: [
-      { label: 'env steps', value: (u, v) => (v == null ? '—' : formatNumber(v)) },
+      { label: 'env steps', value: legendValue },
       ...spec.series.map((s) => ({
         label: s.label,
         scale: s.scale ?? 'y',
         stroke: colors[s.color],
         width: s.dots ? 0 : 1.5,
         spanGaps: Boolean(s.spanGaps),
-        value: (u, v) => (v == null ? '—' : formatNumber(v)),
+        value: legendValue,
         ...(s.dots ? { paths: () => null, points: { show: true, size: 3, stroke: colors[s.color], fill: colors[s.color] } } : { points: { show: false } }),
       })),
     ],
     hooks: { draw: [(u) => drawRefs(u, spec.refs ?? [], colors)] },
   };
+}
+
+// A series' value in the legend: at the cursor's point, or with no cursor
+// on the chart, the series' latest value.
+function legendValue(u, v, series, idx) {
+  let shown = v;
+  if (idx == null) {
+    const col = u.data[series];
+    for (let i = col.length - 1; i >= 0 && shown == null; i--) shown = col[i];
+  }
+  return shown == null ? '—' : formatNumber(shown);
 }
 
 // Horizontal reference lines (the solved threshold, the entropy maximum).

@@ -4,9 +4,9 @@
 
 import { LayerNorms } from './layers.js';
 import { setText } from './text.js';
-import { formatNumber } from '../lib/format.js';
+import { formatNumber, fixed } from '../lib/format.js';
 
-const fixed2 = (v) => (v == null ? '—' : v.toFixed(2));
+const fixed2 = (v) => fixed(v, 2);
 
 export class DiagnosticsView {
   constructor(ui) {
@@ -23,6 +23,8 @@ export class DiagnosticsView {
     setText(ui.diagCoef, m.entropy_coef == null ? '—' : formatNumber(m.entropy_coef));
     this.layers.show(m.layer_grad_norms);
     if (!config) return;
+    const title = stepTitle(config);
+    if (ui.step.title !== title) ui.step.title = title;
     setText(ui.cosineHint, shares
       ? `grad_cosine compares the policy part's gradient with the value part's on the parameters they share (measured every ${config.diagnostics_every} updates): near 1 they pull the same way, near −1 against each other.`
       : 'Separate networks share no parameters, so their gradients cannot interfere and there is no grad_cosine to measure.');
@@ -34,7 +36,7 @@ export class DiagnosticsView {
   // a2c, a3c: the two compared runs' latest metrics (null: no comparison);
   // workers: the A3C run's.
   showComparison(a2c, a3c, workers) {
-    const mean = (x) => (x.mean_reward == null ? '—' : x.mean_reward.toFixed(1));
+    const mean = (x) => fixed(x.mean_reward, 1);
     setText(this.ui.compareNow, a2c && a3c
       ? `100-episode mean: A2C ${mean(a2c)} after ${formatNumber(a2c.global_step)} env steps, A3C ${mean(a3c)} after ${formatNumber(a3c.global_step)}.`
       : '');
@@ -58,4 +60,11 @@ export class DiagnosticsView {
     ui.applyRemedy.hidden = remedy === null;
     if (remedy) ui.applyRemedy.textContent = `Apply the remedy (${remedy})`;
   }
+}
+
+// What Step does with this config: one rollout, then k critic steps and one
+// actor step when critic_updates = k > 1, else one gradient step on L.
+function stepTitle({ n_steps: steps, n_envs: envs, critic_updates: k }) {
+  const rollout = `Run one update: ${steps} steps in each of the ${envs} envs, then`;
+  return k > 1 ? `${rollout} ${k + 1} gradient steps (${k} on the critic's c1·L_V, then one on the actor's L_π − c2·H)` : `${rollout} one gradient step on L`;
 }

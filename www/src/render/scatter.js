@@ -1,12 +1,14 @@
 // The critic's report card: predicted V(s_t) against the discounted return
 // G_t actually obtained from s_t, for the steps of recently finished episodes.
-// Points on y = x are a perfect critic. Drawn by hand: uPlot's scatter mode
+// Points on y = x are a perfect critic. An episode cut by the time limit has
+// its return completed past the limit (by the trainer, off the training
+// clock), so a solved agent's points still say how good its critic is. Drawn by hand: uPlot's scatter mode
 // cannot colour each point by its own age.
 
 import { fitCanvas } from './canvas.js';
 import { niceTicks } from '../lib/ticks.js';
 import { explainedVariance } from '../lib/stats.js';
-import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_TRUNCATED, SCATTER_EPISODE } from '../lib/protocol.js';
+import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../lib/protocol.js';
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 34 };
 const AGE_SHADES = 12;
@@ -23,8 +25,7 @@ export class ScatterView {
   }
 
   // rows: flat scatter rows, oldest first. Returns what it drew: the number
-  // of points and the explained variance over all of them and over the
-  // uncensored (pole fell) ones.
+  // of points and the explained variance over all of them.
   draw(rows, colors) {
     this.rows = rows;
     this.colors = colors;
@@ -34,14 +35,14 @@ export class ScatterView {
     const n = rows.length / SCATTER_WIDTH;
     const g = new Float64Array(n);
     const v = new Float64Array(n);
-    const censored = new Uint8Array(n);
+    const completed = new Uint8Array(n);
     const episode = new Float64Array(n);
     let lo = Infinity, hi = -Infinity, newest = -Infinity, oldest = Infinity;
     for (let i = 0; i < n; i++) {
       const row = this.row(i);
       g[i] = row[SCATTER_RETURN];
       v[i] = row[SCATTER_VALUE];
-      censored[i] = row[SCATTER_TRUNCATED];
+      completed[i] = row[SCATTER_COMPLETED];
       lo = Math.min(lo, g[i], v[i]);
       hi = Math.max(hi, g[i], v[i]);
       episode[i] = row[SCATTER_EPISODE];
@@ -79,7 +80,7 @@ export class ScatterView {
       for (let i = 0; i < n; i++) {
         if (shadeOf[i] !== shade) continue;
         const x = px(g[i]), y = py(v[i]);
-        if (censored[i]) ctx.strokeRect(x - 2.5, y - 2.5, 5, 5);
+        if (completed[i]) ctx.strokeRect(x - 2.5, y - 2.5, 5, 5);
         else ctx.fillRect(x - 2, y - 2, 4, 4);
       }
     }
@@ -87,7 +88,6 @@ export class ScatterView {
     return {
       points: n,
       explainedVariance: explainedVariance(g, v),
-      explainedVarianceFell: explainedVariance(g, v, n, (i) => censored[i] === 0),
     };
   }
 
@@ -145,7 +145,7 @@ export class ScatterView {
     const { ctx, hover, transform } = this;
     const x = transform.px(hover[SCATTER_RETURN]);
     const y = transform.py(hover[SCATTER_VALUE]);
-    const text = `G = ${hover[SCATTER_RETURN].toFixed(2)}, V = ${hover[SCATTER_VALUE].toFixed(2)} · episode ${hover[SCATTER_EPISODE]}${hover[SCATTER_TRUNCATED] ? ' (time limit)' : ''}`;
+    const text = `G = ${hover[SCATTER_RETURN].toFixed(2)}, V = ${hover[SCATTER_VALUE].toFixed(2)} · episode ${hover[SCATTER_EPISODE]}${hover[SCATTER_COMPLETED] ? ' (time limit, return completed)' : ' (pole fell)'}`;
     ctx.font = '12px system-ui, sans-serif';
     const w = ctx.measureText(text).width + 10;
     const left = Math.min(Math.max(x + 8, 0), this.canvas.clientWidth - w);

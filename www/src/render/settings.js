@@ -1,5 +1,6 @@
 // The settings panel: one labelled control per config field from
-// configFields(), its doc as tooltip, its error next to it.
+// configFields(), its doc behind a "?" button (tap, click or keyboard; a
+// tooltip too), its error next to it.
 
 import { parseFieldValue, formatFieldValue } from '../lib/fields.js';
 
@@ -95,17 +96,32 @@ function fieldRow(field, id) {
   }
   input.id = id;
   input.name = field.name;
-  const doc = document.createElement('span');
-  doc.className = 'sr-only';
+  const doc = document.createElement('p');
+  doc.className = 'doc';
   doc.id = `${id}-doc`;
+  doc.hidden = true;
   doc.textContent = field.doc + rangeText(field);
+  const toggle = document.createElement('button');
+  toggle.type = 'button';
+  toggle.className = 'doc-toggle';
+  toggle.textContent = '?';
+  toggle.setAttribute('aria-label', `What is ${field.name}?`);
+  toggle.setAttribute('aria-expanded', 'false');
+  toggle.setAttribute('aria-controls', doc.id);
+  toggle.addEventListener('click', () => {
+    doc.hidden = !doc.hidden;
+    toggle.setAttribute('aria-expanded', String(!doc.hidden));
+  });
+  const head = document.createElement('div');
+  head.className = 'field-head';
+  head.append(label, toggle);
   const err = document.createElement('span');
   err.className = 'err';
   err.id = `${id}-err`;
   err.setAttribute('aria-live', 'polite');
   input.setAttribute('aria-describedby', `${doc.id} ${err.id}`);
   el.title = field.doc + rangeText(field);
-  el.append(label, input, doc, err);
+  el.append(head, input, doc, err);
   return { el, input, err, field };
 }
 

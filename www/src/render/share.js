@@ -30,8 +30,10 @@ export class SharePanel {
     for (const b of [ui.copyLink, ui.saveWeights, ui.loadWeights, ui.saveRun, ui.loadRun, ui.saveCsv]) b.disabled = !run;
   }
 
-  say(text) {
+  // failed: the text is an error, and looks like one.
+  say(text, failed = false) {
     setText(this.ui.shareStatus, text);
+    this.ui.shareStatus.classList.toggle('failed', failed);
   }
 
   copyLink() {
@@ -60,7 +62,7 @@ export class SharePanel {
       download(text, `a2c-${run.preset}-seed${run.config.seed}-step${step}-${what}.${ext}`, type);
       this.say(`Saved the ${what} at env step ${step}.`);
     } catch (error) {
-      this.say(`Could not save the ${what}: ${error.message}`);
+      this.say(`Could not save the ${what}: ${error.message}`, true);
     }
   }
 
@@ -76,7 +78,7 @@ export class SharePanel {
         : `Resumed the run from ${name}.`);
     } catch (error) {
       const message = `Could not load ${name}: ${error.message}. Nothing was changed.`;
-      this.say(message);
+      this.say(message, true);
       this.host.emitError(message);
     }
   }

@@ -14,7 +14,3 @@ export function setText(el, text) {
   if (el.textContent !== text) el.textContent = text;
 }
 
-export function formatEv(ev) {
-  return Number.isFinite(ev) ? ev.toFixed(2) : '—';
-}
-

@@ -1,0 +1,113 @@
+// "Inside one update": the last update's batch as the trainer's lastUpdate()
+// gives it, one row per step of one env (or of every env), and the loss
+// L = L_π + c1·L_V − c2·H with this update's numbers put in.
+
+import { setText } from './text.js';
+import { fixed, formatNumber } from '../lib/format.js';
+
+// Digits the table prints; the tests read the cells back with them.
+export const DIGITS = 3;
+const ACTIONS = ['← left', '→ right'];
+// Wider than this, the table shows every env at once.
+const WIDE_PX = 820;
+const COLUMNS = ['env', 't', 's_t = (x, ẋ, θ, θ̇)', 'a_t', 'r_t', 'V(s_t)', 'δ_t', 'Â_t', 'normalised Â_t', 'R_t', 'log π(a_t|s_t)', 'episode end / bootstrap'];
+
+export class UpdateTable {
+  // ui: the element's refs (updateEnv, updateHead, updateBody, updateLoss, updateSummary).
+  constructor(ui) {
+    this.ui = ui;
+    this.last = null;
+    this.envs = 0;
+    this.envChosen = false;
+    ui.updateHead.replaceChildren(row('th', COLUMNS));
+    ui.updateEnv.addEventListener('change', () => {
+      this.envChosen = true;
+      if (this.last) this.show(this.last.batch, this.last.config);
+    });
+  }
+
+  clear() {
+    this.last = null;
+    this.ui.updateBody.replaceChildren();
+    setText(this.ui.updateSummary, 'No update yet: press Step (one update) or Train.');
+    setText(this.ui.updateLoss, '');
+  }
+
+  // batch: lastUpdate()'s answer (null before the first update); config: the run's.
+  show(batch, config) {
+    if (!batch) {
+      this.clear();
+      return;
+    }
+    this.last = { batch, config };
+    const { n_envs: envs, n_steps: steps } = batch;
+    this.chooseEnvs(envs);
+    const choice = this.ui.updateEnv.value;
+    const shown = choice === 'all' ? [...Array(envs).keys()] : [Number(choice)];
+    const rows = [];
+    for (const e of shown) for (let t = 0; t < steps; t++) rows.push(stepRow(batch, e, t));
+    this.ui.updateBody.replaceChildren(...rows);
+    setText(this.ui.updateSummary, `${envs} envs × ${steps} steps = ${envs * steps} samples, γ = ${batch.gamma}, λ = ${batch.gae_lambda}` +
+      (config.normalize_advantage ? '; advantages normalised over the batch (mean 0, std 1)' : '; advantages not normalised (normalised Â_t = Â_t)'));
+    setText(this.ui.updateLoss, lossText(batch, config));
+  }
+
+  // The env menu: every env, and "all"; all by default on a wide screen.
+  chooseEnvs(envs) {
+    const select = this.ui.updateEnv;
+    if (envs !== this.envs) {
+      const kept = select.value;
+      select.replaceChildren(new Option('all envs', 'all'), ...Array.from({ length: envs }, (_, e) => new Option(`env ${e}`, String(e))));
+      select.value = [...select.options].some((o) => o.value === kept) ? kept : '0';
+      this.envs = envs;
+    }
+    if (!this.envChosen) select.value = this.ui.updateBody.closest('details').clientWidth >= WIDE_PX ? 'all' : '0';
+  }
+}
+
+function row(tag, cells) {
+  const tr = document.createElement('tr');
+  for (const text of cells) {
+    const cell = document.createElement(tag);
+    cell.textContent = text;
+    tr.append(cell);
+  }
+  return tr;
+}
+
+function stepRow(b, e, t) {
+  const i = t * b.n_envs + e;
+  const f = (v) => fixed(v, DIGITS);
+  const s = Array.from(b.obs.subarray(i * 4, i * 4 + 4), (v) => fixed(v, 2)).join(', ');
+  const tr = row('td', [String(e), String(t), `(${s})`, ACTIONS[b.actions[i]], f(b.rewards[i]), f(b.values[i]), f(b.deltas[i]),
+    f(b.advantages[i]), f(b.normalized_advantages[i]), f(b.returns[i]), f(b.log_probs[i]), endText(b, i, t)]);
+  tr.dataset.index = String(i);
+  if (b.terminated[i]) tr.className = 'fell';
+  else if (b.truncated[i]) tr.className = 'time';
+  return tr;
+}
+
+// How step i's advantage ends: at a fall nothing is bootstrapped; at the
+// time limit, or where the rollout stops, V of the next observation is.
+function endText(b, i, t) {
+  if (b.terminated[i]) return 'pole fell: no bootstrap (V(s_{t+1}) taken as 0)';
+  if (b.truncated[i]) return `time limit: bootstrapped from V(final obs) = ${fixed(b.next_values[i], DIGITS)}`;
+  if (t === b.n_steps - 1) return `rollout ends: bootstrapped from V(s_{t+1}) = ${fixed(b.next_values[i], DIGITS)}`;
+  return '';
+}
+
+// The tutorial's loss with this update's numbers, and what was done with its gradient.
+export function lossText({ losses: l, value_step_losses: valueSteps }, config) {
+  const f = (v) => fixed(v, 4);
+  const c2 = l.entropy !== 0 ? -l.entropy_term / l.entropy : 0;
+  const lines = [
+    `L = L_π + c1·L_V − c2·H = ${f(l.policy_loss)} + ${formatNumber(config.value_coef)} × ${f(l.value_loss)} − ${formatNumber(c2)} × ${f(l.entropy)}` +
+      ` = ${f(l.policy_loss)} + ${f(l.value_term)} − ${f(-l.entropy_term)} = ${f(l.total_loss)}`,
+    `‖∇L‖ = ${f(l.grad_norm)} before clipping at max_grad_norm = ${formatNumber(config.max_grad_norm)}` +
+      (l.clip_coef < 1 ? `: the step was scaled by ${f(l.clip_coef)}.` : ': no clipping needed.'),
+  ];
+  if (valueSteps.length > 0) {
+    lines.push(`critic_updates = ${valueSteps.length}: ${valueSteps.length} steps on c1·L_V first (their L_V: ${valueSteps.map(f).join(', ')}), then one step on L_π − c2·H.`);
+  }
+  return lines.join('\n');
+}
