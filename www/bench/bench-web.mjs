@@ -1,6 +1,7 @@
 // make bench-web: the playground's targets in headless Chromium, preset
-// "fast" at max speed. Prints numbers; asserts nothing (timing depends on the
-// machine). The targets: 100-episode mean ≥ 475 within 3 s of
+// "fast" at max speed, with the value and policy maps and "Inside one
+// update" open (both fetch from the worker while training). Prints numbers;
+// asserts nothing (timing depends on the machine). The targets: 100-episode mean ≥ 475 within 3 s of
 // pressing Train, no main-thread task over 50 ms during a 20 s run, ≥ 55
 // frames per second while training, the built site ≤ 300 KB gzipped.
 
@@ -85,6 +86,7 @@ try {
   const stopTrace = await startTrace(browser.context, page);
   await page.evaluate(() => {
     const el = document.querySelector('a2c-playground');
+    for (const panel of ['maps', 'update']) el.shadowRoot.querySelector(`details[data-panel="${panel}"]`).open = true;
     el.setAttribute('speed', 'max');
     window.benchRecord.t0 = performance.now();
     el.play();
@@ -118,7 +120,7 @@ try {
   }, RUN_MS);
   const size = await siteSize(DIST);
   const kb = (n) => `${(n / 1024).toFixed(1)} KB`;
-  console.log(`playground benchmark: headless Chromium, preset fast, speed max, ${RUN_MS / 1000} s run`);
+  console.log(`playground benchmark: headless Chromium, preset fast, speed max, maps and update panels open, ${RUN_MS / 1000} s run`);
   console.log(`  time to 100-episode mean >= 475 : ${r.solvedAfter === null ? `not reached in ${RUN_MS / 1000} s (mean ${r.mean?.toFixed?.(1) ?? '—'})` : `${r.solvedAfter.toFixed(2)} s (at env step ${r.solvedStep})`}   target <= 3 s`);
   console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms; at ${r.longAt.slice(0, 8).join(', ')}${r.longAt.length > 8 ? ', …' : ''})` : ''}   target 0`);
   const busy = traced.filter((t) => t.cpu > 50);

@@ -23,6 +23,7 @@ export class Inspector {
     this.maps = new MapsView(ui);
     // The sliders' ranges per plane, from the trainer's own stateMap() answers.
     this.ranges = null;
+    this.mapsHint = ui.mapsNote.textContent;
     this.feeds = {
       update: feed(ui.updatePanel, 'lastUpdate', () => undefined),
       maps: feed(ui.mapsPanel, 'stateMap', () => this.mapSpec()),
@@ -61,7 +62,9 @@ export class Inspector {
     f.at = now;
     this.request(f.method, f.arg())
       .then((value) => {
-        if (f.key === key) show(value);
+        if (f.key !== key) return;
+        show(value);
+        if (name === 'maps') setText(this.ui.mapsNote, this.mapsHint);
       })
       .catch((error) => setText(name === 'update' ? this.ui.updateSummary : this.ui.mapsNote, error.message))
       .finally(() => {

@@ -20,6 +20,8 @@ export const PLANES = {
 const VALUE_RAMP = [[0, 40, 30, 90], [0.35, 40, 110, 160], [0.7, 80, 180, 120], [1, 245, 225, 70]];
 const POLICY_RAMP = [[0, 31, 111, 209], [0.5, 200, 200, 200], [1, 214, 90, 20]];
 const PAD = { left: 40, right: 6, top: 6, bottom: 30 };
+// Shades per ramp, looked up per cell rather than interpolated.
+const SHADES = 256;
 
 export class MapsView {
   // ui: the element's refs (mapValue, mapPolicy, their markers and legends).
@@ -33,6 +35,7 @@ export class MapsView {
       m.ctx = m.canvas.getContext('2d');
       m.cells = document.createElement('canvas');
       m.legend.style.background = gradient(m.ramp);
+      m.shades = Uint8Array.from({ length: SHADES * 3 }, (_, i) => rampAt(m.ramp, Math.floor(i / 3) / (SHADES - 1))[i % 3]);
     }
     this.shown = null;
     this.draws = 0;
@@ -92,13 +95,15 @@ function paint(m, size, data, lo, hi) {
     m.image = new ImageData(size, size);
   }
   const px = m.image.data;
+  const scale = (SHADES - 1) / (hi - lo);
   for (let row = 0; row < size; row++) {
     for (let col = 0; col < size; col++) {
-      const [r, g, b] = rampAt(m.ramp, (data[row * size + col] - lo) / (hi - lo));
+      const v = data[row * size + col];
+      const shade = 3 * Math.min(SHADES - 1, Math.max(0, Math.round((v - lo) * scale) || 0));
       const o = ((size - 1 - row) * size + col) * 4;
-      px[o] = r;
-      px[o + 1] = g;
-      px[o + 2] = b;
+      px[o] = m.shades[shade];
+      px[o + 1] = m.shades[shade + 1];
+      px[o + 2] = m.shades[shade + 2];
       px[o + 3] = 255;
     }
   }

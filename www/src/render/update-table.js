@@ -82,8 +82,9 @@ function stepRow(b, e, t) {
   const tr = row('td', [String(e), String(t), `(${s})`, ACTIONS[b.actions[i]], f(b.rewards[i]), f(b.values[i]), f(b.deltas[i]),
     f(b.advantages[i]), f(b.normalized_advantages[i]), f(b.returns[i]), f(b.log_probs[i]), endText(b, i, t)]);
   tr.dataset.index = String(i);
-  if (b.terminated[i]) tr.className = 'fell';
-  else if (b.truncated[i]) tr.className = 'time';
+  if (b.terminated[i]) tr.classList.add('fell');
+  else if (b.truncated[i]) tr.classList.add('time');
+  if (t === 0 && e > 0) tr.classList.add('env-start');
   return tr;
 }
 

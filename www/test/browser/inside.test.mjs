@@ -76,10 +76,10 @@ function checkTable({ batch, rows }, envShown) {
       assert.ok(Math.abs(shown - batch[key][i]) <= PRINTED, `row ${i}, ${key}: the table shows ${row.cells[col]}, lastUpdate() has ${batch[key][i]}`);
     }
     if (batch.terminated[i]) {
-      assert.equal(row.cls, 'fell');
+      assert.ok(row.cls.includes('fell'));
       assert.match(row.cells[11], /^pole fell: no bootstrap/);
     } else if (batch.truncated[i]) {
-      assert.equal(row.cls, 'time');
+      assert.ok(row.cls.includes('time'));
       assert.match(row.cells[11], /^time limit: bootstrapped from V\(final obs\) = /);
       assert.ok(Math.abs(Number(row.cells[11].split('= ')[1]) - batch.next_values[i]) <= PRINTED);
     }
