@@ -554,8 +554,11 @@ export class A2cPlayground extends HTMLElement {
     const controls = this.getAttribute('controls') ?? 'full';
     if (this.own.compare === null && controls !== 'full') layout.panels.add('compare');
     for (const panel of this.panels) panel.hidden = layout.panels.has(panel.dataset.panel);
+    // A column goes when its panels do (a panel inside another, such as the
+    // policy buttons in the cart's panel, goes with its own), and the other
+    // then takes the whole width.
     for (const column of [this.shadowRoot.querySelector('.left'), this.shadowRoot.querySelector('.charts')]) {
-      column.hidden = [...column.querySelectorAll('[data-panel]')].every((p) => p.hidden);
+      column.hidden = [...column.querySelectorAll('[data-panel]')].every((p) => p.hidden || p.parentElement.closest('[data-panel]'));
     }
     this.form?.setHidden(layout.fields);
     this.frames.setHidden(new Set(VIEWS.filter((id) => layout.panels.has(PANEL_OF[id] ?? id))));
