@@ -110,6 +110,7 @@ export class A2cPlayground extends HTMLElement {
     this.onScheme = () => {
       this.colors = readColors(this);
       this.view.charts.setColors(this.colors);
+      this.inspect.recolor();
       this.frames.invalidate();
     };
     this.scheme.addEventListener('change', this.onScheme);

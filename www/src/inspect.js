@@ -40,6 +40,11 @@ export class Inspector {
     this.maps.clear();
   }
 
+  // The colour scheme changed: the maps are drawn again (their axes' colours).
+  recolor() {
+    this.feeds.maps.key = null;
+  }
+
   // Once per frame. run: the element's run (null before the first);
   // running: whether it trains; env: env 0's state shown now, or null.
   frame(now, run, running, env, colors) {

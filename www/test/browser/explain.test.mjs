@@ -194,6 +194,8 @@ test('the A3C comparison with Reset and the remedy, on every preset', TIMEOUT, a
     const state = await until(page, (s) => s.config && s.config.critic_updates === preset.critic_updates && s.config.lr === preset.lr && s.changed.length === 0,
       10_000, `expected ${name} running after Reset`);
     assert.equal(await shadow(page, 'select[data-ref="preset"]').inputValue(), name, `${name}: the menu shows the preset that runs`);
+    const k = preset.critic_updates;
+    assert.match(await shadow(page, 'button[data-ref="step"]').getAttribute('title'), k > 1 ? new RegExp(`then ${k + 1} gradient steps \\(${k} on the critic`) : /then one gradient step on L$/, `${name}: Step says what it does`);
     assert.match(decodeURIComponent(await page.evaluate(() => location.hash)), new RegExp(`preset=${name}(&|$)`), `${name}: the address names it`);
     if (comparable) {
       assert.equal(state.compare, 4, `${name}: compared`);
@@ -220,6 +222,11 @@ test('the A3C comparison with Reset and the remedy, on every preset', TIMEOUT, a
   assert.equal(state.compare, null);
   assert.match(await shadow(page, '[data-ref="remedyNote"]').textContent(), /^coupling-instability-fixed runs without the A3C comparison/);
   assert.equal(await shadow(page, 'select[data-ref="preset"]').inputValue(), 'coupling-instability-fixed');
+  // The legends show the latest values without a cursor on the charts.
+  await until(page, (s) => s.metrics.episodes > 3, 10_000, 'expected episodes');
+  await page.waitForTimeout(500);
+  const legend = await shadow(page, '.chart[data-panel="entropy"] .u-legend .u-value').allTextContents();
+  assert.ok(legend.length >= 2 && legend.every((v) => v !== '—' && v !== ''), `the entropy legend shows values: ${legend}`);
   await shadow(page, 'button[data-ref="train"]').click();
   assert.deepEqual(problems, []);
   await page.close();
