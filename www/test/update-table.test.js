@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { lossText } from '../src/render/update-table.js';
+import { lossText, lossNumber } from '../src/render/update-table.js';
 import { rampAt } from '../src/render/maps.js';
 
 // The losses as the trainer's lastUpdate() reports them (a made-up update).
@@ -10,6 +10,13 @@ test("the update's loss is the tutorial's formula with its numbers put in", () =
   const [formula, clip] = lossText({ losses, value_step_losses: [] }, { value_coef: 0.5, max_grad_norm: 0.5 }).split('\n');
   assert.equal(formula, 'L = L_π + c1·L_V − c2·H = -0.0123 + 0.5 × 2.5000 − 0.01 × 0.6900 = -0.0123 + 1.2500 − 0.0069 = 1.2315');
   assert.equal(clip, '‖∇L‖ = 0.8000 before clipping at max_grad_norm = 0.5: the step was scaled by 0.6250.');
+});
+
+test('loss terms too small for 4 decimals keep 3 significant digits', () => {
+  assert.equal(lossNumber(8.53e-6), '8.53e-6');
+  assert.equal(lossNumber(-0.00004), '-4.00e-5');
+  assert.equal(lossNumber(0), '0.0000');
+  assert.equal(lossNumber(-0.00001 * 0), '0.0000');
 });
 
 test('several critic steps are listed, and no clipping is said so', () => {

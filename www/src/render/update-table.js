@@ -97,9 +97,15 @@ function endText(b, i, t) {
   return '';
 }
 
+// A loss term as the loss line prints it: 4 decimals, or 3 significant
+// digits when it is smaller than that shows (a solved agent's value loss).
+export function lossNumber(v) {
+  return v !== 0 && Math.abs(v) < 1e-3 ? v.toExponential(2) : fixed(v, 4);
+}
+
 // The tutorial's loss with this update's numbers, and what was done with its gradient.
 export function lossText({ losses: l, value_step_losses: valueSteps }, config) {
-  const f = (v) => fixed(v, 4);
+  const f = lossNumber;
   const c2 = l.entropy !== 0 ? -l.entropy_term / l.entropy : 0;
   const lines = [
     `L = L_π + c1·L_V − c2·H = ${f(l.policy_loss)} + ${formatNumber(config.value_coef)} × ${f(l.value_loss)} − ${formatNumber(c2)} × ${f(l.entropy)}` +

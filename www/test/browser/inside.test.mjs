@@ -9,7 +9,7 @@ import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { serve } from './serve.mjs';
 import { launch, openPage, stateOf, until } from './browser.mjs';
-import { fixed } from '../../src/lib/format.js';
+import { lossNumber } from '../../src/render/update-table.js';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 120_000 };
@@ -106,7 +106,7 @@ test("the update table shows lastUpdate()'s numbers, and Step shows exactly one 
     fell ||= seen.batch.terminated.some((t) => t === 1);
     const l = seen.batch.losses;
     const formula = seen.loss.split('\n')[0];
-    assert.ok(formula.endsWith(`= ${fixed(l.total_loss, 4)}`) && formula.includes(fixed(l.policy_loss, 4)) && formula.includes(fixed(l.value_term, 4)),
+    assert.ok(formula.endsWith(`= ${lossNumber(l.total_loss)}`) && formula.includes(lossNumber(l.policy_loss)) && formula.includes(lossNumber(l.value_term)),
       `the loss line puts in this update's numbers: ${formula}`);
   }
   assert.ok(fell, 'a pole fell in one of the updates, and its row was marked');
