@@ -83,8 +83,8 @@ export const DIFFERENCES = [
   {
     title: "The tutorial's settings do not solve CartPole in 200,000 steps",
     text: "The tutorial promises about 500 within 100,000–200,000 steps with its settings (preset seed). Measured over 10 seeds, " +
-      'its 100-episode mean reward at 200,000 steps is only 29–114, and no seed solves (0 of 10). The preset fast does solve ' +
-      '(in about 45,000 env steps, every seed).',
+      'its 100-episode mean reward at 200,000 steps is only 29–114, and no seed solves (0 of 10). The preset fast does solve: ' +
+      'all 10 seeds, in a median of about 45,000 env steps.',
   },
 ];
 
