@@ -283,6 +283,10 @@ test('export then import of weights gives the same forward outputs; a bad file c
   await page.locator('#b >> input[data-ref="weightsFile"]').setInputFiles({ name: 'notes.json', mimeType: 'application/json', buffer: Buffer.from('this is not json') });
   await page.waitForFunction(() => /Nothing was changed/.test(document.querySelector('#b').shadowRoot.querySelector('[data-ref="shareStatus"]').textContent));
   assert.match(await page.locator('#b >> [data-ref="shareStatus"]').textContent(), /^Could not load notes\.json: .+\. Nothing was changed\.$/);
+  const look = await page.locator('#b >> [data-ref="shareStatus"]').evaluate((el) => ({ failed: el.classList.contains('failed'), color: getComputedStyle(el).color, error: getComputedStyle(el).getPropertyValue('--error').trim() }));
+  const [r, g, b] = [1, 3, 5].map((i) => parseInt(look.error.slice(i, i + 2), 16));
+  assert.ok(look.failed, 'the message is marked as an error');
+  assert.equal(look.color, `rgb(${r}, ${g}, ${b})`, 'and drawn in the error colour');
   await page.close();
 });
 

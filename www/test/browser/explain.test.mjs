@@ -92,6 +92,18 @@ test('every "What am I seeing?" disclosure, every panel and every setting\'s doc
   await page.close();
 });
 
+test('the playground page starts at ×5, with max one click away; the element alone starts at max', TIMEOUT, async () => {
+  const { page } = await open();
+  assert.equal(await shadow(page, 'select[data-ref="speed"]').inputValue(), '5');
+  await shadow(page, 'button[data-ref="speedMax"]').click();
+  assert.equal(await shadow(page, 'select[data-ref="speed"]').inputValue(), 'max');
+  assert.ok(await shadow(page, 'button[data-ref="speedMax"]').isHidden(), 'at max, the button goes');
+  await page.close();
+  const embedded = await open(`${server.url}embed.html`);
+  assert.equal(await shadow(embedded.page, 'select[data-ref="speed"]').inputValue(), 'max');
+  await embedded.page.close();
+});
+
 // A caption's quoted setting, read back: "200,000" → 200000, "tanh" → "tanh".
 function readBack(text, like) {
   return typeof like === 'number' ? Number(text.replace(/,/g, '')) : text;
