@@ -6,7 +6,7 @@
 // the form's):
 //   every config field, by its name (entropy_coef="0.05"), validated as the form is
 //   preset, seed        the settings' base and the seed
-//   speed               "1" | "10" | "100" | "max" (default), at once
+//   speed               "1" | "5" | "10" | "100" | "max" (default), at once
 //   autoplay            train on load (read once, when the element connects)
 //   controls            "full" (default) | "minimal" (Train and Reset) | "none"
 //   hide                comma list of config fields or panels (lib/attributes.js PANELS)
@@ -16,10 +16,12 @@
 //   sync-hash           keep the run's settings in the page's URL hash and start from it
 // Methods: play(), pause(), reset(), step() (one update), watch({greedy}),
 //   playYourself(), stopPolicy(), poke(direction), restart() (a fresh worker); promises: forward(obs),
-//   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv().
+//   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv(),
+//   lastUpdate() (the trainer's lastUpdate(): the batch the "Inside one update" panel shows).
 // Properties: metrics (the latest metrics object, in the learner's names),
-//   shareLink (a link that reproduces the current run).
+//   config (the run's full config), shareLink (a link that reproduces the current run).
 // Events: a2c-update (detail = metrics, at most once per frame),
+//         a2c-run (detail = config: a new run is in place),
 //         a2c-error (detail = message).
 // Test hooks: debugState (a snapshot of what is shown), debugDraw(x, theta)
 // (draws that cart-pole state now and returns the geometry drawn) and
@@ -37,6 +39,7 @@ import { CHART_IDS } from './render/chart-specs.js';
 import { LazyCharts } from './render/lazy-charts.js';
 import { SharePanel } from './render/share.js';
 import { RunView, VIEWS, PANEL_OF, VIEW_REDRAW_MS } from './run-view.js';
+import { Inspector } from './inspect.js';
 import { setText } from './render/text.js';
 import { showFailure } from './render/failure.js';
 import { WorkerClient } from './client.js';
@@ -47,6 +50,7 @@ import { isConfigName, layoutFrom } from './lib/attributes.js';
 import { encodeRun, decodePairs, staleLink } from './lib/share.js';
 import { metricsObject } from './lib/metrics.js';
 import { speedRate } from './lib/protocol.js';
+import { CompareGate } from './lib/compare.js';
 
 const COLOR_NAMES = ['bg', 'fg', 'muted', 'grid', 'accent', 'second', 'pole', 'ref', 'old', 'new'];
 // Watch and play are drawn in real time whatever the training speed.
@@ -76,6 +80,7 @@ export class A2cPlayground extends HTMLElement {
     this.panels = [...root.querySelectorAll('[data-panel]')];
     this.view = new RunView(this.ui);
     this.share = new SharePanel(this.ui, this);
+    this.inspect = new Inspector(this.ui, (method, arg) => this.client.request(method, arg));
     this.bindControls();
     this.connection();
     this.attributeWatch = new MutationObserver((records) => this.onAttributes(records));
@@ -99,7 +104,7 @@ export class A2cPlayground extends HTMLElement {
     this.actions = Promise.resolve();
     this.newMetrics = false;
     // What the element decides for itself.
-    this.own = { onScreen: false, suspended: false, compare: null, key: null, layoutErrors: '', hashWritten: null, linkWarning: null };
+    this.own = { onScreen: false, suspended: false, compare: null, key: null, layoutErrors: '', hashWritten: null, linkWarning: null, runNotice: null };
   }
 
   connectedCallback() {
@@ -110,6 +115,7 @@ export class A2cPlayground extends HTMLElement {
     this.onScheme = () => {
       this.colors = readColors(this);
       this.view.charts.setColors(this.colors);
+      this.inspect.recolor();
       this.frames.invalidate();
     };
     this.scheme.addEventListener('change', this.onScheme);
@@ -149,6 +155,10 @@ export class A2cPlayground extends HTMLElement {
 
   get metrics() {
     return this.run?.metrics ?? null;
+  }
+
+  get config() {
+    return this.run ? { ...this.run.config } : null;
   }
 
   play() {
@@ -214,6 +224,10 @@ export class A2cPlayground extends HTMLElement {
     return this.client.request('metricsCsv');
   }
 
+  lastUpdate() {
+    return this.client.request('lastUpdate');
+  }
+
   get shareLink() {
     if (!this.run) return null;
     const hash = encodeRun(this.run.config, this.run.preset, this.catalog.fields, { compare: this.run.compare?.workers });
@@ -239,6 +253,8 @@ export class A2cPlayground extends HTMLElement {
       chartPoints: charts ? Object.fromEntries(CHART_IDS.map((id) => [id, charts.pointCount(id)])) : {},
       compareEpisodes: this.view.compareEpisodes,
       scatterPoints: this.view.scatterPoints,
+      scatterCompleted: this.view.scatterCompleted,
+      mapDraws: this.inspect.mapDraws,
       formErrors: { ...form?.errors },
       changed: [...(form?.changed ?? [])],
       config: run && { ...run.config },
@@ -320,8 +336,13 @@ export class A2cPlayground extends HTMLElement {
 
   onLoaded({ fields, presets, notes, presetsVersion }) {
     this.catalog = { fields, presets, notes: new Map(notes.map((n) => [n.name, n])), presetsVersion };
-    this.form = new SettingsForm(this.ui, this.catalog, (config) => this.client.request('validate', config), {
-      onVerdict: () => this.updateControls(),
+    const check = (config) => this.client.request('validate', config);
+    this.compareGate = new CompareGate(check);
+    this.form = new SettingsForm(this.ui, this.catalog, check, {
+      onVerdict: () => {
+        this.updateControls();
+        this.checkCompare();
+      },
       onPreset: () => this.showNote(),
     });
     this.ui.status.textContent = '';
@@ -358,21 +379,25 @@ export class A2cPlayground extends HTMLElement {
       compare: compare && { workers, a3cIsMain: config.a3c_workers > 0, names: compare.names, metrics: null },
     };
     this.own.linkWarning = null;
+    this.own.runNotice = null;
     this.clearRun();
     this.form.state.runChanged(config);
     this.form.showConfig(config);
     this.view.showStats(this.run);
     this.writeHash();
     this.updateControls();
+    this.dispatchEvent(new CustomEvent('a2c-run', { detail: this.config, bubbles: true }));
   }
 
   clearRun() {
     this.view.clear();
+    this.inspect.clear();
     this.frames?.invalidate();
   }
 
   everyFrame(now, dt) {
     this.view.drawEnv(now, dt, this.colors);
+    this.inspect.frame(now, this.run, this.trainer.running, this.view.shownRow, this.colors);
     if (!this.newMetrics) return;
     this.newMetrics = false;
     this.view.showStats(this.run);
@@ -409,16 +434,23 @@ export class A2cPlayground extends HTMLElement {
     const { settings, errors } = await this.form.state.settled();
     if (Object.keys(errors).length > 0 || settings === null) return;
     if (action === 'start' && this.run) return;
-    if (this.form.state.takesForm(action, this.run)) await this.startRun(settings);
+    if (this.form.state.takesForm(action, this.run)) await this.startRun(settings, action);
     if (action === 'play' || action === 'restart' || action === 'step') {
       this.run.fresh = false;
       await this.client.request(action === 'step' ? 'step' : 'play');
     }
   }
 
-  // A fresh run of the form's settings; one the trainer refuses changes nothing.
-  async startRun(settings) {
-    const workers = this.own.compare;
+  // A fresh run of the form's settings; one the trainer refuses changes
+  // nothing. Settings that have no A3C form start alone, and the page says
+  // so where the run was asked for (the status line, or beside the remedy).
+  async startRun(settings, action) {
+    let workers = this.own.compare;
+    const alone = workers === null ? null : await this.compareGate.reason(settings, workers);
+    if (alone) {
+      this.setCompare(null, false);
+      workers = null;
+    }
     let run;
     try {
       run = await this.client.request('reset', { config: settings, compare: workers });
@@ -427,6 +459,24 @@ export class A2cPlayground extends HTMLElement {
       throw error;
     }
     this.showRun(run, settings.preset, workers);
+    if (alone) {
+      this.own.runNotice = `${settings.preset} runs without the A3C comparison: ${alone}.`;
+      if (action === 'restart') this.ui.remedyNote.textContent = this.own.runNotice;
+      this.updateControls();
+    }
+  }
+
+  // The comparison switch is off limits, with the reason beside it, for
+  // settings that have no A3C form; if it is on, it says that the next run
+  // goes without it.
+  async checkCompare() {
+    const { settings, invalid } = this.form.state;
+    const ui = this.ui;
+    const workers = this.own.compare ?? (Number(ui.compareWorkers.value) || 2);
+    const reason = settings && !invalid ? await this.compareGate.reason(settings, workers) : null;
+    ui.compareOn.disabled = reason !== null && !ui.compareOn.checked;
+    ui.compareBlocked.textContent = reason === null ? ''
+      : `${ui.compareOn.checked ? 'The next run goes without the A3C comparison' : 'No A3C comparison for these settings'}: ${reason}.`;
   }
 
   // --- attributes, links and layout -----------------------------------------
@@ -509,6 +559,7 @@ export class A2cPlayground extends HTMLElement {
     this.ui.compareOn.checked = workers !== null;
     if (workers !== null) this.ui.compareWorkers.value = String(workers);
     this.applyLayout();
+    if (this.form) this.checkCompare();
     if (restart && this.run) this.act('reset');
   }
 
@@ -533,8 +584,11 @@ export class A2cPlayground extends HTMLElement {
     const controls = this.getAttribute('controls') ?? 'full';
     if (this.own.compare === null && controls !== 'full') layout.panels.add('compare');
     for (const panel of this.panels) panel.hidden = layout.panels.has(panel.dataset.panel);
+    // A column goes when its panels do (a panel inside another, such as the
+    // policy buttons in the cart's panel, goes with its own), and the other
+    // then takes the whole width.
     for (const column of [this.shadowRoot.querySelector('.left'), this.shadowRoot.querySelector('.charts')]) {
-      column.hidden = [...column.querySelectorAll('[data-panel]')].every((p) => p.hidden);
+      column.hidden = [...column.querySelectorAll('[data-panel]')].every((p) => p.hidden || p.parentElement.closest('[data-panel]'));
     }
     this.form?.setHidden(layout.fields);
     this.frames.setHidden(new Set(VIEWS.filter((id) => layout.panels.has(PANEL_OF[id] ?? id))));
@@ -551,7 +605,8 @@ export class A2cPlayground extends HTMLElement {
   // The failure mode (or remedy) the chosen preset demonstrates.
   showNote() {
     const { notes, presets } = this.catalog;
-    const note = notes.get(this.ui.preset.value);
+    const note = notes.get(this.form.preset);
+    this.ui.remedyNote.textContent = '';
     this.view.diagnostics.showNote(note, note?.remedy_preset && presets[note.remedy_preset] ? note.remedy_preset : null);
   }
 
@@ -608,6 +663,7 @@ export class A2cPlayground extends HTMLElement {
     ui.step.addEventListener('click', () => this.step());
     ui.reset.addEventListener('click', () => this.reset());
     ui.speed.addEventListener('change', () => this.setSpeed(ui.speed.value));
+    ui.speedMax.addEventListener('click', () => this.setSpeed('max'));
     ui.random.addEventListener('click', () => this.drawSeed());
     ui.seed.addEventListener('input', () => this.form?.changed());
     ui.preset.addEventListener('change', () => this.choosePreset(ui.preset.value));
@@ -635,6 +691,7 @@ export class A2cPlayground extends HTMLElement {
       return;
     }
     this.ui.speed.value = String(speed);
+    this.ui.speedMax.hidden = String(speed) === 'max';
     if (!this.trainer.policy) this.view.player.setRate(rate);
     this.client.notice('speed', { speed: String(speed) });
   }
@@ -674,9 +731,10 @@ export class A2cPlayground extends HTMLElement {
     ui.stopPolicy.hidden = !trainer.policy;
     this.share.enable(!noRun);
     if (blocked) return;
-    const status = this.own.linkWarning ?? form.status(run);
+    const status = this.own.linkWarning ?? (form.status(run) || (this.own.runNotice ?? ''));
     setText(ui.status, status);
     ui.status.classList.toggle('notice', status !== '');
+    ui.status.classList.toggle('failed', Boolean(form.errors.preset));
     setText(ui.settingsHint, form.hint());
   }
 

@@ -167,6 +167,8 @@ const requests = {
   exportRun: () => need('exportRun').trainer.checkpoint(),
   metricsCsv: () => need('metricsCsv').trainer.metricsCsv(),
   debugMemory: () => ({ wasmBytes: wasmExports.memory.buffer.byteLength }),
+  lastUpdate: () => need('lastUpdate').trainer.lastUpdate(),
+  stateMap: (spec) => need('stateMap').trainer.stateMap(spec),
 };
 
 function need(method) {

@@ -45,7 +45,7 @@ export const CHARTS = [
   {
     id: 'ev_cosine', source: 'metrics', yLabel: 'EV, cosine',
     series: [
-      { col: 'explained_variance', label: 'explained variance', color: 'accent', spanGaps: true },
+      { col: 'explained_variance', label: 'batch explained variance', color: 'accent', spanGaps: true },
       { col: 'grad_cosine', label: 'grad_cosine', color: 'second', spanGaps: true },
     ],
     refs: [{ value: 0, label: '0' }],
@@ -58,7 +58,7 @@ export const CHARTS = [
   },
   // The A2C run and the A3C run trained beside it, at equal env steps.
   {
-    id: 'compare', source: 'compare', yLabel: 'reward (100-ep. mean)',
+    id: 'compare', source: 'compare', yLabel: 'mean reward',
     series: [
       { label: 'A2C', color: 'accent', spanGaps: true },
       { label: 'A3C', color: 'second', spanGaps: true },
