@@ -37,6 +37,7 @@ import { setText } from './render/text.js';
 import { WorkerClient } from './client.js';
 import { FrameLoop } from './frames.js';
 import { SettingsForm } from './settings-form.js';
+import { PushPad } from './push-pad.js';
 import { parseFieldValue } from './lib/fields.js';
 import { isConfigName, layoutFrom } from './lib/attributes.js';
 import { encodeRun, decodePairs, staleLink } from './lib/share.js';
@@ -46,7 +47,6 @@ import { speedRate } from './lib/protocol.js';
 const COLOR_NAMES = ['bg', 'fg', 'muted', 'grid', 'accent', 'second', 'pole', 'ref', 'old', 'new'];
 // Watch and play are drawn in real time whatever the training speed.
 const POLICY_SPEED = '1';
-const ARROWS = { ArrowLeft: 0, ArrowRight: 1 };
 // The playground page, which reads a run from its hash: index.html next to
 // this module once built, the site's root in the dev server.
 const PLAYGROUND_PAGE = new URL(import.meta.env.DEV ? '../index.html' : './index.html', import.meta.url);
@@ -71,6 +71,7 @@ export class A2cPlayground extends HTMLElement {
     this.panels = [...root.querySelectorAll('[data-panel]')];
     this.view = new RunView(this.ui);
     this.share = new SharePanel(this.ui, this);
+    this.pad = new PushPad(root, this.ui, { hold: (action) => this.client.notice('key', { action }), poke: (d) => this.poke(d) });
     this.bindControls();
     this.connection();
     this.attributeWatch = new MutationObserver((records) => this.onAttributes(records));
@@ -94,7 +95,7 @@ export class A2cPlayground extends HTMLElement {
     this.actions = Promise.resolve();
     this.newMetrics = false;
     // What the element decides for itself.
-    this.own = { onScreen: false, suspended: false, compare: null, key: null, layoutErrors: '', hashWritten: null, linkWarning: null };
+    this.own = { onScreen: false, suspended: false, compare: null, layoutErrors: '', hashWritten: null, linkWarning: null };
   }
 
   connectedCallback() {
@@ -535,7 +536,7 @@ export class A2cPlayground extends HTMLElement {
       this.view.player.clear();
       this.view.player.setRate(speedRate(mode ? POLICY_SPEED : ui.speed.value));
       ui.score.textContent = '';
-      if (!mode) ui.cartpole.tabIndex = -1;
+      this.pad.setMode(mode);
     }
     setText(ui.cartTitle, mode === 'watch' ? `Watching the policy (${greedy ? 'greedy' : 'sampled'}, no learning)` : mode === 'play' ? 'You are playing: ← → push the cart' : 'Env 0');
     if (ended) {
@@ -543,19 +544,6 @@ export class A2cPlayground extends HTMLElement {
       ui.score.textContent = ended.agentRet === null
         ? `Episode ${ended.episode}: return ${ended.ret} (${how}).`
         : `You: ${ended.ret} (${how}). The agent from the same start: ${ended.agentRet}.`;
-    }
-  }
-
-  onKey(event, down) {
-    if (this.trainer.policy !== 'play' || !(event.key in ARROWS)) return;
-    event.preventDefault();
-    const action = ARROWS[event.key];
-    if (down) {
-      if (this.own.key !== action) this.client.notice('key', { action });
-      this.own.key = action;
-    } else if (this.own.key === action) {
-      this.own.key = null;
-      this.client.notice('key', { action: null });
     }
   }
 
@@ -590,8 +578,6 @@ export class A2cPlayground extends HTMLElement {
     ui.greedy.addEventListener('change', () => this.trainer.policy === 'watch' && this.watch({ greedy: ui.greedy.value === 'greedy' }));
     ui.playYourself.addEventListener('click', () => this.playYourself());
     ui.stopPolicy.addEventListener('click', () => this.stopPolicy());
-    ui.cartpole.addEventListener('keydown', (e) => this.onKey(e, true));
-    ui.cartpole.addEventListener('keyup', (e) => this.onKey(e, false));
     ui.cartpole.addEventListener('click', (e) => this.onCanvasClick(e));
     ui.compareOn.addEventListener('change', () => this.setCompare(ui.compareOn.checked ? ui.compareWorkers.value : null, true));
     ui.compareWorkers.addEventListener('change', () => ui.compareOn.checked && this.setCompare(ui.compareWorkers.value, true));

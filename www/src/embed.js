@@ -14,7 +14,7 @@ for (const [name, value] of new URLSearchParams(location.search)) {
     unusable.push(name);
   }
 }
-document.body.append(el);
+(document.querySelector('main') ?? document.body).append(el);
 for (const name of unusable) {
   el.dispatchEvent(new CustomEvent('a2c-error', { detail: `URL parameter "${name}" is not a setting of this figure`, bubbles: true }));
 }

@@ -6,10 +6,11 @@ import { CHART_IDS } from './render/charts.js';
 import { CartPoleView } from './render/cartpole.js';
 import { ScatterView } from './render/scatter.js';
 import { DiagnosticsView } from './render/diagnostics.js';
+import { ChartText, TABLE_ROWS } from './render/chart-text.js';
 import { setText, setMeter, formatEv } from './render/text.js';
 import { TracePlayer } from './lib/playback.js';
 import { formatNumber } from './lib/format.js';
-import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, FLAG_TERMINATED } from './lib/protocol.js';
+import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_EPISODE, FLAG_TERMINATED } from './lib/protocol.js';
 
 // The views that take turns to redraw, one per frame: the charts and the scatter.
 export const VIEWS = [...CHART_IDS, 'scatter'];
@@ -23,6 +24,7 @@ export class RunView {
     this.ui = ui;
     this.cartpole = new CartPoleView(ui.cartpole);
     this.scatter = new ScatterView(ui.scatter);
+    this.scatterText = new ChartText(ui.scatter, 'Critic: predicted value vs return obtained');
     this.diagnostics = new DiagnosticsView(ui);
     this.player = new TracePlayer(TRACE_WIDTH, TRACE.flag);
     this.charts = null;
@@ -57,6 +59,7 @@ export class RunView {
       const drawn = this.scatter.draw(this.scatterRows, colors);
       setText(this.ui.ev, formatEv(drawn.explainedVariance));
       setText(this.ui.evFell, formatEv(drawn.explainedVarianceFell));
+      this.showScatterText();
       return;
     }
     const { metrics, episodes, compare } = this.series;
@@ -66,6 +69,15 @@ export class RunView {
       episodes,
       compare: run?.compare ? { a2c: a3cIsMain ? compare : episodes, a3c: a3cIsMain ? episodes : compare } : null,
     });
+  }
+
+  showScatterText() {
+    const rows = [];
+    for (let i = Math.max(0, this.scatterPoints - TABLE_ROWS); i < this.scatterPoints; i++) {
+      const row = this.scatterRows.subarray(i * SCATTER_WIDTH, (i + 1) * SCATTER_WIDTH);
+      rows.push([row[SCATTER_EPISODE], row[SCATTER_RETURN], row[SCATTER_VALUE]]);
+    }
+    this.scatterText.show(['episode', 'G_t', 'V(s_t)'], rows, this.scatterPoints);
   }
 
   get scatterPoints() {

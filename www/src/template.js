@@ -53,7 +53,7 @@ export const TEMPLATE = `
 </ul>
 <div class="grid">
   <div class="left">
-    <section aria-labelledby="cart-title" data-panel="cartpole">
+    <section role="group" aria-labelledby="cart-title" data-panel="cartpole">
       <h2 id="cart-title" data-ref="cartTitle">Env 0</h2>
       <canvas class="cartpole" data-ref="cartpole" tabindex="-1" role="img" aria-label="The cart and pole of environment 0, drawn from its state"></canvas>
       <div class="env-line">
@@ -64,10 +64,10 @@ export const TEMPLATE = `
       </div>
       <div class="readouts">
         <span class="label">π(left)</span>
-        <div class="bar-track" role="meter" aria-label="probability of pushing left" aria-valuemin="0" aria-valuemax="1" data-ref="leftMeter"><div class="bar-fill" data-ref="leftBar"></div></div>
+        <div class="bar-track" role="meter" aria-label="probability of pushing left" aria-valuemin="0" aria-valuemax="1" aria-valuenow="0" aria-valuetext="not known yet" data-ref="leftMeter"><div class="bar-fill" data-ref="leftBar"></div></div>
         <b data-ref="leftText">—</b>
         <span class="label">π(right)</span>
-        <div class="bar-track" role="meter" aria-label="probability of pushing right" aria-valuemin="0" aria-valuemax="1" data-ref="rightMeter"><div class="bar-fill" data-ref="rightBar"></div></div>
+        <div class="bar-track" role="meter" aria-label="probability of pushing right" aria-valuemin="0" aria-valuemax="1" aria-valuenow="0" aria-valuetext="not known yet" data-ref="rightMeter"><div class="bar-fill" data-ref="rightBar"></div></div>
         <b data-ref="rightText">—</b>
       </div>
       <div class="policy" data-panel="policy" role="group" aria-label="Play with the policy">
@@ -79,11 +79,15 @@ export const TEMPLATE = `
         </select>
         <button type="button" data-ref="playYourself" disabled title="Push the cart yourself with the arrow keys">Play yourself</button>
         <button type="button" data-ref="stopPolicy" hidden>Back to training</button>
-        <p class="hint" data-ref="policyHint">Watch the policy or play yourself; while either runs, click the pole to push it.</p>
+        <div class="pad" data-ref="pad" role="group" aria-label="Push by hand" hidden>
+          <button type="button" data-ref="pushLeft"></button>
+          <button type="button" data-ref="pushRight"></button>
+        </div>
+        <p class="hint" data-ref="policyHint">Watch the policy or play yourself; while either runs, click the pole, press ← →, or use the push buttons to push it.</p>
         <p class="score" data-ref="score" aria-live="polite"></p>
       </div>
     </section>
-    <section aria-labelledby="scatter-title" data-panel="scatter">
+    <section role="group" aria-labelledby="scatter-title" data-panel="scatter">
       <h2 id="scatter-title">Critic: predicted value vs return obtained</h2>
       <canvas class="scatter" data-ref="scatter" role="img" aria-label="Scatter of V(s_t) against the discounted return G_t over recently finished episodes"></canvas>
       <div class="legend">
@@ -94,7 +98,7 @@ export const TEMPLATE = `
       </div>
       <p class="hint">explained variance <b data-ref="ev">—</b> (pole-fell episodes <b data-ref="evFell">—</b>)</p>
     </section>
-    <section aria-labelledby="diag-title" data-panel="diagnostics">
+    <section role="group" aria-labelledby="diag-title" data-panel="diagnostics">
       <h2 id="diag-title">Diagnostics</h2>
       <ul class="stats diag">
         <li><span>explained variance</span><b data-ref="diagEv">—</b></li>
@@ -109,7 +113,7 @@ export const TEMPLATE = `
       <div class="layers" data-ref="layers"></div>
     </section>
   </div>
-  <section class="charts" aria-label="Training curves">
+  <section class="charts" role="group" aria-label="Training curves">
     <div class="chart" data-panel="reward"><h3>Episode reward</h3><div data-chart="reward"></div></div>
     <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div></div>
     <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div></div>

@@ -5,6 +5,7 @@
 import uPlot from 'uplot';
 import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../lib/protocol.js';
 import { formatNumber } from '../lib/format.js';
+import { ChartText, lastRows } from './chart-text.js';
 
 const MEAN = 1 + EPISODE_COLUMNS.indexOf('mean100');
 
@@ -85,6 +86,7 @@ export class ChartSet {
     this.colors = colors;
     this.data = {};
     this.plots = new Map();
+    this.texts = new Map(CHARTS.map((spec) => [spec.id, new ChartText(slots[spec.id], titleOf(slots[spec.id]))]));
     this.build();
     this.resizer = new ResizeObserver(() => this.resize());
     for (const slot of Object.values(slots)) this.resizer.observe(slot);
@@ -111,7 +113,10 @@ export class ChartSet {
   // compared runs}. One chart at a time, so a frame never pays for all.
   update(id, data) {
     this.data = data;
-    this.plots.get(id).setData(this.chartData(CHARTS.find((c) => c.id === id)));
+    const spec = CHARTS.find((c) => c.id === id);
+    const columns = this.chartData(spec);
+    this.plots.get(id).setData(columns);
+    this.texts.get(id).show(['env steps', ...spec.series.map((s) => s.label)], lastRows(columns), columns[0].length);
   }
 
   // How many points a chart's first series shows (the tests count episodes plotted).
@@ -150,6 +155,11 @@ function compareData(runs) {
   if (a2c[0].length > 0 && a3c[0].length > 0) return uPlot.join([a2c, a3c]);
   const none = (x) => x.map(() => null);
   return a2c[0].length > 0 ? [...a2c, none(a2c[0])] : [a3c[0], none(a3c[0]), a3c[1]];
+}
+
+// The chart's heading names it in its text alternative.
+function titleOf(slot) {
+  return slot.closest('.chart')?.querySelector('h3')?.textContent ?? '';
 }
 
 function widthOf(slot) {

@@ -5,6 +5,8 @@ export function setMeter(meter, bar, text, p) {
   if (text.textContent === shown) return;
   bar.style.transform = `scaleX(${shown})`;
   meter.setAttribute('aria-valuenow', shown);
+  // The template's "not known yet" stands until the first value.
+  meter.removeAttribute('aria-valuetext');
   text.textContent = shown;
 }
 
