@@ -25,16 +25,18 @@ RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
 
-.PHONY: help play test test-native test-wasm test-example test-web dist bench bench-web clean \
+.PHONY: help play test test-native test-wasm test-example test-web test-package dist package pictures bench bench-web clean \
 	tools browser-tools npm-packages
 
 help:
 	@echo "make play       build the wasm package and serve the playground (prints the URL)"
 	@echo "make test       native tests, the same tests in wasm (Node), then the web app's tests"
 	@echo "make dist       static site in www/dist/ (works from any static server or sub-path)"
+	@echo "make package    the npm package in www/dist-package/ and its tarball (npm pack) in www/"
+	@echo "make pictures   the README's screenshots in docs/, from the built site"
 	@echo "make bench      native and wasm throughput and learning benchmarks"
 	@echo "make bench-web  the playground's targets in headless Chromium"
-	@echo "make clean      remove www/pkg, www/dist and test artifacts (not cargo's target/)"
+	@echo "make clean      remove www/pkg, www/dist, the package and test artifacts (not cargo's target/)"
 
 tools:
 	$(HEADER) "Checking tools (installing what is missing)"
@@ -59,7 +61,7 @@ play: npm-packages
 	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
 	npm --prefix www run dev
 
-test: test-native test-wasm test-example test-web
+test: test-native test-wasm test-example test-web test-package
 
 test-native: | tools
 	$(HEADER) "Native tests: cargo test"
@@ -83,6 +85,19 @@ dist: npm-packages
 	$(HEADER) "Building the static site into www/dist/"
 	npm --prefix www run build
 
+package: dist
+	$(HEADER) "The npm package a2c-playground in www/dist-package/, packed into www/ (npm pack)"
+	node www/package/build.mjs
+	cd www && npm pack ./dist-package
+
+test-package: package browser-tools
+	$(HEADER) "The package installed offline into a Vite project and a plain page, its types, the course snippets"
+	npm --prefix www run test:package
+
+pictures: dist browser-tools
+	$(HEADER) "Screenshots of the playground and the lesson into docs/"
+	node www/test/browser/pictures.mjs docs
+
 bench:
 	$(HEADER) "Benchmarks: cargo run --release --bin bench"
 	@$(ENSURE) wasm
@@ -98,4 +113,4 @@ bench-web: dist browser-tools
 
 clean:
 	$(HEADER) "Removing www/pkg, www/dist and test artifacts (cargo clean removes Rust's build cache)"
-	rm -rf $(PKG_DIR) www/dist test-results www/test-results
+	rm -rf $(PKG_DIR) www/dist www/dist-package www/a2c-playground-*.tgz test-results www/test-results

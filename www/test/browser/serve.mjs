@@ -56,7 +56,12 @@ export async function serve(root = DIST, { port = 0, prefix = '/', headers = {},
   });
   await new Promise((ok, fail) => server.once('error', fail).listen(port, '127.0.0.1', ok));
   const url = `http://127.0.0.1:${server.address().port}${prefix}`;
-  return { url, close: () => new Promise((ok) => server.close(ok)) };
+  // Chromium keeps idle connections open; close() alone waits for them.
+  const close = () => new Promise((ok) => {
+    server.close(ok);
+    server.closeAllConnections();
+  });
+  return { url, close };
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {

@@ -1,0 +1,44 @@
+// A typed use of the package, compiled by its test with tsc --noEmit --strict:
+// if a declaration goes wrong, this stops compiling.
+
+import 'a2c-playground';
+import type { A2cPlaygroundAttributes, Metrics } from 'a2c-playground';
+import init, { Trainer, CartPole, configFields, type Config, type LastUpdate } from 'a2c-playground/core';
+
+// The element: found by its tag, with its metrics, methods and events.
+const fig = document.querySelector('a2c-playground');
+if (fig) {
+  fig.addEventListener('a2c-update', (e) => {
+    const m: Metrics = e.detail;
+    if (m.mean_reward !== null && m.mean_reward >= 475) console.log(`solved after ${m.global_step} env steps`);
+  });
+  fig.addEventListener('a2c-error', (e) => console.warn(e.detail.toUpperCase()));
+  fig.watch({ greedy: false });
+  fig.poke(-1);
+  void fig.exportWeights().then((json: string) => json.length);
+  const entropy: number | null | undefined = fig.metrics?.entropy;
+  console.log(entropy, fig.shareLink);
+}
+
+const attributes: A2cPlaygroundAttributes = { preset: 'seed', seed: '3', speed: '10', controls: 'minimal', entropy_coef: '0.05' };
+console.log(attributes);
+
+// The core API in a page or a bundler: init() fetches the wasm next to the module.
+await init();
+const config: Config = new Trainer({ preset: 'fast', seed: 3 }).config();
+const trainer = new Trainer({ ...config, entropy_coef: 0.02, gae_lambda: 0.95 });
+const metrics: Metrics = trainer.train(2_000);
+console.log(metrics.policy_loss, metrics.layer_grad_norms['shared.0']);
+const last: LastUpdate | null = trainer.lastUpdate();
+if (last) console.log(last.advantages.length === last.n_steps * last.n_envs, last.losses.clip_coef);
+const map = trainer.stateMap({ plane: 'x', size: 8 });
+console.log(map.value.length, map.x_range[0]);
+console.log(configFields().map((f) => `${f.name}: ${f.doc}`));
+const step = new CartPole(0).step(1);
+console.log(step.reward, step.terminated);
+
+// @ts-expect-error: a misspelt field is refused.
+new Trainer({ gae_lamda: 0.9 });
+// @ts-expect-error: attribute values are checked where the element has a fixed list.
+const wrong: A2cPlaygroundAttributes = { controls: 'some' };
+console.log(wrong);

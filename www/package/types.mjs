@@ -1,0 +1,227 @@
+// Writes the npm package's type declarations from what the learner itself
+// reports, so they cannot drift from it: the config object from
+// configFields(), the metrics object from metricNames(), the element's
+// attributes from lib/element-attributes.js and the config fields, and the
+// core API from wasm-bindgen's own declarations with its `any`s refined.
+//
+// writeTypes(pkgDir, outDir): pkgDir is wasm-pack's output (www/pkg); outDir
+// gets a2c-playground.d.ts (the element) and core/a2c_playground.d.ts (the
+// wasm API). build.mjs calls it.
+
+import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
+import { join } from 'node:path';
+import { pathToFileURL } from 'node:url';
+import { ELEMENT_ATTRIBUTES } from '../src/lib/element-attributes.js';
+import { REFINE, SHAPES, shapeDocs } from './shapes.mjs';
+
+// The learner as loaded by writeTypes, which the writers below read.
+let core, pkgDir, fields, metricNames, presets;
+
+export async function writeTypes(pkg, outDir) {
+  pkgDir = pkg;
+  core = await import(pathToFileURL(join(pkgDir, 'a2c_playground.js')).href);
+  core.initSync({ module: readFileSync(join(pkgDir, 'a2c_playground_bg.wasm')) });
+  fields = core.configFields();
+  metricNames = core.metricNames();
+  presets = core.presetNames();
+  mkdirSync(join(outDir, 'core'), { recursive: true });
+  writeFileSync(join(outDir, 'core', 'a2c_playground.d.ts'), coreDeclarations());
+  writeFileSync(join(outDir, 'a2c-playground.d.ts'), elementDeclarations());
+  console.log(`  types: ${fields.length} config fields, ${metricNames.length} metrics, ${ELEMENT_ATTRIBUTES.length} element attributes`);
+}
+
+// A doc comment, indented.
+function doc(text, indent = '  ') {
+  const lines = text.split('\n');
+  if (lines.length === 1) return `${indent}/** ${text} */\n`;
+  return `${indent}/**\n${lines.map((l) => `${indent} * ${l}`.trimEnd()).join('\n')}\n${indent} */\n`;
+}
+
+const literal = (v) => JSON.stringify(v);
+const union = (values) => values.map(literal).join(' | ');
+
+function fieldType(f) {
+  const base = f.type === 'boolean' ? 'boolean' : f.type === 'string' ? union(f.choices) : 'number';
+  return f.nullable ? `${base} | null` : base;
+}
+
+function fieldDoc(f) {
+  return `${f.doc}\nAccepts ${f.accepts}; default ${literal(f.default)}.`;
+}
+
+// --- the core API -----------------------------------------------------------
+
+function configTypes() {
+  let out = '';
+  out += doc('A preset\'s name (presetNames()).', '');
+  out += `export type PresetName = ${union(presets)};\n\n`;
+  out += doc('A whole config, as trainer.config() and validateConfig() return it: every field of configFields().', '');
+  out += 'export interface Config {\n';
+  for (const f of fields) out += doc(fieldDoc(f)) + `  ${f.name}: ${fieldType(f)};\n`;
+  out += '}\n\n';
+  out += doc('What a Trainer (and validateConfig) takes: a preset to start from, and any fields to override it.', '');
+  out += 'export type ConfigInput = Partial<Config> & {\n  /** The preset the other fields override (default "fast"). */\n  preset?: PresetName;\n};\n\n';
+  out += doc('One entry of configFields(): how a config field is checked and documented.', '');
+  out += 'export interface ConfigField {\n  name: keyof Config;\n  type: "integer" | "number" | "boolean" | "string";\n  default: number | boolean | string | null;\n  min?: number;\n  max?: number;\n  choices?: string[];\n  nullable: boolean;\n  accepts: string;\n  doc: string;\n}\n\n';
+  return out;
+}
+
+function metricsTypes() {
+  const trainer = new core.Trainer({ preset: 'fast', seed: 0 });
+  const keys = Object.keys(trainer.update()).sort();
+  trainer.free();
+  const declared = [...metricNames, 'layer_grad_norms'].sort();
+  if (keys.join() !== declared.join()) throw new Error(`the metrics object has keys ${keys.join(', ')}, but metricNames() and layer_grad_norms make ${declared.join(', ')}`);
+  let out = doc('The name of a scalar metric (metricNames()).', '');
+  out += `export type MetricName = ${union(metricNames)};\n\n`;
+  out += doc('The metrics of the latest update, in the learner\'s names (trainer.metrics(), the element\'s `metrics`\nand its a2c-update event). null: no value yet (e.g. mean_reward before the first episode).', '');
+  out += 'export interface Metrics {\n';
+  for (const name of metricNames) out += `  ${name}: number | null;\n`;
+  out += '  /** The gradient norm of each layer in the last update, by layer name ({} before the first update). */\n';
+  out += '  layer_grad_norms: Record<string, number>;\n}\n\n';
+  return out;
+}
+
+// A live sample of each shape whose method exists, to check its keys
+// against the documented ones; a shape whose method is missing from this
+// build is declared as documented.
+function shapeTypes() {
+  const trainer = new core.Trainer({ preset: 'fast', seed: 0 });
+  trainer.update();
+  let out = '';
+  for (const shape of SHAPES) {
+    const sample = shape.sample(trainer);
+    if (sample !== undefined) {
+      const keys = Object.keys(sample).sort();
+      const documented = Object.keys(shape.fields).sort();
+      if (keys.join() !== documented.join()) {
+        throw new Error(`${shape.name}: the learner returns keys ${keys.join(', ')}, but package/shapes.mjs documents ${documented.join(', ')}`);
+      }
+    }
+    out += shapeDocs(shape);
+  }
+  trainer.free();
+  return out;
+}
+
+// wasm-bindgen's declarations with the `any`s of REFINE replaced. Each
+// refinement must find its method, so none is left behind by a rename.
+function refinedCore() {
+  let text = readFileSync(join(pkgDir, 'a2c_playground.d.ts'), 'utf8');
+  let scope = '';
+  const used = new Set();
+  text = text.split('\n').map((line) => {
+    const cls = line.match(/^export class (\w+)/);
+    if (cls) scope = `${cls[1]}.`;
+    else if (line.startsWith('}')) scope = '';
+    const fn = line.match(/^(\s*(?:export function |static )?)(\w+)\((.*)\): (.*);$/) ?? line.match(/^(\s*)(constructor)\((.*)\)();$/);
+    if (!fn) return line;
+    const [, head, name, params, ret] = fn;
+    const key = `${scope}${name}`;
+    const r = REFINE[key];
+    if (!r) return line;
+    used.add(key);
+    const newParams = r.params ?? params;
+    return name === 'constructor' ? `${head}constructor(${newParams});` : `${head}${name}(${newParams}): ${r.returns ?? ret};`;
+  }).join('\n');
+  const optional = new Set(SHAPES.filter((s) => s.method).map((s) => s.method));
+  // wasm-bindgen also declares [Symbol.dispose](), which compiles only with
+  // TypeScript's esnext library; free() stays, and does the same.
+  text = text.replace(/^ *\[Symbol\.dispose\]\(\): void;\n/gm, '');
+  const missing = Object.keys(REFINE).filter((k) => !used.has(k) && !optional.has(k));
+  if (missing.length > 0) throw new Error(`package/shapes.mjs refines ${missing.join(', ')}, which ${pkgDir}/a2c_playground.d.ts does not declare`);
+  // A method the contract promises but this build lacks is declared from its documented shape.
+  for (const key of optional) {
+    if (used.has(key) || !REFINE[key]) continue;
+    const [cls, name] = key.split('.');
+    text = text.replace(new RegExp(`(export class ${cls} \\{\\n)`), `$1  ${name}(${REFINE[key].params ?? ''}): ${REFINE[key].returns};\n`);
+  }
+  return text;
+}
+
+function coreDeclarations() {
+  return `// Generated by package/types.mjs from the learner's field table and metric
+// names and wasm-bindgen's declarations: edit those, not this file.
+
+${configTypes()}${metricsTypes()}${shapeTypes()}${refinedCore()}`;
+}
+
+// --- the element -------------------------------------------------------------
+
+function elementDeclarations() {
+  let attrs = '';
+  for (const a of ELEMENT_ATTRIBUTES) {
+    const type = a.flag ? '"" | boolean' : a.values && !a.list ? `${union(a.values)}` : 'string';
+    attrs += doc(a.values && a.list ? `${a.doc}\nAccepted: ${a.values.join(', ')}.` : a.doc) + `  ${literal(a.name)}?: ${type};\n`;
+  }
+  const own = new Set(ELEMENT_ATTRIBUTES.map((a) => a.name));
+  for (const f of fields.filter((f) => !own.has(f.name))) attrs += doc(fieldDoc(f)) + `  ${f.name}?: string;\n`;
+  return `// Generated by package/types.mjs from the learner's field table and the
+// element's attribute table: edit those, not this file.
+
+import type { Metrics, Config } from './core/a2c_playground.js';
+export type { Metrics, Config, ConfigInput, PresetName, LastUpdate } from './core/a2c_playground.js';
+
+/**
+ * The attributes of <a2c-playground>, as text (the element reads them with
+ * getAttribute): its own, then every config field by its name. For JSX, Vue
+ * or Svelte typings of the tag.
+ */
+export interface A2cPlaygroundAttributes {
+${attrs}}
+
+/** The events of <a2c-playground>. */
+export interface A2cPlaygroundEventMap extends HTMLElementEventMap {
+  /** After each update that brought new metrics, at most once per animation frame. */
+  'a2c-update': CustomEvent<Metrics>;
+  /** A setting that was refused, or the trainer failing: the message names the field and what is accepted. */
+  'a2c-error': CustomEvent<string>;
+}
+
+/** A live, training A2C figure: \`<a2c-playground preset="seed" seed="3"></a2c-playground>\`. */
+export declare class A2cPlayground extends HTMLElement {
+  /** The latest metrics, in the learner's names; null before the first run. */
+  readonly metrics: Metrics | null;
+  /** A link to the playground page that replays this run bit for bit; null before the first run. */
+  readonly shareLink: string | null;
+  /** Train until paused. */
+  play(): void;
+  pause(): void;
+  /** A fresh run with the settings shown. */
+  reset(): void;
+  /** One update: n_steps steps in each env, then one gradient step. */
+  step(): void;
+  /** Run the current policy in real time, without learning (greedy: the likelier action). */
+  watch(options?: { greedy?: boolean }): void;
+  /** Push the cart yourself with the arrow keys or the on-screen buttons. */
+  playYourself(): void;
+  /** Back to training after watch() or playYourself(). */
+  stopPolicy(): void;
+  /** Push the pole while a policy runs: +1 to the right, −1 to the left. */
+  poke(direction: number): void;
+  /** π(·|s) and V(s) of the current network for a batch of observations (N×4). */
+  forward(obs: ArrayLike<number>): Promise<{ probs: Float32Array; values: Float32Array }>;
+  /** The network's weights as PyTorch-state_dict-shaped JSON text. */
+  exportWeights(): Promise<string>;
+  /** Weights saved from a run with the same network settings; all or nothing. */
+  importWeights(json: string): Promise<void>;
+  /** Settings, seed and every state needed to resume exactly, as JSON text. */
+  exportRun(): Promise<string>;
+  /** Resume a run saved by exportRun() exactly where it was saved. */
+  importRun(json: string): Promise<void>;
+  /** Every update's metrics, one column per metric. */
+  metricsCsv(): Promise<string>;
+  addEventListener<K extends keyof A2cPlaygroundEventMap>(type: K, listener: (this: A2cPlayground, ev: A2cPlaygroundEventMap[K]) => any, options?: boolean | AddEventListenerOptions): void;
+  addEventListener(type: string, listener: EventListenerOrEventListenerObject, options?: boolean | AddEventListenerOptions): void;
+  removeEventListener<K extends keyof A2cPlaygroundEventMap>(type: K, listener: (this: A2cPlayground, ev: A2cPlaygroundEventMap[K]) => any, options?: boolean | EventListenerOptions): void;
+  removeEventListener(type: string, listener: EventListenerOrEventListenerObject, options?: boolean | EventListenerOptions): void;
+}
+
+declare global {
+  interface HTMLElementTagNameMap {
+    'a2c-playground': A2cPlayground;
+  }
+}
+`;
+}
+

@@ -1,0 +1,21 @@
+// The attributes of <a2c-playground> besides the config fields (which it
+// takes by their own names), each with the values it accepts and what it
+// does: the package's type declarations document them from this table, and
+// the course snippets in the READMEs are checked against it.
+
+import { CHARTS, PANELS, CONTROLS } from './attributes.js';
+import { SPEEDS } from './protocol.js';
+
+// values: the words accepted (a comma list of them where `list`), or null for
+// free text; flag: present or absent.
+export const ELEMENT_ATTRIBUTES = [
+  { name: 'preset', values: null, doc: 'The named settings the config-field attributes override (default "fast"); one of the presets, e.g. "seed" (the tutorial\'s), "sb3", "entropy-collapse".' },
+  { name: 'seed', values: null, doc: 'An integer: the same seed and settings give the same run on every machine.' },
+  { name: 'speed', values: Object.keys(SPEEDS), doc: 'Env steps shown per second: "1" is real time, "max" (default) trains flat out.' },
+  { name: 'autoplay', flag: true, doc: 'Present: start training as soon as the figure has loaded.' },
+  { name: 'controls', values: CONTROLS, doc: '"full" (default), "minimal" (Train and Reset only) or "none".' },
+  { name: 'charts', values: CHARTS, list: true, doc: 'Comma list of the views to show (default: all).' },
+  { name: 'hide', values: null, list: true, doc: `Comma list of config fields or panels to leave out; panels: ${PANELS.join(', ')}.` },
+  { name: 'compare', values: null, doc: 'A3C workers of a second run trained beside this one at equal env steps (absent or 0: none).' },
+  { name: 'sync-hash', flag: true, doc: 'Present: keep the run\'s settings in the page\'s URL hash and start from it.' },
+];

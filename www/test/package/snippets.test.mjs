@@ -1,0 +1,102 @@
+// The "Use it in a course" snippets of README.md and www/README.md still
+// point at files the package holds and use attributes the element has, with
+// values the learner accepts: each file named (src, href, IFrame, open) must
+// be in www/dist-package, each attribute of <a2c-playground> and each URL
+// parameter of embed.html must be an attribute of the element, and the
+// settings they give must pass validateConfig.
+
+import { test } from 'node:test';
+import assert from 'node:assert/strict';
+import { existsSync, readFileSync } from 'node:fs';
+import { join } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { ELEMENT_ATTRIBUTES } from '../../src/lib/element-attributes.js';
+import { configFromPairs, layoutFrom } from '../../src/lib/attributes.js';
+import { normalizeField } from '../../src/lib/fields.js';
+import { speedRate } from '../../src/lib/protocol.js';
+import { PACKAGE_DIR } from './project.mjs';
+
+const ROOT = fileURLToPath(new URL('../../../', import.meta.url));
+const READMES = ['README.md', 'www/README.md'];
+// HTML's own attributes a snippet may give the element.
+const GLOBAL_ATTRIBUTES = ['id', 'class', 'hidden', 'title', 'lang'];
+// The single-file page comes from its own build step; a build without it
+// says so in the test's output instead of failing.
+const SINGLE_FILE = 'a2c-playground.html';
+
+const core = await import(join(PACKAGE_DIR, 'core/a2c_playground.js'));
+const { exports } = JSON.parse(readFileSync(join(PACKAGE_DIR, 'package.json'), 'utf8'));
+core.initSync({ module: readFileSync(join(PACKAGE_DIR, exports['./core.wasm'])) });
+const fields = core.configFields().map(normalizeField);
+const ATTRIBUTES = new Set([...ELEMENT_ATTRIBUTES.map((a) => a.name), ...fields.map((f) => f.name), ...GLOBAL_ATTRIBUTES]);
+
+// The code blocks of the section headed "Use it in a course".
+function snippets(readme) {
+  const text = readFileSync(join(ROOT, readme), 'utf8');
+  const start = text.search(/^#+ .*Use it in a course/m);
+  assert.ok(start >= 0, `${readme} has no "Use it in a course" section`);
+  const rest = text.slice(start);
+  const body = rest.indexOf('\n');
+  const next = rest.slice(body).search(/^#{1,2} /m);
+  const section = next < 0 ? rest : rest.slice(0, body + next);
+  return [...section.matchAll(/^(`{3,})[^\n]*\n([\s\S]*?)^\1$/gm)].map((m) => m[2]);
+}
+
+// The file a URL in a snippet names, inside the package: the part after the
+// folder the package was copied to ("a2c/"), or after a server's root.
+function packagePath(url) {
+  const path = url.replace(/^https?:\/\/[^/]+\//, '').replace(/[?#].*$/, '');
+  const parts = path.split('/');
+  const folder = parts.lastIndexOf('a2c');
+  return parts.slice(folder + 1).join('/');
+}
+
+function urls(code) {
+  const quoted = [...code.matchAll(/(?:src|href)="([^"]+)"|(?:IFrame|open)\("([^"]+)"/g)].map((m) => m[1] ?? m[2]);
+  return quoted.filter((u) => !u.startsWith('data:'));
+}
+
+// [name, value] pairs: each <a2c-playground>'s attributes, and each page URL's parameters.
+function settings(code) {
+  const sets = [];
+  for (const [, attrs] of code.matchAll(/<a2c-playground\b([^>]*)>/g)) {
+    sets.push([...attrs.matchAll(/([\w-]+)(?:="([^"]*)")?/g)].map((m) => [m[1], m[2] ?? '']));
+  }
+  for (const url of urls(code)) {
+    if (/\.html\?/.test(url)) sets.push([...new URL(url, 'http://x/').searchParams]);
+  }
+  return sets;
+}
+
+function check(pairs) {
+  const wrong = pairs.filter(([name]) => !ATTRIBUTES.has(name)).map(([name]) => name);
+  assert.deepEqual(wrong, [], `not attributes of <a2c-playground>: ${wrong}`);
+  const get = (name) => pairs.find(([n]) => n === name)?.[1] ?? null;
+  const { errors } = layoutFrom({ controls: get('controls'), charts: get('charts'), hide: get('hide') }, fields.map((f) => f.name));
+  assert.deepEqual(errors, []);
+  if (get('speed') !== null) speedRate(get('speed'));
+  const config = configFromPairs(pairs, fields);
+  if (get('seed') !== null) config.seed = Number(get('seed'));
+  core.validateConfig(config);
+}
+
+for (const readme of READMES) {
+  test(`${readme}: the course snippets name real files and real attributes`, (t) => {
+    const blocks = snippets(readme);
+    assert.ok(blocks.length >= (readme === 'README.md' ? 1 : 7), `${readme}: only ${blocks.length} snippets`);
+    let checked = 0;
+    for (const code of blocks) {
+      for (const url of urls(code)) {
+        const file = packagePath(url);
+        if (file === SINGLE_FILE && !existsSync(join(PACKAGE_DIR, file))) {
+          t.diagnostic(`${readme}: "${url}" not checked: this build makes no ${SINGLE_FILE}`);
+          continue;
+        }
+        assert.ok(existsSync(join(PACKAGE_DIR, file)), `${readme}: "${url}" names ${file}, which the package does not hold`);
+        checked += 1;
+      }
+      for (const pairs of settings(code)) check(pairs);
+    }
+    assert.ok(checked > 0, `${readme}: no file checked`);
+  });
+}
