@@ -7,10 +7,11 @@ import { CartPoleView } from './render/cartpole.js';
 import { ScatterView } from './render/scatter.js';
 import { DiagnosticsView } from './render/diagnostics.js';
 import { showFallback } from './render/fallback.js';
+import { ChartText, TABLE_ROWS } from './render/chart-text.js';
 import { setText, setMeter } from './render/text.js';
 import { TracePlayer } from './lib/playback.js';
 import { formatNumber, fixed } from './lib/format.js';
-import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_COMPLETED, FLAG_TERMINATED } from './lib/protocol.js';
+import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE, FLAG_TERMINATED } from './lib/protocol.js';
 
 // The views that take turns to redraw, one per frame: the charts and the scatter.
 export const VIEWS = [...CHART_IDS, 'scatter'];
@@ -28,6 +29,7 @@ export class RunView {
     this.ui = ui;
     this.cartpole = new CartPoleView(ui.cartpole);
     this.scatter = new ScatterView(ui.scatter);
+    this.scatterText = new ChartText(ui.scatter, 'Critic: predicted value vs return obtained');
     this.diagnostics = new DiagnosticsView(ui);
     this.player = new TracePlayer(TRACE_WIDTH, TRACE.flag);
     this.charts = null;
@@ -62,6 +64,7 @@ export class RunView {
     if (id === 'scatter') {
       const drawn = this.scatter.draw(this.scatterRows, colors);
       setText(this.ui.ev, fixed(drawn.explainedVariance, 2));
+      this.showScatterText();
       return;
     }
     const { metrics, episodes, compare } = this.series;
@@ -78,6 +81,15 @@ export class RunView {
   failView(id, error) {
     if (id === 'scatter') showFallback(this.ui.scatter, 'The value-vs-return scatter', error);
     else this.charts.fail(id, error);
+  }
+
+  showScatterText() {
+    const rows = [];
+    for (let i = Math.max(0, this.scatterPoints - TABLE_ROWS); i < this.scatterPoints; i++) {
+      const row = this.scatterRows.subarray(i * SCATTER_WIDTH, (i + 1) * SCATTER_WIDTH);
+      rows.push([row[SCATTER_EPISODE], row[SCATTER_RETURN], row[SCATTER_VALUE]]);
+    }
+    this.scatterText.show(['episode', 'G_t', 'V(s_t)'], rows, this.scatterPoints);
   }
 
   get scatterPoints() {
