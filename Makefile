@@ -25,13 +25,14 @@ RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
 
-.PHONY: help play test test-native test-wasm test-example test-web dist bench bench-web clean \
+.PHONY: help play test test-native test-wasm test-example test-fuzz test-web fuzz dist bench bench-web clean \
 	tools browser-tools npm-packages
 
 help:
 	@echo "make play       build the wasm package and serve the playground (prints the URL)"
 	@echo "make test       native tests, the same tests in wasm (Node), then the web app's tests"
 	@echo "make dist       static site in www/dist/ (works from any static server or sub-path)"
+	@echo "make fuzz       every entry point that takes data, on seeded random and broken inputs"
 	@echo "make bench      native and wasm throughput and learning benchmarks"
 	@echo "make bench-web  the playground's targets in headless Chromium"
 	@echo "make clean      remove www/pkg, www/dist and test artifacts (not cargo's target/)"
@@ -59,7 +60,7 @@ play: npm-packages
 	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
 	npm --prefix www run dev
 
-test: test-native test-wasm test-example test-web
+test: test-native test-wasm test-example test-fuzz test-web
 
 test-native: | tools
 	$(HEADER) "Native tests: cargo test"
@@ -72,6 +73,17 @@ test-wasm: | tools
 test-example: $(PKG_WASM)
 	$(HEADER) "The README's Node example: node examples/node.mjs"
 	node examples/node.mjs
+
+# The fuzzer's cases are seeded: every run tries the same ones. make test
+# runs a tenth of them; the native ones in the test profile, which cargo test
+# has built and which catches panics.
+FUZZ_CASES := 200000
+fuzz: | tools
+	$(HEADER) "Fuzzing every entry point that takes data ($(FUZZ_CASES) native cases)"
+	cargo run --profile test --bin fuzz -- --cases $(FUZZ_CASES)
+
+test-fuzz:
+	@$(MAKE) --no-print-directory fuzz FUZZ_CASES=$$(( $(FUZZ_CASES) / 10 ))
 
 test-web: dist browser-tools
 	$(HEADER) "Web app unit tests (Node's test runner): npm --prefix www test"

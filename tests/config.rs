@@ -137,6 +137,17 @@ fn unknown_keys_suggest_the_nearest() {
 }
 
 #[test]
+fn a_huge_unknown_key_is_named_without_a_table_of_its_length() {
+    // A suggestion compared the key with every valid name in a table of
+    // len × name-length cells: 4 million characters took gigabytes and
+    // seconds (in wasm, a trap). Names this far off are not compared at all.
+    let key = "x".repeat(4_000_000);
+    let err = error(Value::Object([(key.clone(), json!(1))].into_iter().collect()));
+    assert!(err.starts_with(r#"unknown config key "xxxx"#) && err.contains("; valid keys: n_envs"), "{}", &err[..40]);
+    assert!(err.contains(&key));
+}
+
+#[test]
 fn bad_values_name_the_field_the_range_and_the_value() {
     let cases = [
         (

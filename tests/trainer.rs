@@ -119,23 +119,47 @@ fn bad_batches_are_rejected_and_change_nothing() {
     t.update().unwrap();
 }
 
+/// The network's weights with every number set to 3e38, finite in f32.
+fn huge_weights(t: &Trainer) -> String {
+    let mut w: serde_json::Value = serde_json::from_str(&t.network().weights_json()).unwrap();
+    for entry in w.as_object_mut().unwrap().values_mut() {
+        for x in entry["data"].as_array_mut().unwrap() {
+            *x = 3e38.into();
+        }
+    }
+    w.to_string()
+}
+
 #[test]
 fn divergence_stops_training_keeps_the_weights_and_reset_recovers() {
     let mut t = Trainer::new(small(4)).unwrap();
     t.update().unwrap();
+    // Weights this large overflow f32 in the first layer: the loss is not finite.
+    t.load_weights_json(&huge_weights(&t)).unwrap();
     let before = t.network().weights_json();
-    let (obs, actions, adv, _) = batch_of(4);
-    // Returns this large square to infinity in f32: value_loss is not finite.
-    let huge = vec![3e38f32; 4];
-    let batch = Batch { obs: &obs, actions: &actions, advantages: &adv, returns: &huge };
-    let err = t.update_from_batch(&batch).unwrap_err().to_string();
-    assert!(err.contains("value_loss") && err.contains("update 2") && err.contains("reset"), "{err}");
+    let err = t.update().unwrap_err().to_string();
+    assert!(err.contains("diverged") && err.contains("update 2") && err.contains("reset"), "{err}");
     assert_eq!(t.network().weights_json(), before, "a diverged update must not step");
     // Training stays stopped, with the same message, until reset.
     assert_eq!(t.update().unwrap_err().to_string(), err);
     assert_eq!(t.train(100).unwrap_err().to_string(), err);
     t.reset().unwrap();
     assert!(t.update().is_ok());
+}
+
+#[test]
+fn a_batch_that_makes_the_loss_infinite_is_refused_and_changes_nothing() {
+    let mut t = Trainer::new(small(4)).unwrap();
+    t.update().unwrap();
+    let before = t.checkpoint_json();
+    let (obs, actions, adv, _) = batch_of(4);
+    // Returns this large square to infinity in f32: value_loss is not finite.
+    let huge = vec![3e38f32; 4];
+    let batch = Batch { obs: &obs, actions: &actions, advantages: &adv, returns: &huge };
+    let err = t.update_from_batch(&batch).unwrap_err().to_string();
+    assert!(err.contains("batch") && err.contains("returns") && err.contains("nothing was changed"), "{err}");
+    assert_eq!(t.checkpoint_json(), before);
+    assert!(t.update().is_ok(), "the trainer goes on");
 }
 
 #[test]

@@ -14,18 +14,24 @@ pub(super) fn suggestion<'a>(typed: &str, valid: impl Iterator<Item = &'a str>) 
 /// nearest by edit distance, if that distance is small for the name's length.
 fn nearest<'a>(typed: &str, valid: impl Iterator<Item = &'a str>) -> Option<&'a str> {
     let typed = typed.to_lowercase().replace('-', "_");
+    let typed_len = typed.chars().count();
+    let limit = (typed_len / 3).max(2);
     let mut containing = None;
     let mut closest: Option<(usize, &str)> = None;
     for name in valid {
         if containing.is_none() && typed.len() >= 3 && name.contains(typed.as_str()) {
             containing = Some(name);
         }
+        // The distance is at least the difference in length; skipping names
+        // too far off keeps a huge typed key from costing len × len.
+        if typed_len.abs_diff(name.chars().count()) > limit {
+            continue;
+        }
         let d = edit_distance(&typed, name);
         if closest.is_none_or(|(best, _)| d < best) {
             closest = Some((d, name));
         }
     }
-    let limit = (typed.chars().count() / 3).max(2);
     containing.or(closest.filter(|&(d, _)| d <= limit).map(|(_, name)| name))
 }
 

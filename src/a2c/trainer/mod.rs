@@ -161,11 +161,21 @@ impl Trainer {
 
     /// Exactly one optimiser step of the loss on a batch given by hand
     /// (advantages normalised per the config), for checking the learner.
+    /// A batch on which the loss or its gradient is not finite is a bad
+    /// input rather than a run gone wrong: it is refused and changes nothing.
     pub fn update_from_batch(&mut self, batch: &Batch) -> Result<&Metrics> {
         self.check_running()?;
         update::check_batch(batch)?;
-        let result = self.learn(batch, None);
-        self.finish_update(result)
+        let metrics = self.metrics.clone();
+        match self.learn(batch, None) {
+            Ok(losses) => self.finish_update(Ok(losses)),
+            Err(_) => {
+                self.metrics = metrics;
+                Err(Error::new(
+                    "batch: the loss or its gradient is not finite on this batch (its obs, advantages or returns are too large); nothing was changed",
+                ))
+            }
+        }
     }
 
     fn finish_update(&mut self, result: Result<Losses>) -> Result<&Metrics> {
