@@ -25,7 +25,7 @@ RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
 
-.PHONY: help play test test-native test-wasm test-example test-web test-package test-browser-stress dist package pictures bench bench-web soak clean \
+.PHONY: help play test test-native test-wasm test-example test-fuzz test-web test-package test-browser-stress dist package pictures fuzz bench bench-web soak clean \
 	tools browser-tools npm-packages
 
 help:
@@ -34,6 +34,7 @@ help:
 	@echo "make dist       static site in www/dist/ (works from any static server or sub-path)"
 	@echo "make package    the npm package in www/dist-package/ and its tarball (npm pack) in www/"
 	@echo "make pictures   the README's screenshots in docs/, from the built site"
+	@echo "make fuzz       every entry point that takes data, on seeded random and broken inputs"
 	@echo "make bench      native and wasm throughput and learning benchmarks"
 	@echo "make bench-web  the playground's targets in headless Chromium"
 	@echo "make soak       10M env steps at max speed in headless Chromium: throughput, memory, fps"
@@ -63,7 +64,7 @@ play: npm-packages
 	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
 	npm --prefix www run dev
 
-test: test-native test-wasm test-example test-web test-package
+test: test-native test-wasm test-example test-fuzz test-web test-package
 
 test-native: | tools
 	$(HEADER) "Native tests: cargo test"
@@ -76,6 +77,17 @@ test-wasm: | tools
 test-example: $(PKG_WASM)
 	$(HEADER) "The README's Node example: node examples/node.mjs"
 	node examples/node.mjs
+
+# The fuzzer's cases are seeded: every run tries the same ones. make test
+# runs a tenth of them; the native ones in the test profile, which cargo test
+# has built and which catches panics.
+FUZZ_CASES := 200000
+fuzz: | tools
+	$(HEADER) "Fuzzing every entry point that takes data ($(FUZZ_CASES) native cases)"
+	cargo run --profile test --bin fuzz -- --cases $(FUZZ_CASES)
+
+test-fuzz:
+	@$(MAKE) --no-print-directory fuzz FUZZ_CASES=$$(( $(FUZZ_CASES) / 10 ))
 
 test-web: dist browser-tools
 	$(HEADER) "Web app unit tests (Node's test runner): npm --prefix www test"
