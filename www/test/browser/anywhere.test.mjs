@@ -43,10 +43,10 @@ async function stepN(target, n) {
   return target.evaluate(() => document.querySelector('a2c-playground').debugState);
 }
 
-// A host page at the test server's origin holding one sandboxed iframe.
-async function hostPage(src) {
+// A host page at the server's origin (the test server by default) holding one sandboxed iframe.
+async function hostPage(src, at = server) {
   const page = await browser.context.newPage();
-  const host = `${server.url}__host.html`;
+  const host = `${at.url}__host.html`;
   await page.route(host, (route) => route.fulfill({
     contentType: 'text/html',
     body: `<!doctype html><title>host</title><iframe sandbox="allow-scripts" src="${src}" width="1200" height="760"></iframe>`,
@@ -101,6 +101,20 @@ test('embed.html in a sandboxed iframe, and index.html from disk, say to use the
   const line = await disk.waitForFunction(() => document.querySelector('.a2c-origin-problem')?.textContent, null, { timeout: 20_000 });
   assert.match(await line.jsonValue(), /file:\/\/.*a2c-playground\.html/s);
   await disk.close();
+});
+
+test('where the element itself loads in an opaque origin, it says so and points to the single file', TIMEOUT, async () => {
+  // A server that allows any origin lets the module load into the sandbox; the worker still cannot start.
+  const open = await serve(undefined, { headers: { 'access-control-allow-origin': '*' } });
+  try {
+    const { page, frame } = await hostPage('embed.html?preset=fast', open);
+    await frame.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.error, null, { timeout: 20_000 });
+    const shown = await frame.evaluate(() => document.querySelector('a2c-playground').shadowRoot.querySelector('.error').textContent);
+    assert.match(shown, /opaque origin.*a2c-playground\.html/s);
+    await page.close();
+  } finally {
+    await open.close();
+  }
 });
 
 test('under a locale Intl rejects (navigator.language "C") the charts still draw', TIMEOUT, async () => {

@@ -56,7 +56,8 @@ export async function serve(root = DIST, { port = 0, prefix = '/', headers = {},
   });
   await new Promise((ok, fail) => server.once('error', fail).listen(port, '127.0.0.1', ok));
   const url = `http://127.0.0.1:${server.address().port}${prefix}`;
-  return { url, close: () => new Promise((ok) => server.close(ok)) };
+  // Closing also ends connections a browser keeps alive, which would otherwise hold it open.
+  return { url, close: () => new Promise((ok) => { server.close(ok); server.closeAllConnections(); }) };
 }
 
 if (process.argv[1] === fileURLToPath(import.meta.url)) {
