@@ -44,9 +44,18 @@ export class UpdateTable {
     this.chooseEnvs(envs);
     const choice = this.ui.updateEnv.value;
     const shown = choice === 'all' ? [...Array(envs).keys()] : [Number(choice)];
-    const rows = [];
-    for (const e of shown) for (let t = 0; t < steps; t++) rows.push(stepRow(batch, e, t));
-    this.ui.updateBody.replaceChildren(...rows);
+    // Rows are kept and rewritten in place: a refresh while training costs
+    // text changes, not a new table.
+    const body = this.ui.updateBody;
+    let n = 0;
+    for (const e of shown) {
+      for (let t = 0; t < steps; t++) {
+        const tr = body.rows[n] ?? body.appendChild(row('td', COLUMNS.map(() => '')));
+        fillRow(tr, batch, e, t);
+        n += 1;
+      }
+    }
+    while (body.rows.length > n) body.lastChild.remove();
     setText(this.ui.updateSummary, `${envs} envs × ${steps} steps = ${envs * steps} samples, γ = ${batch.gamma}, λ = ${batch.gae_lambda}` +
       (config.normalize_advantage ? '; advantages normalised over the batch (mean 0, std 1)' : '; advantages not normalised (normalised Â_t = Â_t)'));
     setText(this.ui.updateLoss, lossText(batch, config));
@@ -75,17 +84,18 @@ function row(tag, cells) {
   return tr;
 }
 
-function stepRow(b, e, t) {
+// Row tr shows step t of env e.
+function fillRow(tr, b, e, t) {
   const i = t * b.n_envs + e;
   const f = (v) => fixed(v, DIGITS);
   const s = Array.from(b.obs.subarray(i * 4, i * 4 + 4), (v) => fixed(v, 2)).join(', ');
-  const tr = row('td', [String(e), String(t), `(${s})`, ACTIONS[b.actions[i]], f(b.rewards[i]), f(b.values[i]), f(b.deltas[i]),
-    f(b.advantages[i]), f(b.normalized_advantages[i]), f(b.returns[i]), f(b.log_probs[i]), endText(b, i, t)]);
+  const texts = [String(e), String(t), `(${s})`, ACTIONS[b.actions[i]], f(b.rewards[i]), f(b.values[i]), f(b.deltas[i]),
+    f(b.advantages[i]), f(b.normalized_advantages[i]), f(b.returns[i]), f(b.log_probs[i]), endText(b, i, t)];
+  texts.forEach((text, k) => setText(tr.cells[k], text));
   tr.dataset.index = String(i);
-  if (b.terminated[i]) tr.classList.add('fell');
-  else if (b.truncated[i]) tr.classList.add('time');
-  if (t === 0 && e > 0) tr.classList.add('env-start');
-  return tr;
+  tr.classList.toggle('fell', b.terminated[i] === 1);
+  tr.classList.toggle('time', b.truncated[i] === 1 && b.terminated[i] !== 1);
+  tr.classList.toggle('env-start', t === 0 && e > 0);
 }
 
 // How step i's advantage ends: at a fall nothing is bootstrapped; at the
