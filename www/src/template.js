@@ -109,7 +109,7 @@ export const TEMPLATE = `
         <figure class="map">
           <figcaption>π(right | s), the actor</figcaption>
           <div class="map-box"><canvas data-ref="mapPolicy" role="img" aria-label="Heatmap of the actor's probability of pushing right over the chosen slice of states"></canvas><span class="map-marker" data-ref="mapPolicyMarker" hidden></span></div>
-          <div class="map-legend"><b data-ref="mapPolicyLo">—</b><i data-ref="mapPolicyLegend"></i><b data-ref="mapPolicyHi">—</b><span>left … right</span></div>
+          <div class="map-legend"><b>0 (left)</b><i data-ref="mapPolicyLegend"></i><b>1 (right)</b></div>
         </figure>
       </div>
       <p class="hint" data-ref="mapsNote">The ring marks env 0's state now (at the edge when it is outside the slice).</p>

@@ -29,7 +29,7 @@ export class MapsView {
     this.ui = ui;
     this.maps = [
       { canvas: ui.mapValue, marker: ui.mapValueMarker, legend: ui.mapValueLegend, lo: ui.mapValueLo, hi: ui.mapValueHi, ramp: VALUE_RAMP, key: 'value' },
-      { canvas: ui.mapPolicy, marker: ui.mapPolicyMarker, legend: ui.mapPolicyLegend, lo: ui.mapPolicyLo, hi: ui.mapPolicyHi, ramp: POLICY_RAMP, key: 'p_right' },
+      { canvas: ui.mapPolicy, marker: ui.mapPolicyMarker, legend: ui.mapPolicyLegend, lo: null, hi: null, ramp: POLICY_RAMP, key: 'p_right' },
     ];
     for (const m of this.maps) {
       m.ctx = m.canvas.getContext('2d');
@@ -64,8 +64,11 @@ export class MapsView {
       m.ctx.imageSmoothingEnabled = false;
       m.ctx.drawImage(m.cells, plot.x, plot.y, plot.w, plot.h);
       drawAxes(m.ctx, plot, map, colors);
-      setText(m.lo, fixed(lo, 2));
-      setText(m.hi, fixed(hi, 2));
+      // V's colours span its own range, so its legend says what that is.
+      if (m.lo) {
+        setText(m.lo, fixed(lo, 2));
+        setText(m.hi, fixed(hi, 2));
+      }
     }
   }
 
