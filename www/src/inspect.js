@@ -1,16 +1,17 @@
 // The two panels that look inside the networks, "Inside one update" and the
 // value and policy maps: each asks the worker for its data only while it is
 // open and shown, at most one request at a time, after each new update (so
-// Step shows exactly the update it made) and at most every REFRESH_MS while
-// training, so they never hold training up.
+// Step shows exactly the update it made) and, while training, at most at
+// its own pace, so they never hold training up.
 
 import { UpdateTable } from './render/update-table.js';
 import { MapsView, PLANES } from './render/maps.js';
 import { setText } from './render/text.js';
 import { fixed } from './lib/format.js';
 
-// While training, each panel refreshes twice a second.
-const REFRESH_MS = 500;
+// While training, the table refreshes twice a second; the maps, a batched
+// forward pass of 64 × 64 states each, a little more than once a second.
+const REFRESH_MS = { update: 500, maps: 900 };
 // The grid of the maps: one batched forward pass of 64 × 64 states.
 const MAP_SIZE = 64;
 
@@ -25,8 +26,8 @@ export class Inspector {
     this.ranges = null;
     this.mapsHint = ui.mapsNote.textContent;
     this.feeds = {
-      update: feed(ui.updatePanel, 'lastUpdate', () => undefined),
-      maps: feed(ui.mapsPanel, 'stateMap', () => this.mapSpec()),
+      update: feed(ui.updatePanel, 'lastUpdate', () => undefined, REFRESH_MS.update),
+      maps: feed(ui.mapsPanel, 'stateMap', () => this.mapSpec(), REFRESH_MS.maps),
     };
     ui.mapPlane.addEventListener('change', () => this.showSliders());
     for (const slider of [ui.mapFixedA, ui.mapFixedB]) slider.addEventListener('input', () => this.showSliders());
@@ -58,10 +59,10 @@ export class Inspector {
 
   // Asks feed `name` again when its panel is open, no request is on its way
   // and its key (the update shown, the slice asked for) has changed, but no
-  // sooner than REFRESH_MS after the last while training.
+  // sooner than its refresh interval after the last while training.
   poll(name, now, key, running, show) {
     const f = this.feeds[name];
-    if (!isOpen(f.panel) || f.pending || key === f.key || (running && now - f.at < REFRESH_MS)) return;
+    if (!isOpen(f.panel) || f.pending || key === f.key || (running && now - f.at < f.every)) return;
     f.pending = true;
     f.key = key;
     f.at = now;
@@ -123,8 +124,8 @@ export class Inspector {
   }
 }
 
-function feed(panel, method, arg) {
-  return { panel, method, arg, key: null, at: -Infinity, pending: false };
+function feed(panel, method, arg, every) {
+  return { panel, method, arg, every, key: null, at: -Infinity, pending: false };
 }
 
 function isOpen(panel) {
