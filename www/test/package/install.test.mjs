@@ -2,13 +2,14 @@
 // into a fresh Vite project that imports the element (vite build, and the dev
 // server, which pre-bundles it into a copy of its own), and into
 // a plain page that loads it from node_modules with no build. In each, the
-// figure must train in headless Chromium; and a typed example must compile
+// figure must train in headless Chromium (and, in the bundled page, the core
+// API run); the README's Node snippet must run, and a typed example compile
 // against the package's declarations with tsc --strict.
 
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { execFileSync } from 'node:child_process';
-import { cpSync, readdirSync, rmSync } from 'node:fs';
+import { cpSync, readFileSync, readdirSync, rmSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL, fileURLToPath } from 'node:url';
 import { makeProject } from './project.mjs';
@@ -28,11 +29,32 @@ const PAGE = (script) => `<!doctype html>
 let dir;
 let browser;
 
+// The package README's JavaScript snippet that mentions `word`.
+function readmeSnippet(word) {
+  const readme = readFileSync(fileURLToPath(new URL('../../package/README.md', import.meta.url)), 'utf8');
+  const code = [...readme.matchAll(/^```js\n([\s\S]*?)^```$/gm)].map((m) => m[1]).find((c) => c.includes(word));
+  assert.ok(code, `package/README.md has no js snippet with ${word}`);
+  return code;
+}
+
+// The core API ran in the page the bundler built (main.js).
+async function coreRan(page) {
+  // train() runs whole updates, so it stops at the first update past 1,000 env steps.
+  const steps = await page.evaluate(() => window.coreSteps);
+  assert.ok(steps >= 1_000 && steps < 1_200, `the core trained ${steps} env steps`);
+}
+
 before(async () => {
   dir = makeProject({
     'index.html': PAGE('./main.js'),
     'plain.html': PAGE('./node_modules/a2c-playground/a2c-playground.js'),
-    'main.js': "import 'a2c-playground';\n",
+    // The element, and the core API as the package's README initialises it in a bundler.
+    'main.js': `import 'a2c-playground';
+import init, { Trainer } from 'a2c-playground/core';
+await init();
+window.coreSteps = new Trainer({ preset: 'fast', seed: 3 }).train(1_000).global_step;
+`,
+    'node.mjs': readmeSnippet('initSync'),
   });
   browser = await launch({ width: 1280, height: 900 });
 });
@@ -69,7 +91,7 @@ test('vite build of a project that imports the element: it trains', TIMEOUT, asy
   await build({ root: dir, logLevel: 'warn' });
   const server = await serve(join(dir, 'dist'));
   try {
-    await trains(server.url);
+    await trains(server.url, coreRan);
   } finally {
     await server.close();
   }
@@ -80,7 +102,7 @@ test('the Vite dev server, dependency pre-bundling on: it trains', TIMEOUT, asyn
   const server = await createServer({ root: dir, logLevel: 'warn', server: { host: '127.0.0.1', port: 0 } });
   await server.listen();
   try {
-    await trains(server.resolvedUrls.local[0]);
+    await trains(server.resolvedUrls.local[0], coreRan);
     // The element was served from Vite's pre-bundled copy, elsewhere than the package.
     const deps = readdirSync(join(dir, 'node_modules/.vite/deps'));
     assert.ok(deps.some((f) => f.startsWith('a2c-playground')), `pre-bundled: ${deps}`);
@@ -96,6 +118,11 @@ test('a plain page loading the element from node_modules, no build: it trains', 
   } finally {
     await server.close();
   }
+});
+
+test('the package README\'s Node snippet runs in the project', TIMEOUT, () => {
+  const out = execFileSync(process.execPath, ['node.mjs'], { cwd: dir, encoding: 'utf8' });
+  assert.match(out, /^\d+(\.\d+)?\n$/, `printed ${out}`);
 });
 
 test('the typed example compiles against the package with tsc --noEmit --strict', TIMEOUT, () => {
