@@ -22,6 +22,9 @@ if (fig) {
 
 const attributes: A2cPlaygroundAttributes = { preset: 'seed', seed: '3', speed: '10', controls: 'minimal', entropy_coef: '0.05' };
 console.log(attributes);
+const made = document.createElement('a2c-playground');
+made.setAttribute('preset', 'fast');
+made.play();
 
 // The core API in a page or a bundler: init() fetches the wasm next to the module.
 await init();

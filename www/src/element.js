@@ -3,7 +3,7 @@
 // draws (run-view.js), once per animation frame (frames.js).
 //
 // Attributes (read again whenever they change; settings apply on Reset, like
-// the form's):
+// the form's; lib/element-attributes.js documents them for the package's types):
 //   every config field, by its name (entropy_coef="0.05"), validated as the form is
 //   preset, seed        the settings' base and the seed
 //   speed               "1" | "10" | "100" | "max" (default), at once

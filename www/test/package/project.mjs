@@ -61,6 +61,10 @@ export function makeProject(files) {
   writeFileSync(join(dir, 'package.json'), JSON.stringify(manifest, null, 2));
   writeFileSync(join(dir, 'package-lock.json'), JSON.stringify(lock, null, 2));
   for (const [path, text] of Object.entries(files)) writeFileSync(join(dir, path), text);
-  execFileSync('npm', ['ci', '--offline', '--no-audit', '--no-fund', '--loglevel=error'], { cwd: dir, stdio: ['ignore', 'inherit', 'inherit'] });
+  try {
+    execFileSync('npm', ['ci', '--offline', '--no-audit', '--no-fund', '--loglevel=error'], { cwd: dir, stdio: ['ignore', 'inherit', 'inherit'] });
+  } catch (error) {
+    throw new Error(`npm ci --offline failed in ${dir} (above). If npm's cache lacks Vite's packages (a cleaned cache), \`rm -rf www/node_modules && npm --prefix www ci\` fills it again.`, { cause: error });
+  }
   return dir;
 }
