@@ -8,6 +8,7 @@ import { UpdateTable } from './render/update-table.js';
 import { MapsView, PLANES } from './render/maps.js';
 import { setText } from './render/text.js';
 import { fixed } from './lib/format.js';
+import { Feed } from './lib/feed.js';
 
 // While training, the table refreshes twice a second; the maps, a batched
 // forward pass of 64 × 64 states each, a little more than once a second.
@@ -24,11 +25,9 @@ export class Inspector {
     this.maps = new MapsView(ui);
     // The sliders' ranges per plane, from the trainer's own stateMap() answers.
     this.ranges = null;
+    this.learning = false;
     this.mapsHint = ui.mapsNote.textContent;
-    this.feeds = {
-      update: feed(ui.updatePanel, 'lastUpdate', () => undefined, REFRESH_MS.update),
-      maps: feed(ui.mapsPanel, 'stateMap', () => this.mapSpec(), REFRESH_MS.maps),
-    };
+    this.feeds = { update: new Feed(REFRESH_MS.update), maps: new Feed(REFRESH_MS.maps) };
     ui.mapPlane.addEventListener('change', () => this.showSliders());
     for (const slider of [ui.mapFixedA, ui.mapFixedB]) slider.addEventListener('input', () => this.showSliders());
     this.clear();
@@ -36,14 +35,15 @@ export class Inspector {
 
   // A new run: nothing fetched for it yet.
   clear() {
-    for (const f of Object.values(this.feeds)) f.key = null;
+    for (const f of Object.values(this.feeds)) f.forget();
+    this.learning = false;
     this.table.clear();
     this.maps.clear();
   }
 
   // The colour scheme changed: the maps are drawn again (their axes' colours).
   recolor() {
-    this.feeds.maps.key = null;
+    this.feeds.maps.forget();
   }
 
   // Once per frame. run: the element's run (null before the first);
@@ -51,47 +51,36 @@ export class Inspector {
   frame(now, run, running, env, colors) {
     this.maps.mark(env);
     if (!run) return;
+    const ui = this.ui;
     const updates = run.metrics?.updates ?? 0;
-    this.poll('update', now, `${updates}`, running, (batch) => this.table.show(batch, run.config));
-    if (!this.ranges && isOpen(this.ui.mapsPanel)) this.learnRanges();
-    else if (this.ranges) this.poll('maps', now, `${updates}|${JSON.stringify(this.mapSpec())}`, running, (map) => this.maps.draw(map, colors));
+    this.feeds.update.poll({ now, key: `${updates}`, running, open: isOpen(ui.updatePanel) },
+      () => this.request('lastUpdate'),
+      (batch) => this.table.show(batch, run.config),
+      (error) => setText(ui.updateSummary, error.message));
+    if (!this.ranges) {
+      if (isOpen(ui.mapsPanel)) this.learnRanges();
+      return;
+    }
+    const spec = this.mapSpec();
+    this.feeds.maps.poll({ now, key: `${updates}|${JSON.stringify(spec)}`, running, open: isOpen(ui.mapsPanel) },
+      () => this.request('stateMap', spec),
+      (map) => {
+        this.maps.draw(map, colors);
+        setText(ui.mapsNote, this.mapsHint);
+      },
+      (error) => setText(ui.mapsNote, error.message));
   }
 
-  // Asks feed `name` again when its panel is open, no request is on its way
-  // and its key (the update shown, the slice asked for) has changed, but no
-  // sooner than its refresh interval after the last while training.
-  poll(name, now, key, running, show) {
-    const f = this.feeds[name];
-    if (!isOpen(f.panel) || f.pending || key === f.key || (running && now - f.at < f.every)) return;
-    f.pending = true;
-    f.key = key;
-    f.at = now;
-    this.request(f.method, f.arg())
-      .then((value) => {
-        if (f.key !== key) return;
-        show(value);
-        if (name === 'maps') setText(this.ui.mapsNote, this.mapsHint);
-      })
-      .catch((error) => setText(name === 'update' ? this.ui.updateSummary : this.ui.mapsNote, error.message))
-      .finally(() => {
-        f.pending = false;
-      });
-  }
-
-  // Each plane's ranges (the sliders of the other plane), from two 2 × 2 maps.
+  // Each plane's ranges (the sliders of the other plane), from two 2 × 2
+  // maps. A refusal is shown and not asked again until the next run.
   learnRanges() {
-    const f = this.feeds.maps;
-    if (f.pending) return;
-    f.pending = true;
+    if (this.learning) return;
+    this.learning = true;
     Promise.all(Object.keys(PLANES).map((plane) => this.request('stateMap', { plane, size: 2 })))
       .then((maps) => {
         this.ranges = Object.fromEntries(maps.map((m) => [m.plane, [m.x_range, m.y_range]]));
         this.showSliders();
-      })
-      .catch((error) => setText(this.ui.mapsNote, error.message))
-      .finally(() => {
-        f.pending = false;
-      });
+      }, (error) => setText(this.ui.mapsNote, error.message));
   }
 
   // The sliders hold the two state variables the chosen plane does not plot.
@@ -122,10 +111,6 @@ export class Inspector {
   get mapDraws() {
     return this.maps.draws;
   }
-}
-
-function feed(panel, method, arg, every) {
-  return { panel, method, arg, every, key: null, at: -Infinity, pending: false };
 }
 
 function isOpen(panel) {
