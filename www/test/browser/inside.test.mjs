@@ -120,6 +120,23 @@ test("the update table shows lastUpdate()'s numbers, and Step shows exactly one 
   await page.close();
 });
 
+test('with several critic steps, the loss line lists each one and Step says how many gradient steps it takes', TIMEOUT, async () => {
+  const { page, problems } = await open(`${server.url}#preset=critic-too-slow-fixed`);
+  await until(page, (s) => s.config.critic_updates > 1, 10_000, 'expected critic-too-slow-fixed');
+  await openUpdatePanel(page);
+  await shadow(page, 'button[data-ref="step"]').click();
+  await page.waitForFunction(() => /critic_updates/.test(document.querySelector('a2c-playground').shadowRoot.querySelector('[data-ref="updateLoss"]').textContent), null, { timeout: 10_000 });
+  const { batch, loss } = await tableAndBatch(page);
+  const k = (await stateOf(page)).config.critic_updates;
+  const steps = await page.evaluate(() => document.querySelector('a2c-playground').lastUpdate().then((u) => u.value_step_losses));
+  assert.equal(steps.length, k, 'one value loss per critic step');
+  assert.ok(loss.includes(`critic_updates = ${k}: ${k} steps on c1·L_V first (their L_V: ${steps.map(lossNumber).join(', ')})`), loss);
+  assert.equal(batch.n_envs * batch.n_steps, (await stateOf(page)).metrics.global_step);
+  assert.match(await shadow(page, 'button[data-ref="step"]').getAttribute('title'), new RegExp(`${k + 1} gradient steps`));
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('the value and policy maps redraw while training, with env 0 marked', TIMEOUT, async () => {
   const { page, problems } = await open();
   await shadow(page, 'button[data-ref="train"]').click();
