@@ -443,7 +443,8 @@ export class A2cPlayground extends HTMLElement {
   async checkCompare() {
     const { settings, invalid } = this.form.state;
     const ui = this.ui;
-    const workers = this.own.compare ?? (Number(ui.compareWorkers.value) || 2);
+    // The rule is about A3C at all, so the number typed (or any) will do.
+    const workers = this.own.compare ?? (Number(ui.compareWorkers.value) || 1);
     const reason = settings && !invalid ? await this.compareGate.reason(settings, workers) : null;
     ui.compareOn.disabled = reason !== null && !ui.compareOn.checked;
     ui.compareBlocked.textContent = reason === null ? ''
