@@ -70,7 +70,7 @@ export class ChartText {
   }
 
   fillTable(columns, rows) {
-    this.table.caption.textContent = `${this.title}: the last ${rows.length} values`;
+    this.table.caption.textContent = rows.length > 0 ? `${this.title}: the last ${rows.length} values` : `${this.title}: no values yet`;
     this.table.tHead.rows[0].replaceChildren(...columns.map((c) => cell('th', c, 'col')));
     this.table.tBodies[0].replaceChildren(...rows.map((row) => {
       const tr = this.table.ownerDocument.createElement('tr');
