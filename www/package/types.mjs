@@ -134,6 +134,7 @@ function refinedCore() {
   for (const key of optional) {
     if (used.has(key) || !REFINE[key]) continue;
     const [cls, name] = key.split('.');
+    console.warn(`  types: ${key} is not in this build of the learner; declared as package/shapes.mjs documents it`);
     text = text.replace(new RegExp(`(export class ${cls} \\{\\n)`), `$1  ${name}(${REFINE[key].params ?? ''}): ${REFINE[key].returns};\n`);
   }
   return text;
