@@ -50,7 +50,7 @@ export const SHAPES = [
   },
   {
     name: 'StateMapSpec',
-    doc: 'Which slice of the state space trainer.stateMap() evaluates; every key is optional.',
+    doc: 'Which slice of the state space trainer.stateMap(spec) evaluates; every key is optional ({} for the defaults).',
     sample: () => undefined,
     fields: {
       plane: ['"theta" | "x"', '"theta" (default): θ across, θ̇ up, x and ẋ fixed; "x": x across, ẋ up, θ and θ̇ fixed.'],
@@ -110,5 +110,5 @@ export const REFINE = {
   'Trainer.fromCheckpoint': { params: 'json: string' },
   'Trainer.envState': { params: 'i: number' },
   'Trainer.lastUpdate': { returns: 'LastUpdate | null' },
-  'Trainer.stateMap': { params: 'spec?: StateMapSpec', returns: 'StateMap' },
+  'Trainer.stateMap': { params: 'spec: StateMapSpec', returns: 'StateMap' },
 };

@@ -66,20 +66,29 @@ function configTypes() {
   return out;
 }
 
+// Docs of the metrics object's per-layer entries (objects by layer name).
+const LAYER_DOCS = {
+  layer_grad_norms: 'The gradient norm of each layer in the last update, by layer name ({} before the first update).',
+};
+
 function metricsTypes() {
   const trainer = new core.Trainer({ preset: 'fast', seed: 0 });
-  const keys = Object.keys(trainer.update()).sort();
+  const sample = trainer.update();
   trainer.free();
-  const declared = [...metricNames, 'layer_grad_norms'].sort();
-  if (keys.join() !== declared.join()) throw new Error(`the metrics object has keys ${keys.join(', ')}, but metricNames() and layer_grad_norms make ${declared.join(', ')}`);
+  // Besides the scalars of metricNames(), the metrics object has per-layer
+  // entries; each must be an object of numbers by layer name.
+  const layered = Object.keys(sample).filter((k) => !metricNames.includes(k));
+  for (const key of layered) {
+    const values = Object.values(sample[key] ?? {});
+    if (typeof sample[key] !== 'object' || values.some((v) => typeof v !== 'number')) throw new Error(`metrics.${key} is neither in metricNames() nor an object of numbers by layer`);
+  }
   let out = doc('The name of a scalar metric (metricNames()).', '');
   out += `export type MetricName = ${union(metricNames)};\n\n`;
   out += doc('The metrics of the latest update, in the learner\'s names (trainer.metrics(), the element\'s `metrics`\nand its a2c-update event). null: no value yet (e.g. mean_reward before the first episode).', '');
   out += 'export interface Metrics {\n';
   for (const name of metricNames) out += `  ${name}: number | null;\n`;
-  out += '  /** The gradient norm of each layer in the last update, by layer name ({} before the first update). */\n';
-  out += '  layer_grad_norms: Record<string, number>;\n}\n\n';
-  return out;
+  for (const key of layered) out += doc(LAYER_DOCS[key] ?? 'A number for each layer, by layer name.') + `  ${key}: Record<string, number>;\n`;
+  return `${out}}\n\n`;
 }
 
 // A live sample of each shape whose method exists, to check its keys
