@@ -159,7 +159,7 @@ test('a worker that dies: the figure says so and offers Restart, fires a2c-error
     document.body.prepend(other);
   });
   await loaded(page, '#other');
-  const first = 'body > a2c-playground:last-child';
+  const first = 'a2c-playground:not(#other)';
   await page.evaluate((sel) => { document.querySelector('#other').play(); document.querySelector(sel).play(); }, first);
   await until(page, (s) => s.metrics.global_step > 0, 20_000, 'expected the figure to train', first);
   await page.evaluate((sel) => document.querySelector(sel).debugCrashWorker(), first);

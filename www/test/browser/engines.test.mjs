@@ -49,7 +49,7 @@ function loadedState(selector) {
 
 function allConfigured(count) {
   const els = [...document.querySelectorAll('a2c-playground')];
-  return els.length >= count && els.every((el) => el.debugState.config) ? els.length : 0;
+  return els.length >= count && els.every((el) => el.debugState?.config) ? els.length : 0;
 }
 
 function stepBoth(n) {
