@@ -91,6 +91,7 @@ bench:
 	wasm-pack build --release --target nodejs --out-dir target/pkg-node
 	cargo run --release --bin bench -- --out bench/results.md $(BENCH_ARGS)
 	cargo run --release --bin failure_modes
+	cargo run --release --bin scatter_ev
 
 bench-web: dist browser-tools
 	$(HEADER) "Playground benchmarks in headless Chromium: npm --prefix www run bench"

@@ -45,9 +45,7 @@ pub fn clip_grad_norm(params: &mut Params, ids: &[ParamId], max_norm: f64) -> f3
     if !total_norm.is_finite() {
         return total_norm;
     }
-    // torch: clip_coef = max_norm / (total_norm + 1e-6), and `float / tensor`
-    // is evaluated as `tensor.reciprocal() * float`, all in f32.
-    let clip_coef = (1.0 / (total_norm + 1e-6_f32)) * max_norm as f32;
+    let clip_coef = clip_coef(total_norm, max_norm);
     if clip_coef < 1.0 {
         for &id in ids {
             for g in params.grad_mut(id).as_mut_slice() {
@@ -56,6 +54,15 @@ pub fn clip_grad_norm(params: &mut Params, ids: &[ParamId], max_norm: f64) -> f3
         }
     }
     total_norm
+}
+
+/// The factor [`clip_grad_norm`] multiplies the gradients by for a total
+/// norm of `total_norm`: below 1 when clipping, else 1.
+pub fn clip_coef(total_norm: f32, max_norm: f64) -> f32 {
+    // torch: clip_coef = max_norm / (total_norm + 1e-6), and `float / tensor`
+    // is evaluated as `tensor.reciprocal() * float`, all in f32.
+    let coef = (1.0 / (total_norm + 1e-6_f32)) * max_norm as f32;
+    coef.min(1.0)
 }
 
 /// Σ x², in eight interleaved lanes (lane i takes elements i, i+8, ...) that

@@ -15,6 +15,12 @@ pub mod streams {
     pub const WEIGHT_INIT: u64 = 1;
     /// Action sampling in rollouts.
     pub const ACTIONS: u64 = 2;
+    /// Action sampling in the continuation of episode number `episode` past the
+    /// time limit (for the value-vs-return scatter); these start above every
+    /// other stream.
+    pub const fn completion(episode: u64) -> u64 {
+        (1 << 32) + episode
+    }
 }
 
 #[derive(Clone, Debug)]

@@ -9,7 +9,8 @@ use crate::a2c::config::{self, Config, NetworkConfig, MAX_SAFE_INTEGER};
 use crate::a2c::feed::{page_trace_columns, Finished};
 use crate::a2c::metrics::Metrics;
 use crate::a2c::run::Run;
-use crate::a2c::trainer::{Batch, Trainer as RustTrainer};
+use crate::a2c::state_map::{state_map, MapSpec};
+use crate::a2c::trainer::{Batch, Trainer as RustTrainer, LOSS_TERMS};
 use crate::autodiff::Tape;
 use crate::env::{CartPole as RustCartPole, MAX_EPISODE_STEPS};
 use crate::error::Error;
@@ -389,6 +390,70 @@ impl Trainer {
         set(&obj, "lengths", &Uint32Array::from(&lengths[..]).into());
         set(&obj, "truncated", &Uint8Array::from(&truncated[..]).into());
         obj.into()
+    }
+
+    /// The last update's batch and losses, each per-sample column a
+    /// Float32Array step-major (index t·n_envs + e): `{n_envs, n_steps, gamma,
+    /// gae_lambda, obs, actions, rewards, terminated, truncated, values,
+    /// next_values, deltas, advantages, normalized_advantages, returns,
+    /// log_probs, entropies, losses: {policy_loss, value_loss, entropy,
+    /// total_loss, value_term, entropy_term, grad_norm, clip_coef},
+    /// value_step_losses}`. Null before the first update, after reset() and
+    /// after updateFromBatch.
+    #[wasm_bindgen(js_name = lastUpdate)]
+    pub fn last_update(&self) -> JsValue {
+        let Some(u) = self.run.trainer().last_update() else {
+            return JsValue::NULL;
+        };
+        let obj = Object::new();
+        for (key, n) in [("n_envs", u.n_envs() as f64), ("n_steps", u.n_steps() as f64), ("gamma", u.gamma), ("gae_lambda", u.gae_lambda)] {
+            set(&obj, key, &JsValue::from(n));
+        }
+        let columns: [(&str, &[f32]); 13] = [
+            ("obs", u.obs()),
+            ("actions", &u.actions()),
+            ("rewards", u.rewards()),
+            ("terminated", &u.terminated()),
+            ("truncated", &u.truncated()),
+            ("values", u.values()),
+            ("next_values", &u.next_values()),
+            ("deltas", u.deltas()),
+            ("advantages", u.advantages()),
+            ("normalized_advantages", u.normalized_advantages()),
+            ("returns", u.returns()),
+            ("log_probs", &u.log_probs()),
+            ("entropies", &u.entropies()),
+        ];
+        for (key, xs) in columns {
+            set(&obj, key, &Float32Array::from(xs).into());
+        }
+        let losses = Object::new();
+        for (name, x) in LOSS_TERMS.iter().zip(u.losses()) {
+            set(&losses, name, &JsValue::from(x as f64));
+        }
+        set(&obj, "losses", &losses.into());
+        let steps: Array = u.value_step_losses().iter().map(|&x| JsValue::from(x as f64)).collect();
+        set(&obj, "value_step_losses", &steps.into());
+        obj.into()
+    }
+
+    /// V(s) and π(right | s) of the current network over a grid of states:
+    /// `spec = {plane: "theta" | "x", fixed: [a, b], size}` (defaults
+    /// "theta", [0, 0], 64) gives `{plane, size, x_range, y_range, value,
+    /// p_right}`, row-major from the low ends of the ranges. Training is not touched.
+    #[wasm_bindgen(js_name = stateMap)]
+    pub fn state_map(&mut self, spec: JsValue) -> JsResult<JsValue> {
+        let spec = MapSpec::from_json(&to_json(&spec, "spec")?).map_err(js_error)?;
+        let map = state_map(self.run.trainer().network(), &mut self.tape, &spec).map_err(js_error)?;
+        let obj = Object::new();
+        set(&obj, "plane", &JsValue::from_str(spec.plane.name()));
+        set(&obj, "size", &JsValue::from(spec.size as f64));
+        for (key, [lo, hi]) in [("x_range", spec.plane.x_range()), ("y_range", spec.plane.y_range())] {
+            set(&obj, key, &[lo, hi].iter().map(|&x| JsValue::from(x)).collect::<Array>().into());
+        }
+        set(&obj, "value", &Float32Array::from(&map.value[..]).into());
+        set(&obj, "p_right", &Float32Array::from(&map.p_right[..]).into());
+        Ok(obj.into())
     }
 
     /// The float64 state of env `i` (0 is the one the page draws).

@@ -5,6 +5,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use a2c_playground::a2c::check::check_config;
+use a2c_playground::a2c::completion::completed_returns;
 use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::csv::{self, MetricsLog, LOG_CAPACITY};
 use a2c_playground::a2c::feed::page_trace_columns;
@@ -12,6 +13,7 @@ use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::rollout::{FinishedEpisode, TRACE_WIDTH};
 use a2c_playground::a2c::run::Run;
 use a2c_playground::a2c::trainer::Trainer;
+use a2c_playground::autodiff::Tape;
 use serde_json::{json, Value};
 
 fn run(config: Value) -> Run {
@@ -81,12 +83,17 @@ fn the_page_trace_is_empty_when_env_0_took_no_step() {
     assert!(r.page_trace().is_empty());
 }
 
-/// The rows scatter_rows should give, computed the way a reader would by hand.
-fn scatter_by_hand(episodes: &[FinishedEpisode], gamma: f64, first: u64) -> Vec<f32> {
+/// The rows scatter_rows should give, computed the way a reader would by
+/// hand, an episode the time limit cut continued on its own from the state it ended in.
+fn scatter_by_hand(r: &Run, episodes: &[FinishedEpisode], first: u64) -> Vec<f32> {
+    let (gamma, seed) = (r.trainer().config().gamma, r.trainer().config().network.seed);
     let mut rows = Vec::new();
     for (k, ep) in episodes.iter().enumerate() {
+        let number = first + k as u64;
+        let tail = ep.final_state.map(|s| completed_returns(r.trainer().network(), &mut Tape::new(), seed, gamma, &[(s, number)])[0]);
+        assert_eq!(tail.is_some(), ep.truncated);
         let len = ep.rewards.len();
-        let mut g = vec![0.0f64; len + 1];
+        let mut g = vec![tail.unwrap_or(0.0); len + 1];
         for t in (0..len).rev() {
             g[t] = ep.rewards[t] as f64 + gamma * g[t + 1];
         }
@@ -95,7 +102,7 @@ fn scatter_by_hand(episodes: &[FinishedEpisode], gamma: f64, first: u64) -> Vec<
         kept.reverse();
         assert!(kept.len() <= 100 && kept.last() == Some(&(len - 1)));
         for t in kept {
-            rows.extend([g[t] as f32, ep.values[t], ep.truncated as u8 as f32, (first + k as u64) as f32]);
+            rows.extend([g[t] as f32, ep.values[t], ep.truncated as u8 as f32, number as f32]);
         }
     }
     rows
@@ -104,9 +111,8 @@ fn scatter_by_hand(episodes: &[FinishedEpisode], gamma: f64, first: u64) -> Vec<
 #[test]
 fn finished_episodes_come_with_their_mean_and_scatter() {
     let mut r = run(json!({"preset": "fast", "seed": 5}));
-    let gamma = r.trainer().config().gamma;
-    let (mut next, mut rewards, mut long) = (1, Vec::new(), false);
-    for _ in 0..600 {
+    let (mut next, mut rewards, mut long, mut completed) = (1, Vec::new(), false, false);
+    for _ in 0..1000 {
         r.update().unwrap();
         let episodes = r.take_episodes();
         let f = r.take_finished();
@@ -125,10 +131,12 @@ fn finished_episodes_come_with_their_mean_and_scatter() {
             let window = &rewards[upto.saturating_sub(100)..upto];
             assert_eq!(mean, window.iter().sum::<f64>() / window.len() as f64);
         }
-        assert_eq!(f.scatter, scatter_by_hand(&episodes, gamma, f.first_episode));
+        assert_eq!(f.scatter, scatter_by_hand(&r, &episodes, f.first_episode));
         long |= episodes.iter().any(|e| e.rewards.len() > 100);
+        completed |= episodes.iter().any(|e| e.truncated);
     }
     assert!(long, "some episode is long enough to be thinned to 100 points");
+    assert!(completed, "some episode reaches the time limit and is completed");
     let all: Vec<f64> = r.trainer().episode_rewards().iter().map(|&x| x as f64).collect();
     assert_eq!(rewards, all);
     assert_eq!(next - 1, r.trainer().metrics().episodes);

@@ -2,13 +2,23 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use a2c_playground::a2c::gae::{compute_gae, normalize_advantages, Rollout};
+use a2c_playground::a2c::gae::{compute_gae, normalize_advantages, Estimates, Rollout};
 
-/// Advantages and returns of a rollout, starting from NaN so every slot must be written.
-fn gae(rollout: &Rollout, gamma: f32, gae_lambda: f32) -> (Vec<f32>, Vec<f32>) {
+fn estimates<'a>(deltas: &'a mut [f32], advantages: &'a mut [f32], returns: &'a mut [f32]) -> Estimates<'a> {
+    Estimates { deltas, advantages, returns }
+}
+
+/// TD errors, advantages and returns of a rollout, starting from NaN so every slot must be written.
+fn gae_all(rollout: &Rollout, gamma: f32, gae_lambda: f32) -> [Vec<f32>; 3] {
     let n = rollout.rewards.len();
-    let (mut advantages, mut returns) = (vec![f32::NAN; n], vec![f32::NAN; n]);
-    compute_gae(rollout, gamma, gae_lambda, &mut advantages, &mut returns).unwrap();
+    let [mut d, mut a, mut r] = [vec![f32::NAN; n], vec![f32::NAN; n], vec![f32::NAN; n]];
+    compute_gae(rollout, gamma, gae_lambda, estimates(&mut d, &mut a, &mut r)).unwrap();
+    [d, a, r]
+}
+
+/// Advantages and returns of a rollout.
+fn gae(rollout: &Rollout, gamma: f32, gae_lambda: f32) -> (Vec<f32>, Vec<f32>) {
+    let [_, advantages, returns] = gae_all(rollout, gamma, gae_lambda);
     (advantages, returns)
 }
 
@@ -36,7 +46,8 @@ fn termination_at_the_last_step() {
         terminated: &[false, false, true],
         done: &[false, false, true],
     };
-    let (advantages, returns) = gae(&rollout, 0.9, 0.8);
+    let [deltas, advantages, returns] = gae_all(&rollout, 0.9, 0.8);
+    assert_close(&deltas, &[0.86, 0.87, 0.7]);
     assert_close(&advantages, &[1.84928, 1.374, 0.7]);
     assert_close(&returns, &[2.34928, 1.774, 1.0]);
 }
@@ -155,28 +166,19 @@ fn mismatched_buffers_are_errors_that_name_them() {
         terminated: &[false, false],
         done: &[false, false],
     };
-    let (mut a, mut r) = (vec![0.0; 2], vec![0.0; 2]);
-    let err = compute_gae(&rollout, 0.9, 0.8, &mut a, &mut r).unwrap_err();
+    let (mut d, mut a, mut r) = (vec![0.0; 2], vec![0.0; 2], vec![0.0; 2]);
+    let err = compute_gae(&rollout, 0.9, 0.8, estimates(&mut d, &mut a, &mut r)).unwrap_err();
     assert!(err.to_string().contains("next_values"), "{err}");
-    let err = compute_gae(
-        &Rollout {
-            n_envs: 3,
-            ..rollout
-        },
-        0.9,
-        0.8,
-        &mut a,
-        &mut r,
-    )
-    .unwrap_err();
+    let three_envs = Rollout { n_envs: 3, ..rollout };
+    let err = compute_gae(&three_envs, 0.9, 0.8, estimates(&mut d, &mut a, &mut r)).unwrap_err();
     assert!(err.to_string().contains("n_envs"), "{err}");
-    let err = compute_gae(&rollout, 0.9, 0.8, &mut a, &mut r[..1]).unwrap_err();
+    let err = compute_gae(&rollout, 0.9, 0.8, estimates(&mut d, &mut a, &mut r[..1])).unwrap_err();
     assert!(err.to_string().contains("next_values"), "{err}");
     let fine = Rollout {
         next_values: &[0.0, 0.0],
         ..rollout
     };
-    let err = compute_gae(&fine, 0.9, 0.8, &mut a, &mut r[..1]).unwrap_err();
+    let err = compute_gae(&fine, 0.9, 0.8, estimates(&mut d, &mut a, &mut r[..1])).unwrap_err();
     assert!(err.to_string().contains("returns"), "{err}");
 }
 

@@ -2,9 +2,11 @@
 //! trace with its episode number and return so far, and the finished
 //! episodes with their returns, the running 100-episode mean and the
 //! value-vs-return scatter.
+use super::completion::completed_returns;
 use super::metrics::mean_rewards_since;
 use super::rollout::{FinishedEpisode, KEPT_EPISODES, TRACE_COLUMNS, TRACE_FLAG, TRACE_WIDTH};
 use super::trainer::Trainer;
+use crate::autodiff::Tape;
 use crate::env::cartpole::REWARD;
 use std::collections::VecDeque;
 
@@ -15,7 +17,9 @@ pub fn page_trace_columns() -> Vec<&'static str> {
 }
 pub const PAGE_TRACE_WIDTH: usize = TRACE_WIDTH + 2;
 
-/// Columns of one scatter row: G_t, V(s_t), truncated (0 or 1), episode number.
+/// Columns of one scatter row: G_t, V(s_t), completed (0 or 1), episode number.
+/// Completed: the time limit cut the episode and G_t is its completed return
+/// (see [`super::completion`]); 0: the pole fell and G_t is exact.
 pub const SCATTER_WIDTH: usize = 4;
 /// At most this many evenly spaced steps of an episode go to the scatter, so
 /// its points span many episodes rather than a few 500-step ones.
@@ -44,6 +48,10 @@ pub struct Finished {
 #[derive(Clone, Debug)]
 pub struct Feed {
     gamma: f64,
+    /// The run's seed, which seeds the completions' action streams.
+    seed: u64,
+    /// The completions' own tape, so that training's is never touched.
+    tape: Tape,
     /// Env 0's steps in the last update, [`PAGE_TRACE_WIDTH`] per row.
     page_trace: Vec<f32>,
     /// Env 0's episode number and return, counted since this feed began.
@@ -65,6 +73,8 @@ impl Feed {
         let workers = trainer.config().a3c_workers.max(1);
         let mut feed = Feed {
             gamma: trainer.config().gamma,
+            seed: trainer.config().network.seed,
+            tape: Tape::new(),
             page_trace: Vec::new(),
             env0_episode: 1,
             env0_return: 0.0,
@@ -88,11 +98,17 @@ impl Feed {
         // The trainer keeps the last episodes of the rollout, which are the
         // last ones counted.
         let first = (trainer.metrics().episodes + 1).saturating_sub(finished.len() as u64);
-        for (k, ep) in finished.iter().enumerate() {
+        // Only the episodes the scatter keeps are completed, all at once.
+        let skip = finished.len().saturating_sub(SCATTER_EPISODES);
+        let numbered = || finished.iter().zip(first..).skip(skip);
+        let cut: Vec<_> = numbered().filter_map(|(ep, n)| ep.final_state.map(|s| (s, n))).collect();
+        let mut tails = completed_returns(trainer.network(), &mut self.tape, self.seed, self.gamma, &cut).into_iter();
+        for (ep, n) in numbered() {
             if self.scatter.len() == SCATTER_EPISODES {
                 self.scatter.pop_front();
             }
-            self.scatter.push_back(scatter_rows(ep, self.gamma, first + k as u64));
+            let tail = ep.final_state.and_then(|_| tails.next());
+            self.scatter.push_back(scatter_rows(ep, self.gamma, n, tail));
         }
         self.keep(finished);
     }
@@ -148,21 +164,22 @@ impl Feed {
     }
 }
 
-/// Rows [G_t, V(s_t), truncated, `number`] of one episode, with
-/// G_t = r_t + γ·G_{t+1} and G = 0 after the last step: the discounted
-/// return actually obtained, censored when the time limit cut the episode.
-/// At most [`SCATTER_STEPS`] evenly spaced steps, always the last one: every
-/// `ceil(len / SCATTER_STEPS)`-th counting back from it, in time order.
-pub fn scatter_rows(ep: &FinishedEpisode, gamma: f64, number: u64) -> Vec<f32> {
+/// Rows [G_t, V(s_t), completed, `number`] of one episode, with
+/// G_t = r_t + γ·G_{t+1} and, after the last step, G = `completion` (the
+/// continuation's return, for an episode the time limit cut) or 0. Completed
+/// is 1 when a completion was given. At most [`SCATTER_STEPS`] evenly spaced
+/// steps, always the last one: every `ceil(len / SCATTER_STEPS)`-th counting
+/// back from it, in time order.
+pub fn scatter_rows(ep: &FinishedEpisode, gamma: f64, number: u64, completion: Option<f64>) -> Vec<f32> {
     let len = ep.rewards.len().min(ep.values.len());
     let mut returns = vec![0.0; len];
-    let mut g = 0.0;
+    let mut g = completion.unwrap_or(0.0);
     for t in (0..len).rev() {
         g = ep.rewards[t] as f64 + gamma * g;
         returns[t] = g;
     }
     let stride = len.div_ceil(SCATTER_STEPS).max(1);
     let first = len.saturating_sub(1) % stride;
-    let truncated = if ep.truncated { 1.0 } else { 0.0 };
-    (first..len).step_by(stride).flat_map(|t| [returns[t] as f32, ep.values[t], truncated, number as f32]).collect()
+    let completed = if completion.is_some() { 1.0 } else { 0.0 };
+    (first..len).step_by(stride).flat_map(|t| [returns[t] as f32, ep.values[t], completed, number as f32]).collect()
 }

@@ -27,18 +27,21 @@ pub struct Rollout<'a> {
     pub done: &'a [bool],
 }
 
-/// Fills `advantages` and `returns` (each `[n_steps × n_envs]`):
-/// δ_t = r_t + γ·V_next,t·(1 − terminated_t) − V_t,
-/// A_t = δ_t + γλ·(1 − done_t)·A_{t+1}, R_t = A_t + V_t.
-pub fn compute_gae(
-    rollout: &Rollout,
-    gamma: f32,
-    gae_lambda: f32,
-    advantages: &mut [f32],
-    returns: &mut [f32],
-) -> Result<()> {
+/// What GAE computes from a rollout, each `[n_steps × n_envs]`.
+pub struct Estimates<'a> {
+    /// δ_t = r_t + γ·V_next,t·(1 − terminated_t) − V_t
+    pub deltas: &'a mut [f32],
+    /// A_t = δ_t + γλ·(1 − done_t)·A_{t+1}
+    pub advantages: &'a mut [f32],
+    /// R_t = A_t + V_t
+    pub returns: &'a mut [f32],
+}
+
+/// Fills `out` from the rollout (see [`Estimates`] for the formulas).
+pub fn compute_gae(rollout: &Rollout, gamma: f32, gae_lambda: f32, out: Estimates) -> Result<()> {
+    let Estimates { deltas, advantages, returns } = out;
     let n = rollout.rewards.len();
-    check_lengths(rollout, n, advantages.len(), returns.len())?;
+    check_lengths(rollout, n, [("deltas", deltas.len()), ("advantages", advantages.len()), ("returns", returns.len())])?;
     let n_envs = rollout.n_envs;
     let gamma_lambda = gamma * gae_lambda;
     // Walking the flat buffer backwards visits every step of a later time
@@ -55,13 +58,14 @@ pub fn compute_gae(
         } else {
             advantages[i + n_envs]
         };
+        deltas[i] = delta;
         advantages[i] = delta + gamma_lambda * next_advantage;
         returns[i] = advantages[i] + value;
     }
     Ok(())
 }
 
-fn check_lengths(rollout: &Rollout, n: usize, n_advantages: usize, n_returns: usize) -> Result<()> {
+fn check_lengths(rollout: &Rollout, n: usize, outputs: [(&str, usize); 3]) -> Result<()> {
     if rollout.n_envs == 0 || !n.is_multiple_of(rollout.n_envs) {
         return Err(Error::new(format!(
             "compute_gae: n_envs must be at least 1 and divide the rollout length {n}, got {}",
@@ -73,10 +77,8 @@ fn check_lengths(rollout: &Rollout, n: usize, n_advantages: usize, n_returns: us
         ("next_values", rollout.next_values.len()),
         ("terminated", rollout.terminated.len()),
         ("done", rollout.done.len()),
-        ("advantages", n_advantages),
-        ("returns", n_returns),
     ];
-    for (name, len) in lengths {
+    for (name, len) in lengths.into_iter().chain(outputs) {
         if len != n {
             return Err(Error::new(format!(
                 "compute_gae: {name} must have the length of rewards ({n}), got {len}"

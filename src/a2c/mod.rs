@@ -1,6 +1,7 @@
 //! The A2C learner: its configuration, rollouts, advantage estimate, loss and
 //! trainer, and what the page and the CSV read after each update.
 pub mod check;
+pub mod completion;
 pub mod config;
 pub mod csv;
 pub mod feed;
@@ -9,4 +10,5 @@ mod loss;
 pub mod metrics;
 pub mod rollout;
 pub mod run;
+pub mod state_map;
 pub mod trainer;

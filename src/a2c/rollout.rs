@@ -1,6 +1,6 @@
 //! Collecting one rollout of `n_steps × n_envs` transitions, and keeping what
 //! the page shows of it (env 0's states, finished episodes' values and rewards).
-use super::gae::{compute_gae, Rollout};
+use super::gae::{compute_gae, Estimates, Rollout};
 use crate::autodiff::Tape;
 use crate::categorical;
 use crate::env::VecEnv;
@@ -22,9 +22,12 @@ pub struct RolloutBuffer {
     pub rewards: Vec<f32>,
     pub values: Vec<f32>,
     pub next_values: Vec<f32>,
+    /// The pole fell or the cart left the track (a time-out is `done` but not this).
+    pub terminated: Vec<bool>,
     /// What GAE treats as "no bootstrap": terminated, or done when time-outs count as failures.
     pub no_bootstrap: Vec<bool>,
     pub done: Vec<bool>,
+    pub deltas: Vec<f32>,
     pub advantages: Vec<f32>,
     pub returns: Vec<f32>,
 }
@@ -40,14 +43,16 @@ impl RolloutBuffer {
             rewards: vec![0.0; n],
             values: vec![0.0; n],
             next_values: vec![0.0; n],
+            terminated: vec![false; n],
             no_bootstrap: vec![false; n],
             done: vec![false; n],
+            deltas: vec![0.0; n],
             advantages: vec![0.0; n],
             returns: vec![0.0; n],
         }
     }
 
-    /// Fills `advantages` and `returns` from the collected rollout.
+    /// Fills `deltas`, `advantages` and `returns` from the collected rollout.
     pub fn compute_gae(&mut self, gamma: f32, gae_lambda: f32) -> Result<()> {
         let rollout = Rollout {
             n_envs: self.n_envs,
@@ -57,7 +62,8 @@ impl RolloutBuffer {
             terminated: &self.no_bootstrap,
             done: &self.done,
         };
-        compute_gae(&rollout, gamma, gae_lambda, &mut self.advantages, &mut self.returns)
+        let out = Estimates { deltas: &mut self.deltas, advantages: &mut self.advantages, returns: &mut self.returns };
+        compute_gae(&rollout, gamma, gae_lambda, out)
     }
 }
 
@@ -76,6 +82,8 @@ pub struct FinishedEpisode {
     pub rewards: Vec<f32>,
     /// Ended by the time limit: its return is censored.
     pub truncated: bool,
+    /// For an episode the time limit ended, the f64 state it ended in.
+    pub final_state: Option<[f64; OBS_DIM]>,
 }
 
 /// How many finished episodes are kept for the page between two reads.
@@ -99,13 +107,15 @@ impl Observers {
         }
     }
 
-    fn record(&mut self, env: usize, value: f32, reward: f32, done: bool, truncated: bool) {
+    /// One step of env `env`; `truncated` carries the state a time-out ended in.
+    fn record(&mut self, env: usize, value: f32, reward: f32, done: bool, truncated: Option<[f64; OBS_DIM]>) {
         let ep = &mut self.running[env];
         ep.values.push(value);
         ep.rewards.push(reward);
         if done {
             let mut ep = std::mem::take(ep);
-            ep.truncated = truncated;
+            ep.truncated = truncated.is_some();
+            ep.final_state = truncated;
             if self.finished.len() == KEPT_EPISODES {
                 self.finished.pop_front();
             }
@@ -194,9 +204,11 @@ impl Collector {
                 let done = terminated || truncated;
                 buf.rewards[i] = self.envs.rewards()[e];
                 buf.done[i] = done;
+                buf.terminated[i] = terminated;
                 buf.no_bootstrap[i] = terminated || (truncated && !self.bootstrap_truncated);
                 any_truncated |= done && !buf.no_bootstrap[i];
-                self.observers.record(e, buf.values[i], buf.rewards[i], done, truncated && !terminated);
+                let timed_out = (truncated && !terminated).then(|| self.envs.final_state(e));
+                self.observers.record(e, buf.values[i], buf.rewards[i], done, timed_out);
                 if done {
                     on_episode(EpisodeEnd {
                         reward: self.envs.episode_returns()[e],
@@ -259,11 +271,21 @@ impl Snapshot for FinishedEpisode {
         w.f32s(&self.values);
         w.f32s(&self.rewards);
         w.bool(self.truncated);
+        w.bool(self.final_state.is_some());
+        self.final_state.iter().flatten().for_each(|&s| w.f64(s));
     }
     fn load(&mut self, r: &mut Reader) -> Result<()> {
         self.values = r.f32s()?;
         self.rewards = r.f32s()?;
         self.truncated = r.bool()?;
+        self.final_state = None;
+        if r.bool()? {
+            let mut state = [0.0; OBS_DIM];
+            for s in &mut state {
+                *s = r.f64()?;
+            }
+            self.final_state = Some(state);
+        }
         Ok(())
     }
 }

@@ -6,7 +6,8 @@
 //!
 //! Each preset runs on every seed and is judged by its criterion, which the
 //! name selects (`…-fixed` is the remedy's); a criterion holds for the preset
-//! when at least 4 in 5 of the seeds meet it ([`MIN_SHARE_MET`]). A config key flag
+//! when at least 9 in 10 of the seeds meet it ([`MIN_SHARE_MET`]), and for a
+//! failure also at the page's default seed ([`PAGE_SEED`]). A config key flag
 //! overrides that key in every preset run, for trying settings before they
 //! become a preset; a report written with overrides says so.
 use a2c_playground::a2c::config::{preset_names, preset_notes, Config};
@@ -18,8 +19,13 @@ use std::process::ExitCode;
 const USAGE: &str = "usage: failure_modes [--presets NAME,...] [--seeds 0-4] [--threads 2] \
 [--out FILE] [--<config key> VALUE ...]";
 
-/// "Each met in at least 4 of 5 seeds": a criterion holds when it is met in at least this share of the seeds.
-const MIN_SHARE_MET: (usize, usize) = (4, 5);
+/// "Each met in at least 9 of 10 seeds": a criterion holds when it is met in
+/// at least this share of the seeds other than [`PAGE_SEED`].
+const MIN_SHARE_MET: (usize, usize) = (9, 10);
+/// The seed a page starts with: a failure preset must show its failure there.
+const PAGE_SEED: u64 = 42;
+/// A failure that stays failed: the 100-episode mean is still below this at [`SOLVE_BY`].
+const STILL_FAILED_BELOW: f64 = 200.0;
 /// The solve test's deadline: the remedies must solve by this many env steps.
 const SOLVE_BY: u64 = 200_000;
 
@@ -45,6 +51,15 @@ impl Trace {
 
     fn solved_in_time(&self) -> bool {
         self.solved_at().is_some_and(|s| s <= SOLVE_BY)
+    }
+
+    /// The 100-episode mean at the end of the run.
+    fn final_mean(&self) -> Option<f64> {
+        self.points.last().and_then(|p| p.mean_reward)
+    }
+
+    fn still_failed(&self) -> bool {
+        self.final_mean().is_some_and(|m| m < STILL_FAILED_BELOW)
     }
 }
 
@@ -81,7 +96,7 @@ impl Criterion {
     /// Env steps a run needs for the criterion to be decided.
     fn steps(&self) -> u64 {
         match (self.lesson, self.fixed) {
-            (Lesson::EntropyCollapse, false) => 50_000,
+            (Lesson::EntropyCollapse, false) => SOLVE_BY,
             (Lesson::EntropyCollapse, true) => 300_000,
             (Lesson::CriticTooSlow | Lesson::None, _) => SOLVE_BY,
             (Lesson::Coupling, _) => 300_000,
@@ -95,18 +110,22 @@ impl Criterion {
             (Lesson::EntropyCollapse, true) => {
                 t.solved_at().is_some() && t.points.iter().any(|p| p.mean_reward.is_some_and(|m| m > 400.0))
             }
-            (Lesson::CriticTooSlow, _) => step >= 50_000 && t.solved_at().is_some(),
+            (Lesson::CriticTooSlow, true) => step >= 50_000 && t.solved_at().is_some(),
             _ => false,
         }
     }
 
     fn text(&self) -> &'static str {
         match (self.lesson, self.fixed) {
-            (Lesson::EntropyCollapse, false) => "entropy < 0.1 within 50,000 steps while the 100-episode mean < 200",
+            (Lesson::EntropyCollapse, false) => {
+                "entropy < 0.1 within 50,000 steps while the 100-episode mean < 200, and that mean still < 200 at 200,000 steps"
+            }
             (Lesson::EntropyCollapse, true) => {
                 "entropy > 0.2 until the 100-episode mean passes 400, and solved (20-episode mean ≥ 475) by 200,000 steps"
             }
-            (Lesson::CriticTooSlow, false) => "explained variance averaged over 40,000–50,000 steps < 0.2",
+            (Lesson::CriticTooSlow, false) => {
+                "explained variance averaged over 40,000–50,000 steps < 0.2, and the 100-episode mean < 200 at 200,000 steps"
+            }
             (Lesson::CriticTooSlow, true) => "explained variance averaged over 40,000–50,000 steps > 0.5, and solved by 200,000 steps",
             (Lesson::Coupling, false) => "within 300,000 steps the 20-episode mean falls from ≥ 400 to ≤ 150 at least once",
             (Lesson::Coupling, true) => "no such fall within 300,000 steps",
@@ -116,9 +135,10 @@ impl Criterion {
 
     fn columns(&self) -> &'static [&'static str] {
         match (self.lesson, self.fixed) {
-            (Lesson::EntropyCollapse, false) => &["entropy < 0.1 at", "100-ep mean then"],
+            (Lesson::EntropyCollapse, false) => &["entropy < 0.1 at", "100-ep mean then", "100-ep mean at 200k"],
             (Lesson::EntropyCollapse, true) => &["100-ep mean > 400 at", "min entropy before", "solved at"],
-            (Lesson::CriticTooSlow, _) => &["mean explained variance 40k–50k", "solved at"],
+            (Lesson::CriticTooSlow, false) => &["mean explained variance 40k–50k", "100-ep mean at 200k"],
+            (Lesson::CriticTooSlow, true) => &["mean explained variance 40k–50k", "solved at"],
             (Lesson::Coupling, _) => &["highest 20-ep mean", "fall ≥ 400 → ≤ 150 at", "solved at"],
             (Lesson::None, _) => &["solved at", "100-ep mean at end"],
         }
@@ -132,11 +152,12 @@ impl Criterion {
         match (self.lesson, self.fixed) {
             (Lesson::EntropyCollapse, false) => {
                 let low = t.points.iter().find(|p| p.step <= 50_000 && p.entropy < 0.1);
-                let met = low.is_some_and(|p| p.mean_reward.is_none_or(|m| m < 200.0));
-                let cells = match low {
+                let met = low.is_some_and(|p| p.mean_reward.is_none_or(|m| m < 200.0)) && t.still_failed();
+                let mut cells = match low {
                     Some(p) => vec![steps_text(Some(p.step)), number(p.mean_reward)],
                     None => vec![steps_text(None), "–".into()],
                 };
+                cells.push(number(t.final_mean()));
                 (cells, Some(met))
             }
             (Lesson::EntropyCollapse, true) => {
@@ -159,9 +180,10 @@ impl Criterion {
                 let met = match mean {
                     None => false,
                     Some(ev) if fixed => ev > 0.5 && t.solved_in_time(),
-                    Some(ev) => ev < 0.2,
+                    Some(ev) => ev < 0.2 && t.still_failed(),
                 };
-                (vec![number(mean), steps_text(solved)], Some(met))
+                let last = if fixed { steps_text(solved) } else { number(t.final_mean()) };
+                (vec![number(mean), last], Some(met))
             }
             (Lesson::Coupling, fixed) => {
                 let means = t.episodes.window_means();
@@ -216,7 +238,7 @@ fn lesson_presets() -> Vec<String> {
 fn parse_args(args: &[String]) -> Result<Runs, String> {
     let mut runs = Runs {
         presets: lesson_presets(),
-        seeds: (0..5).collect(),
+        seeds: (0..10).chain([PAGE_SEED]).collect(),
         threads: 2,
         out: Some("bench/failure_modes.md".into()),
         overrides: Map::new(),
@@ -244,7 +266,8 @@ fn settings_text(config: &Config) -> String {
 fn report(args: &Runs, traces: &[Vec<Trace>]) -> Result<String, String> {
     let mut s = format!(
         "# Failure modes and their remedies\n\nWritten by `make bench` (`cargo run --release --bin failure_modes`): \
-         each preset on seeds {}; a criterion holds when at least {} in {} of the seeds meet it.\n",
+         each preset on seeds {}; a criterion holds when at least {} in {} of the seeds other than {PAGE_SEED} meet it, \
+         and for a failure also seed {PAGE_SEED}, the page's default.\n",
         seeds_text(&args.seeds),
         MIN_SHARE_MET.0,
         MIN_SHARE_MET.1
@@ -260,21 +283,29 @@ fn report(args: &Runs, traces: &[Vec<Trace>]) -> Result<String, String> {
         s += &format!("Criterion: {}.\n\n| seed | {} | met |\n|---:|", criterion.text(), criterion.columns().join(" | "));
         s += &"---:|".repeat(criterion.columns().len());
         s += "---|\n";
-        let mut met = 0;
-        for (seed, trace) in args.seeds.iter().zip(runs) {
+        let (mut met, mut counted, mut page_seed) = (0, 0, None);
+        for (&seed, trace) in args.seeds.iter().zip(runs) {
             let (cells, verdict) = criterion.judge(trace);
-            met += usize::from(verdict == Some(true));
+            let ok = verdict == Some(true);
+            if seed == PAGE_SEED {
+                page_seed = Some(ok);
+            } else {
+                met += usize::from(ok);
+                counted += 1;
+            }
             let mark = verdict.map_or("–", |v| if v { "yes" } else { "no" });
             s += &format!("| {seed} | {} | {mark} |\n", cells.join(" | "));
         }
+        let share_met = met * MIN_SHARE_MET.1 >= counted * MIN_SHARE_MET.0;
         let holds = if criterion.lesson == Lesson::None {
             "–"
-        } else if met * MIN_SHARE_MET.1 >= runs.len() * MIN_SHARE_MET.0 {
+        } else if share_met && (criterion.fixed || page_seed != Some(false)) {
             "yes"
         } else {
             "**no**"
         };
-        let count = if criterion.lesson == Lesson::None { "–".into() } else { format!("{met}/{}", runs.len()) };
+        let page_text = page_seed.map_or(String::new(), |ok| format!(", seed {PAGE_SEED}: {}", if ok { "yes" } else { "no" }));
+        let count = if criterion.lesson == Lesson::None { "–".into() } else { format!("{met}/{counted}{page_text}") };
         summary += &format!("| `{preset}` | {} | {count} | {holds} |\n", criterion.text());
     }
     s += &summary;

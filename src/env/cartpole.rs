@@ -23,8 +23,10 @@ const POLEMASS_LENGTH: f64 = MASSPOLE * LENGTH;
 const FORCE_MAG: f64 = 10.0;
 /// Seconds between state updates.
 const TAU: f64 = 0.02;
-const THETA_THRESHOLD_RADIANS: f64 = 12.0 * 2.0 * std::f64::consts::PI / 360.0;
-const X_THRESHOLD: f64 = 2.4;
+/// The pole angle (12°, in radians) past which an episode terminates.
+pub const THETA_THRESHOLD_RADIANS: f64 = 12.0 * 2.0 * std::f64::consts::PI / 360.0;
+/// The cart position past which an episode terminates.
+pub const X_THRESHOLD: f64 = 2.4;
 const RESET_LOW: f64 = -0.05;
 const RESET_HIGH: f64 = 0.05;
 

@@ -11,6 +11,8 @@ pub struct VecEnv {
     envs: Vec<CartPole>,
     observations: Vec<f32>,
     final_observations: Vec<f32>,
+    /// The f64 state each env's last ended episode ended in.
+    final_states: Vec<[f64; OBS_DIM]>,
     rewards: Vec<f32>,
     terminated: Vec<bool>,
     truncated: Vec<bool>,
@@ -33,6 +35,7 @@ impl VecEnv {
                 .collect(),
             observations: vec![0.0; n * OBS_DIM],
             final_observations: vec![0.0; n * OBS_DIM],
+            final_states: vec![[0.0; OBS_DIM]; n],
             rewards: vec![0.0; n],
             terminated: vec![false; n],
             truncated: vec![false; n],
@@ -96,6 +99,7 @@ impl VecEnv {
             if step.terminated || step.truncated {
                 self.episode_returns[i] = self.running_returns[i];
                 self.episode_lengths[i] = env.elapsed_steps();
+                self.final_states[i] = env.state();
                 self.running_returns[i] = 0.0;
                 self.observations[slot].copy_from_slice(&env.reset());
             } else {
@@ -118,6 +122,12 @@ impl VecEnv {
     /// for one still running it equals its slot in [`VecEnv::observations`].
     pub fn final_observations(&self) -> &[f32] {
         &self.final_observations
+    }
+
+    /// The f64 state in which env `i`'s last ended episode ended, before
+    /// the auto-reset: where a continuation of that episode starts.
+    pub fn final_state(&self, i: usize) -> [f64; OBS_DIM] {
+        self.final_states[i]
     }
 
     pub fn rewards(&self) -> &[f32] {

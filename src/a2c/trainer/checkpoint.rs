@@ -8,7 +8,8 @@ use serde_json::{json, Value};
 
 /// What a checkpoint's JSON says it is, so another file is refused by name.
 const CHECKPOINT_FORMAT: &str = "a2c-playground checkpoint";
-const CHECKPOINT_VERSION: u64 = 1;
+/// 2: a finished episode cut by the time limit keeps the state it ended in.
+const CHECKPOINT_VERSION: u64 = 2;
 
 impl Trainer {
     /// The whole run as JSON: `format`, `version`, the full `config` (seed

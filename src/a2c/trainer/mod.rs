@@ -5,8 +5,10 @@
 mod a3c;
 mod checkpoint;
 mod diagnostics;
+mod last_update;
 mod update;
 
+pub use last_update::{LastUpdate, LOSS_TERMS};
 pub use update::{Batch, Losses};
 
 use super::config::{Config, OptimizerKind};
@@ -29,6 +31,8 @@ pub struct Trainer {
     /// Each A3C worker's copy of the parameters, which its rollout and gradient use.
     snapshots: Vec<ActorCritic>,
     buf: RolloutBuffer,
+    /// What the last update used beside `buf`, for [`Trainer::last_update`].
+    record: last_update::Record,
     tape: Tape,
     metrics: Metrics,
     recent: RecentEpisodes,
@@ -50,6 +54,7 @@ impl Trainer {
             collectors: a3c::collectors(&config)?,
             snapshots: a3c::snapshots(&config, &net),
             buf: RolloutBuffer::new(config.n_steps, config.n_envs),
+            record: Default::default(),
             target: config.target_tau.map(|_| net.clone()),
             metrics: Metrics { entropy_coef: config.entropy_coef, ..Metrics::default() },
             config,
@@ -128,6 +133,7 @@ impl Trainer {
     /// and gradient of the next worker in round-robin order).
     pub fn update(&mut self) -> Result<&Metrics> {
         self.check_running()?;
+        self.record.valid = false;
         let start = clock::now();
         let worker = self.a3c_turn();
         let Trainer { collectors, snapshots, net, target, buf, recent, episode_rewards, metrics, .. } = self;
@@ -146,6 +152,7 @@ impl Trainer {
         self.buf = buf;
         self.metrics.global_step += steps;
         self.seconds_training += clock::now() - start;
+        self.record.valid = result.is_ok();
         self.finish_update(result)
     }
 
@@ -164,6 +171,7 @@ impl Trainer {
     pub fn update_from_batch(&mut self, batch: &Batch) -> Result<&Metrics> {
         self.check_running()?;
         update::check_batch(batch)?;
+        self.record.valid = false;
         let result = self.learn(batch, None);
         self.finish_update(result)
     }

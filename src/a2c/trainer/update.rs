@@ -8,10 +8,10 @@ use crate::a2c::loss;
 use crate::autodiff::{Params, Tape, Var};
 use crate::error::{Error, Result};
 use crate::nn::{ActorCritic, Role, N_ACTIONS, OBS_DIM};
-use crate::optim::clip_grad_norm;
+use crate::optim::{clip_coef, clip_grad_norm};
 
 /// The loss terms of one update, as the tutorial names them.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Losses {
     pub policy_loss: f32,
     pub value_loss: f32,
@@ -36,6 +36,8 @@ struct Recorded {
     losses: Losses,
     /// V(s) of the batch, for the explained variance.
     values: Var,
+    /// log π(·|s), both actions per sample.
+    log_probs: Var,
 }
 
 /// Which parameters a step moves, and so which part of the loss it descends.
@@ -98,7 +100,7 @@ fn record_loss(tape: &mut Tape, net: &ActorCritic, batch: &Batch, advantages: &[
         total_loss: scalar(total.total),
         grad_norm: 0.0,
     };
-    Recorded { loss: total, losses, values }
+    Recorded { loss: total, losses, values, log_probs }
 }
 
 impl Trainer {
@@ -121,15 +123,19 @@ impl Trainer {
     /// always move the network. On a non-finite loss or gradient the network
     /// and optimiser are left as they were before this update.
     pub(super) fn learn(&mut self, batch: &Batch, worker: Option<usize>) -> Result<Losses> {
-        let normalized;
-        let advantages = if self.config.normalize_advantage {
-            let mut a = batch.advantages.to_vec();
-            normalize_advantages(&mut a);
-            normalized = a;
-            &normalized[..]
-        } else {
-            batch.advantages
-        };
+        // The record's buffer is lent out for the update, so `self` stays free to borrow.
+        let mut advantages = std::mem::take(&mut self.record.normalized_advantages);
+        advantages.clear();
+        advantages.extend_from_slice(batch.advantages);
+        if self.config.normalize_advantage {
+            normalize_advantages(&mut advantages);
+        }
+        let result = self.learn_with(batch, &advantages, worker);
+        self.record.normalized_advantages = advantages;
+        result
+    }
+
+    fn learn_with(&mut self, batch: &Batch, advantages: &[f32], worker: Option<usize>) -> Result<Losses> {
         let c1 = self.config.value_coef as f32;
         let c2 = self.entropy_coef_now();
         self.metrics.entropy_coef = c2;
@@ -142,6 +148,11 @@ impl Trainer {
         let mut losses = recorded.losses;
         let values = self.tape.value(&source.params, recorded.values).as_slice();
         self.metrics.explained_variance = explained_variance(batch.returns, values);
+        let log_probs = self.tape.value(&source.params, recorded.log_probs).as_slice();
+        self.record.log_probs.clear();
+        self.record.log_probs.extend_from_slice(log_probs);
+        self.record.entropy_coef = c2;
+        self.record.value_step_losses.clear();
         check_finite(&losses, update)?;
         if !has_shared {
             self.metrics.grad_cosine = None;
@@ -160,6 +171,9 @@ impl Trainer {
             if i > 0 {
                 recorded = record_loss(&mut self.tape, source, batch, advantages, c1, c2);
             }
+            if part == Part::Value {
+                self.record.value_step_losses.push(recorded.losses.value_loss);
+            }
             source.params.zero_grad();
             self.tape.backward(&mut source.params, part.loss(&recorded.loss));
             self.send_gradient(worker);
@@ -175,6 +189,8 @@ impl Trainer {
             }
         }
         self.receive_parameters(worker);
+        self.record.clip_coef = clip_coef(losses.grad_norm, self.config.max_grad_norm);
+        self.record.losses = losses;
         Ok(losses)
     }
 

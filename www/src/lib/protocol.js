@@ -66,11 +66,14 @@ export const FLAG_TERMINATED = 1;
 export const FLAG_TRUNCATED = 2;
 
 // One value-vs-return scatter row, as the trainer's takeFinished() gives it:
-// [G_t, V(s_t), truncated (0/1), episode number].
+// [G_t, V(s_t), completed (0/1), episode number]. Completed: the time limit
+// cut the episode and G_t is its return completed past the limit with the
+// current policy (in Rust, on an env copy training never sees); 0: the pole
+// fell and G_t is exact.
 export const SCATTER_WIDTH = 4;
 export const SCATTER_RETURN = 0;
 export const SCATTER_VALUE = 1;
-export const SCATTER_TRUNCATED = 2;
+export const SCATTER_COMPLETED = 2;
 export const SCATTER_EPISODE = 3;
 
 // Env-0 steps per second for each speed setting: real time is 1 / tau with

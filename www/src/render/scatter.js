@@ -6,7 +6,7 @@
 import { fitCanvas } from './canvas.js';
 import { niceTicks } from '../lib/ticks.js';
 import { explainedVariance } from '../lib/stats.js';
-import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_TRUNCATED, SCATTER_EPISODE } from '../lib/protocol.js';
+import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../lib/protocol.js';
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 34 };
 const AGE_SHADES = 12;
@@ -41,7 +41,7 @@ export class ScatterView {
       const row = this.row(i);
       g[i] = row[SCATTER_RETURN];
       v[i] = row[SCATTER_VALUE];
-      censored[i] = row[SCATTER_TRUNCATED];
+      censored[i] = row[SCATTER_COMPLETED];
       lo = Math.min(lo, g[i], v[i]);
       hi = Math.max(hi, g[i], v[i]);
       episode[i] = row[SCATTER_EPISODE];
@@ -145,7 +145,7 @@ export class ScatterView {
     const { ctx, hover, transform } = this;
     const x = transform.px(hover[SCATTER_RETURN]);
     const y = transform.py(hover[SCATTER_VALUE]);
-    const text = `G = ${hover[SCATTER_RETURN].toFixed(2)}, V = ${hover[SCATTER_VALUE].toFixed(2)} · episode ${hover[SCATTER_EPISODE]}${hover[SCATTER_TRUNCATED] ? ' (time limit)' : ''}`;
+    const text = `G = ${hover[SCATTER_RETURN].toFixed(2)}, V = ${hover[SCATTER_VALUE].toFixed(2)} · episode ${hover[SCATTER_EPISODE]}${hover[SCATTER_COMPLETED] ? ' (time limit)' : ''}`;
     ctx.font = '12px system-ui, sans-serif';
     const w = ctx.measureText(text).width + 10;
     const left = Math.min(Math.max(x + 8, 0), this.canvas.clientWidth - w);
