@@ -70,9 +70,10 @@ export const FLAG_TERMINATED = 1;
 export const FLAG_TRUNCATED = 2;
 
 // One value-vs-return scatter row, as the trainer's takeFinished() gives it:
-// [G_t, V(s_t), completed (0/1), episode number]. completed = 1: the episode
-// hit the time limit and G_t is its return completed past the limit; 0: the
-// pole fell and G_t is exact.
+// [G_t, V(s_t), completed (0/1), episode number]. Completed: the time limit
+// cut the episode and G_t is its return completed past the limit with the
+// current policy (in Rust, on an env copy training never sees); 0: the pole
+// fell and G_t is exact.
 export const SCATTER_WIDTH = 4;
 export const SCATTER_RETURN = 0;
 export const SCATTER_VALUE = 1;
