@@ -9,10 +9,16 @@
 import { loadavg, cpus } from 'node:os';
 import { serve } from '../test/browser/serve.mjs';
 import { launch, openPage } from '../test/browser/browser.mjs';
+import { Batcher } from '../src/lib/batch.js';
 
 const STEPS = Number(process.env.SOAK_STEPS ?? 10_000_000);
 const EVERY = Number(process.env.SOAK_EVERY ?? 1_000_000);
 const POLL_MS = 250;
+// The page's bounded buffers, as the worker sizes them: a chart series shows
+// at most its capacity plus the open bucket's two points.
+const { metrics: seriesBound, scatter: scatterBound } = new Batcher();
+const CHART_BOUND = seriesBound.capacity + 2;
+const SCATTER_BOUND = scatterBound.capacity;
 
 // Counts animation frames from the page's start.
 function countFrames() {
@@ -40,7 +46,7 @@ try {
   };
   console.log(`soak: headless Chromium, preset fast, speed max, ${STEPS.toLocaleString('en')} env steps; load average ${loadavg()[0].toFixed(1)} on ${cpus().length} cores`);
   console.log('targets from the first row to the last: steps/s and fps fall <= 10%, busy share rises <= 10 points, heap grows <= 10%, fps >= 55');
-  console.log('   env steps   steps/s  busy %   heap MB  wasm MB  DOM nodes    fps  chart pts (max)  scatter');
+  console.log(`   env steps   steps/s  busy %   heap MB  wasm MB  DOM nodes    fps  chart pts (≤ ${CHART_BOUND})  scatter (≤ ${SCATTER_BOUND})`);
   await page.evaluate(() => document.querySelector('a2c-playground').play());
   let last = await sample();
   let next = EVERY;
@@ -62,13 +68,13 @@ try {
       scatter: now.scatter,
     };
     rows.push(row);
-    console.log(`${String(row.step).padStart(12)} ${row.sps.toFixed(0).padStart(9)} ${row.busy.toFixed(1).padStart(7)} ${row.heap.toFixed(1).padStart(9)} ${row.wasm.toFixed(1).padStart(8)} ${String(row.nodes).padStart(10)} ${row.fps.toFixed(1).padStart(6)} ${String(row.points).padStart(16)} ${String(row.scatter).padStart(8)}`);
+    console.log(`${String(row.step).padStart(12)} ${row.sps.toFixed(0).padStart(9)} ${row.busy.toFixed(1).padStart(7)} ${row.heap.toFixed(1).padStart(9)} ${row.wasm.toFixed(1).padStart(8)} ${String(row.nodes).padStart(10)} ${row.fps.toFixed(1).padStart(6)} ${String(row.points).padStart(17)} ${String(row.scatter).padStart(15)}`);
     last = await sample();
     next += EVERY;
   }
   const [first, end] = [rows[0], rows.at(-1)];
   const change = (a, b) => `${(((b - a) / a) * 100).toFixed(1)}%`;
-  console.log(`first → last: steps/s ${change(first.sps, end.sps)}, fps ${change(first.fps, end.fps)}, busy ${(end.busy - first.busy).toFixed(1)} points, heap ${change(first.heap, end.heap)}, wasm ${change(first.wasm, end.wasm)}, lowest fps ${Math.min(...rows.map((r) => r.fps)).toFixed(1)}; load average ${loadavg()[0].toFixed(1)}`);
+  console.log(`first → last: steps/s ${change(first.sps, end.sps)}, fps ${change(first.fps, end.fps)}, busy ${(end.busy - first.busy).toFixed(1)} points, heap ${change(first.heap, end.heap)}, wasm ${change(first.wasm, end.wasm)}, buffers within their bounds: ${rows.every((x) => x.points <= CHART_BOUND && x.scatter <= SCATTER_BOUND) ? 'yes' : 'NO'}, lowest fps ${Math.min(...rows.map((r) => r.fps)).toFixed(1)}; load average ${loadavg()[0].toFixed(1)}`);
   if (problems.length) console.log(`page problems: ${problems.join('; ')}`);
 } finally {
   await browser.close();

@@ -22,7 +22,7 @@
 // Events: a2c-update (detail = metrics, at most once per frame),
 //         a2c-error (detail = message).
 // Test hooks: debugState (a snapshot of what is shown), debugDraw(x, theta)
-// (draws that cart-pole state now and returns the geometry drawn) and
+// (draws that cart-pole state now and returns the geometry drawn),
 // debugCrashWorker() (the worker throws an uncaught error, as a crash would)
 // and debugMemory() (a promise of {wasmBytes}, the trainer's wasm memory).
 // A worker that fails after loading leaves a Restart button (restart()).

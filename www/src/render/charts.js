@@ -57,7 +57,8 @@ export class ChartSet {
     const cols = this.data[spec.source];
     const names = spec.source === 'metrics' ? METRIC_COLUMNS : EPISODE_COLUMNS;
     if (!cols) return [[], ...spec.series.map(() => [])];
-    return [Array.from(cols[0]), ...spec.series.map((s) => withGaps(cols[1 + names.indexOf(s.col)]))];
+    // The batch's own Float64Arrays where they have no gaps: no copy per redraw.
+    return [cols[0], ...spec.series.map((s) => withGaps(cols[1 + names.indexOf(s.col)]))];
   }
 
   resize() {
@@ -89,8 +90,10 @@ function widthOf(slot) {
   return Math.max(200, Math.floor(slot.clientWidth));
 }
 
-// uPlot draws null as a gap; NaN would poison its scale ranges.
+// uPlot draws null as a gap; NaN would poison its scale ranges. A column
+// with nothing missing goes to uPlot as it is.
 function withGaps(col) {
+  if (col.every(Number.isFinite)) return col;
   return Array.from(col, (v) => (Number.isFinite(v) ? v : null));
 }
 
