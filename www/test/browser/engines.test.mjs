@@ -3,15 +3,16 @@
 // the page loads, `fast` trains to a solved 100-episode mean, the charts
 // draw, same-seed runs agree bit for bit (with each other and with the
 // package run in Node), the lesson trains under a strict CSP with the wasm
-// sent as application/octet-stream, and an off-screen figure pauses.
+// sent as application/octet-stream, an off-screen figure pauses, and the
+// single file trains opened from disk.
 // WebKitGTK runs the first scenarios a second time under the C locale, whose
 // navigator.language ("C") Intl rejects.
 
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
-import { serve } from './serve.mjs';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { serve, DIST } from './serve.mjs';
 import { launch, waitFor, enginesToRun } from './engines/index.mjs';
 import { metricsObject } from '../../src/lib/metrics.js';
 
@@ -161,6 +162,15 @@ function coreScenarios(engine, { locale, full }) {
     });
 
     if (!full) return;
+
+    test(`${label}: the single file trains opened from disk`, TIMEOUT, async () => {
+      await session.open(`${pathToFileURL(`${DIST}a2c-playground.html`).href}?preset=fast&seed=${SEED}`);
+      const s = await waitFor(session, loadedState, 'a2c-playground', { timeout: 30_000, what: 'the single file to load' });
+      assert.equal(s.error, null);
+      assert.equal(s.config.seed, SEED);
+      await session.evaluate(() => document.querySelector('a2c-playground').step());
+      await waitFor(session, () => document.querySelector('a2c-playground').debugState.metrics.updates === 1, null, { what: 'one update' });
+    });
 
     test(`${label}: under a strict CSP, with the wasm sent as application/octet-stream, the lesson trains`, TIMEOUT, async () => {
       await session.open(`${strict.url}examples/lesson.html`);
