@@ -1,6 +1,9 @@
 // make soak: the playground page trained at max speed for 10,000,000 env
 // steps in headless Chromium, printing every 1,000,000: env steps per
-// wall-clock second, the main thread's busy share, the JS heap after a forced
+// wall-clock second (and the trainer's fps, its average since the start over
+// its compute time alone: when the first falls and the second does not, the
+// worker is being starved of the CPU, not slower), the load average,
+// the main thread's busy share, the JS heap after a forced
 // garbage collection, the trainer's wasm memory, DOM nodes, frame rate, and
 // the bounded buffers' sizes. Numbers, no assertions (timing depends on the
 // machine); the targets are printed beside them.
@@ -40,13 +43,13 @@ try {
     const [p, s] = await Promise.all([perf(), page.evaluate(() => {
       const el = document.querySelector('a2c-playground');
       const st = el.debugState;
-      return { step: st.metrics.global_step, frames: window.soakFrames, t: performance.now(), chartPoints: st.chartPoints, scatter: st.scatterPoints };
+      return { step: st.metrics.global_step, trainerFps: st.metrics.fps, frames: window.soakFrames, t: performance.now(), chartPoints: st.chartPoints, scatter: st.scatterPoints };
     })]);
     return { ...s, task: p.TaskDuration, wall: p.Timestamp };
   };
   console.log(`soak: headless Chromium, preset fast, speed max, ${STEPS.toLocaleString('en')} env steps; load average ${loadavg()[0].toFixed(1)} on ${cpus().length} cores`);
-  console.log('targets from the first row to the last: steps/s and fps fall <= 10%, busy share rises <= 10 points, heap grows <= 10%, fps >= 55');
-  console.log(`   env steps   steps/s  busy %   heap MB  wasm MB  DOM nodes    fps  chart pts (≤ ${CHART_BOUND})  scatter (≤ ${SCATTER_BOUND})`);
+  console.log('targets from the first row to the last: steps/s and frames/s fall <= 10%, busy share rises <= 10 points, heap grows <= 10%, frames/s >= 55');
+  console.log(`   env steps   steps/s    fps avg  load  busy %   heap MB  wasm MB  DOM nodes frames/s  chart pts (≤ ${CHART_BOUND})  scatter (≤ ${SCATTER_BOUND})`);
   await page.evaluate(() => document.querySelector('a2c-playground').play());
   let last = await sample();
   let next = EVERY;
@@ -59,6 +62,8 @@ try {
     const row = {
       step: now.step,
       sps: (now.step - last.step) / ((now.t - last.t) / 1000),
+      trainerFps: now.trainerFps,
+      load: loadavg()[0],
       busy: (100 * (now.task - last.task)) / (now.wall - last.wall),
       heap: heap / 2 ** 20,
       wasm: wasmBytes / 2 ** 20,
@@ -68,13 +73,13 @@ try {
       scatter: now.scatter,
     };
     rows.push(row);
-    console.log(`${String(row.step).padStart(12)} ${row.sps.toFixed(0).padStart(9)} ${row.busy.toFixed(1).padStart(7)} ${row.heap.toFixed(1).padStart(9)} ${row.wasm.toFixed(1).padStart(8)} ${String(row.nodes).padStart(10)} ${row.fps.toFixed(1).padStart(6)} ${String(row.points).padStart(17)} ${String(row.scatter).padStart(15)}`);
+    console.log(`${String(row.step).padStart(12)} ${row.sps.toFixed(0).padStart(9)} ${row.trainerFps.toFixed(0).padStart(10)} ${row.load.toFixed(1).padStart(5)} ${row.busy.toFixed(1).padStart(7)} ${row.heap.toFixed(1).padStart(9)} ${row.wasm.toFixed(1).padStart(8)} ${String(row.nodes).padStart(10)} ${row.fps.toFixed(1).padStart(8)} ${String(row.points).padStart(17)} ${String(row.scatter).padStart(15)}`);
     last = await sample();
     next += EVERY;
   }
   const [first, end] = [rows[0], rows.at(-1)];
   const change = (a, b) => `${(((b - a) / a) * 100).toFixed(1)}%`;
-  console.log(`first → last: steps/s ${change(first.sps, end.sps)}, fps ${change(first.fps, end.fps)}, busy ${(end.busy - first.busy).toFixed(1)} points, heap ${change(first.heap, end.heap)}, wasm ${change(first.wasm, end.wasm)}, buffers within their bounds: ${rows.every((x) => x.points <= CHART_BOUND && x.scatter <= SCATTER_BOUND) ? 'yes' : 'NO'}, lowest fps ${Math.min(...rows.map((r) => r.fps)).toFixed(1)}; load average ${loadavg()[0].toFixed(1)}`);
+  console.log(`first → last: steps/s ${change(first.sps, end.sps)}, frames/s ${change(first.fps, end.fps)}, busy ${(end.busy - first.busy).toFixed(1)} points, heap ${change(first.heap, end.heap)}, wasm ${change(first.wasm, end.wasm)}, buffers within their bounds: ${rows.every((x) => x.points <= CHART_BOUND && x.scatter <= SCATTER_BOUND) ? 'yes' : 'NO'}, lowest frames/s ${Math.min(...rows.map((r) => r.fps)).toFixed(1)}; load average ${loadavg()[0].toFixed(1)}`);
   if (problems.length) console.log(`page problems: ${problems.join('; ')}`);
 } finally {
   await browser.close();
