@@ -48,9 +48,10 @@ function loadedState(selector) {
   return s && ((s.loaded && s.metrics) || s.error) ? s : null;
 }
 
+// A figure whose module has not run yet is an HTMLElement with no debugState.
 function allConfigured(count) {
   const els = [...document.querySelectorAll('a2c-playground')];
-  return els.length >= count && els.every((el) => el.debugState.config) ? els.length : 0;
+  return els.length >= count && els.every((el) => el.debugState?.config) ? els.length : 0;
 }
 
 function stepBoth(n) {
@@ -189,7 +190,7 @@ function coreScenarios(engine, { locale, full }) {
 
     test(`${label}: a figure scrolled out of view pauses, and resumes when seen again`, TIMEOUT, async () => {
       await session.open(`${server.url}examples/lesson.html`);
-      const steps = (k) => session.evaluate((i) => document.querySelectorAll('a2c-playground')[i].debugState.metrics?.global_step ?? 0, k);
+      const steps = (k) => session.evaluate((i) => document.querySelectorAll('a2c-playground')[i].debugState?.metrics?.global_step ?? 0, k);
       await waitFor(session, () => {
         const st = document.querySelector('a2c-playground').debugState;
         return st.metrics?.global_step > 0 && !st.suspended;
@@ -200,7 +201,7 @@ function coreScenarios(engine, { locale, full }) {
       // has trained on, the first one's count holds.
       const moreSteps = async (k, more) => {
         const from = await steps(k);
-        await waitFor(session, ([i, target]) => (document.querySelectorAll('a2c-playground')[i].debugState.metrics?.global_step ?? 0) >= target, [k, from + more], { timeout: 30_000, what: `figure ${k + 1} to train on` });
+        await waitFor(session, ([i, target]) => (document.querySelectorAll('a2c-playground')[i].debugState?.metrics?.global_step ?? 0) >= target, [k, from + more], { timeout: 30_000, what: `figure ${k + 1} to train on` });
       };
       await moreSteps(2, 2000);
       const off = await steps(0);
