@@ -3,15 +3,16 @@
 // the page loads, `fast` trains to a solved 100-episode mean, the charts
 // draw, same-seed runs agree bit for bit (with each other and with the
 // package run in Node), the lesson trains under a strict CSP with the wasm
-// sent as application/octet-stream, and an off-screen figure pauses.
+// sent as application/octet-stream, an off-screen figure pauses, and the
+// single file trains opened from disk.
 // WebKitGTK runs the first scenarios a second time under the C locale, whose
 // navigator.language ("C") Intl rejects.
 
 import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { fileURLToPath } from 'node:url';
-import { serve } from './serve.mjs';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+import { serve, DIST } from './serve.mjs';
 import { launch, waitFor, enginesToRun } from './engines/index.mjs';
 import { metricsObject } from '../../src/lib/metrics.js';
 
@@ -47,6 +48,7 @@ function loadedState(selector) {
   return s && ((s.loaded && s.metrics) || s.error) ? s : null;
 }
 
+// A figure whose module has not run yet is an HTMLElement with no debugState.
 function allConfigured(count) {
   const els = [...document.querySelectorAll('a2c-playground')];
   return els.length >= count && els.every((el) => el.debugState?.config) ? els.length : 0;
@@ -162,6 +164,15 @@ function coreScenarios(engine, { locale, full }) {
 
     if (!full) return;
 
+    test(`${label}: the single file trains opened from disk`, TIMEOUT, async () => {
+      await session.open(`${pathToFileURL(`${DIST}a2c-playground.html`).href}?preset=fast&seed=${SEED}`);
+      const s = await waitFor(session, loadedState, 'a2c-playground', { timeout: 30_000, what: 'the single file to load' });
+      assert.equal(s.error, null);
+      assert.equal(s.config.seed, SEED);
+      await session.evaluate(() => document.querySelector('a2c-playground').step());
+      await waitFor(session, () => document.querySelector('a2c-playground').debugState.metrics.updates === 1, null, { what: 'one update' });
+    });
+
     test(`${label}: under a strict CSP, with the wasm sent as application/octet-stream, the lesson trains`, TIMEOUT, async () => {
       await session.open(`${strict.url}examples/lesson.html`);
       const count = await waitFor(session, allConfigured, 3, { timeout: 30_000, what: 'the three figures to start' });
@@ -179,7 +190,7 @@ function coreScenarios(engine, { locale, full }) {
 
     test(`${label}: a figure scrolled out of view pauses, and resumes when seen again`, TIMEOUT, async () => {
       await session.open(`${server.url}examples/lesson.html`);
-      const steps = (k) => session.evaluate((i) => document.querySelectorAll('a2c-playground')[i].debugState.metrics?.global_step ?? 0, k);
+      const steps = (k) => session.evaluate((i) => document.querySelectorAll('a2c-playground')[i].debugState?.metrics?.global_step ?? 0, k);
       await waitFor(session, () => {
         const st = document.querySelector('a2c-playground').debugState;
         return st.metrics?.global_step > 0 && !st.suspended;
@@ -190,7 +201,7 @@ function coreScenarios(engine, { locale, full }) {
       // has trained on, the first one's count holds.
       const moreSteps = async (k, more) => {
         const from = await steps(k);
-        await waitFor(session, ([i, target]) => (document.querySelectorAll('a2c-playground')[i].debugState.metrics?.global_step ?? 0) >= target, [k, from + more], { timeout: 30_000, what: `figure ${k + 1} to train on` });
+        await waitFor(session, ([i, target]) => (document.querySelectorAll('a2c-playground')[i].debugState?.metrics?.global_step ?? 0) >= target, [k, from + more], { timeout: 30_000, what: `figure ${k + 1} to train on` });
       };
       await moreSteps(2, 2000);
       const off = await steps(0);
