@@ -74,13 +74,16 @@ test-example: $(PKG_WASM)
 	$(HEADER) "The README's Node example: node examples/node.mjs"
 	node examples/node.mjs
 
-# The fuzzer's cases are seeded: every run tries the same ones. make test
+# The fuzzers' cases are seeded: every run tries the same ones. make test
 # runs a tenth of them; the native ones in the test profile, which cargo test
-# has built and which catches panics.
+# has built and which catches panics; a tenth as many through the wasm
+# package's JS API, and a quarter on the page's parsers, in Node.
 FUZZ_CASES := 200000
-fuzz: | tools
-	$(HEADER) "Fuzzing every entry point that takes data ($(FUZZ_CASES) native cases)"
+fuzz: $(PKG_WASM)
+	$(HEADER) "Fuzzing every entry point that takes data: natively, in wasm via JS, the page's parsers"
 	cargo run --profile test --bin fuzz -- --cases $(FUZZ_CASES)
+	node www/test/fuzz/wasm.mjs --cases $$(( $(FUZZ_CASES) / 10 ))
+	node www/test/fuzz/parsers.mjs --cases $$(( $(FUZZ_CASES) / 4 ))
 
 test-fuzz:
 	@$(MAKE) --no-print-directory fuzz FUZZ_CASES=$$(( $(FUZZ_CASES) / 10 ))

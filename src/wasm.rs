@@ -31,31 +31,100 @@ fn err(msg: String) -> JsValue {
 
 /// A JS value as JSON (`undefined` counts as an empty object, so every key takes its default).
 fn to_json(v: &JsValue, what: &str) -> JsResult<Value> {
-    settings_json(v, what).map_err(js_error)
+    settings_json(v, what).map_err(|(_, e)| js_error(e))
 }
 
-fn settings_json(v: &JsValue, what: &str) -> Result<Value, Error> {
+/// An object of settings as JSON; an error comes with the key it is about
+/// (`""` when it is about the whole object).
+fn settings_json(v: &JsValue, what: &str) -> Result<Value, (String, Error)> {
     if v.is_undefined() || v.is_null() {
         return Ok(Value::Object(Default::default()));
     }
-    if !v.is_object() || Array::is_array(v) {
-        return Err(Error::new(format!("{what}: expected an object of settings, got {}", describe(v))));
+    if !v.is_object() || Array::is_array(v) || v.is_function() {
+        let e = Error::new(format!("{what}: expected an object of settings, got {}", describe(v)));
+        return Err((String::new(), e));
     }
-    let text = js_sys::JSON::stringify(v).map_err(|_| Error::new(format!("{what}: could not be read as JSON")))?;
-    serde_json::from_str(&String::from(text)).map_err(|e| Error::new(format!("{what}: {e}")))
+    let mut map = serde_json::Map::new();
+    for (key, value) in entries(v).map_err(|e| (String::new(), e))? {
+        if !value.is_undefined() {
+            let value = json_of(&value, &key, 1).map_err(|e| (key.clone(), e))?;
+            map.insert(key, value);
+        }
+    }
+    Ok(Value::Object(map))
+}
+
+/// An object's own enumerable keys with their values.
+fn entries(v: &JsValue) -> Result<Vec<(String, JsValue)>, Error> {
+    let obj: &Object = v.unchecked_ref();
+    let keys = Object::keys(obj);
+    keys.iter()
+        .map(|key| {
+            let name = key.as_string().unwrap_or_default();
+            let value = Reflect::get(v, &key).map_err(|_| Error::new(format!("{name}: could not be read")))?;
+            Ok((name, value))
+        })
+        .collect()
+}
+
+/// Objects nested deeper than this are refused (one that contains itself would never end).
+const MAX_DEPTH: usize = 32;
+
+/// A JS value as JSON, key by key, so that what `JSON.stringify` would turn
+/// into `null` (NaN, ±∞) or leave out (a function, a symbol) is refused under
+/// its key, not taken as "off" or as the default. A key whose value is
+/// `undefined` is left out, as an absent key is. `path` names the value.
+fn json_of(v: &JsValue, path: &str, depth: usize) -> Result<Value, Error> {
+    if let Some(x) = v.as_f64() {
+        if x.is_finite() {
+            // Whole numbers stay integers, as JSON text gives them (and error messages show them).
+            let whole = x.fract() == 0.0 && x.abs() < 2f64.powi(63);
+            return Ok(if whole { Value::from(x as i64) } else { Value::from(x) });
+        }
+    } else if let Some(b) = v.as_bool() {
+        return Ok(Value::Bool(b));
+    } else if let Some(s) = v.as_string() {
+        return Ok(Value::String(s));
+    } else if v.is_null() {
+        return Ok(Value::Null);
+    } else if v.is_object() && !v.is_function() {
+        if depth == MAX_DEPTH {
+            return Err(Error::new(format!("{path}: nested more than {MAX_DEPTH} deep, or contains itself")));
+        }
+        if Array::is_array(v) {
+            let items = Array::from(v);
+            return items.iter().enumerate().map(|(i, x)| json_of(&x, &format!("{path}[{i}]"), depth + 1)).collect::<Result<_, _>>().map(Value::Array);
+        }
+        let mut map = serde_json::Map::new();
+        for (key, value) in entries(v)? {
+            if !value.is_undefined() {
+                let child = json_of(&value, &format!("{path}.{key}"), depth + 1)?;
+                map.insert(key, child);
+            }
+        }
+        return Ok(Value::Object(map));
+    }
+    Err(Error::new(format!(
+        "{path} must be a finite number, a string, true or false, null, an array or an object, got {}",
+        describe(v)
+    )))
 }
 
 fn from_json(v: &Value) -> JsValue {
     js_sys::JSON::parse(&v.to_string()).expect("serde_json writes valid JSON")
 }
 
+/// A value as an error message shows it: JSON where it has one, else its kind.
 fn describe(v: &JsValue) -> String {
     if v.is_undefined() {
         "undefined".into()
     } else if let Some(s) = v.as_string() {
         format!("the string {s:?}")
+    } else if let Some(x) = v.as_f64().filter(|x| !x.is_finite()) {
+        (if x.is_nan() { "NaN" } else if x > 0.0 { "Infinity" } else { "-Infinity" }).into()
     } else {
-        js_sys::JSON::stringify(v).map(String::from).unwrap_or_else(|_| "a value".into())
+        let json = js_sys::JSON::stringify(v).ok().and_then(|s| s.as_string());
+        json.unwrap_or_else(|| format!("a {}", v.js_typeof().as_string().unwrap_or_default()))
     }
 }
 
@@ -477,7 +546,7 @@ pub fn validate_config(obj: JsValue) -> JsResult<JsValue> {
 pub fn check_config(obj: JsValue) -> JsValue {
     let checked = match settings_json(&obj, "config") {
         Ok(given) => check::check_config(&given),
-        Err(e) => Checked { config: None, errors: vec![(String::new(), e.0)] },
+        Err((field, e)) => Checked { config: None, errors: vec![(field, e.0)] },
     };
     let errors = Object::new();
     for (field, message) in &checked.errors {

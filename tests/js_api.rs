@@ -133,6 +133,57 @@ fn config_errors_reach_js_with_the_field_named() {
     assert_eq!(get(&preset_config(JsValue::from_str("seed")).unwrap(), "hidden_dim").as_f64(), Some(256.0));
 }
 
+/// An object `{key: value}` for a value JSON text cannot hold.
+fn with(key: &str, value: &JsValue) -> JsValue {
+    let o = Object::new();
+    Reflect::set(&o, &key.into(), value).unwrap();
+    o.into()
+}
+
+#[test]
+fn config_values_json_cannot_hold_are_refused_under_their_key() {
+    // JSON.stringify made NaN and ±∞ null (so `actor_lr: NaN` was taken as
+    // "off") and left functions and symbols out (so the default was used).
+    for (key, value) in [
+        ("actor_lr", JsValue::from(f64::NAN)),
+        ("lr", JsValue::from(f64::INFINITY)),
+        ("entropy_coef_final", JsValue::from(f64::NEG_INFINITY)),
+        ("lr", js_sys::Function::new_no_args("return 1").into()),
+        ("gamma", js_sys::Symbol::for_("x").into()),
+        ("seed", js_sys::BigInt::from(5).into()),
+    ] {
+        let config = with(key, &value);
+        assert_js_error(validate_config(config.clone()), &format!("{key} must be a finite number"));
+        assert_js_error(Network::new(with("seed", &value)), "seed must be a finite number");
+        let errors = get(&check_config(config), "errors");
+        assert!(get(&errors, key).as_string().unwrap().contains(key));
+    }
+    // undefined is an absent key; an own "__proto__" key is an unknown one.
+    let defaults = validate_config(JsValue::UNDEFINED).unwrap();
+    let given = validate_config(with("lr", &JsValue::UNDEFINED)).unwrap();
+    assert_eq!(js_sys::JSON::stringify(&given).unwrap(), js_sys::JSON::stringify(&defaults).unwrap());
+    assert_js_error(validate_config(obj(r#"{"__proto__": 1}"#)), r#"unknown config key "__proto__""#);
+    // Whole numbers stay whole in messages; nesting is bounded.
+    assert_js_error(validate_config(obj(r#"{"n_envs": 300}"#)), "got 300");
+    let cyclic = Object::new();
+    Reflect::set(&cyclic, &"lr".into(), &cyclic).unwrap();
+    assert_js_error(validate_config(cyclic.into()), "nested more than 32 deep");
+}
+
+#[test]
+fn arguments_of_any_type_are_described_in_the_error() {
+    // A symbol or a function has no JSON; describing one threw a message of its own.
+    let values: [JsValue; 3] = [js_sys::Symbol::for_("x").into(), js_sys::Function::new_no_args("").into(), js_sys::BigInt::from(1).into()];
+    for value in values {
+        assert_js_error(CartPole::new(value.clone()), "seed: expected an integer");
+        let mut env = CartPole::new(JsValue::from(1)).unwrap();
+        env.reset();
+        assert_js_error(env.step(value.clone()), "action: expected 0");
+        assert_js_error(Trainer::from_checkpoint(value), "checkpoint: expected a JSON string");
+    }
+    assert_js_error(CartPole::new(JsValue::from(f64::NAN)), "got NaN");
+}
+
 #[test]
 fn presets_and_their_notes() {
     let names: Vec<String> = preset_names().dyn_into::<Array>().unwrap().iter().map(|n| n.as_string().unwrap()).collect();
@@ -272,7 +323,8 @@ fn check_config_never_throws() {
     }
     let cyclic = Object::new();
     Reflect::set(&cyclic, &"self".into(), &cyclic).unwrap();
-    assert_eq!(errors_of(cyclic.into()).0, [""]);
+    // The error goes under the key whose value contains the object itself.
+    assert_eq!(errors_of(cyclic.into()).0, ["self"]);
     let (keys, _, config) = errors_of(JsValue::UNDEFINED);
     assert!(keys.is_empty());
     assert_eq!(js_sys::JSON::stringify(&config).unwrap(), js_sys::JSON::stringify(&validate_config(JsValue::UNDEFINED).unwrap()).unwrap());

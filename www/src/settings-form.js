@@ -65,7 +65,7 @@ export class SettingsForm {
   // A preset replaces every field shown except the seed. Returns the error
   // message if there is no such preset, else null.
   choosePreset(name) {
-    if (!this.presets[name]) return `preset must be one of ${Object.keys(this.presets).map((p) => `"${p}"`).join(', ')}, got "${name}"`;
+    if (!Object.hasOwn(this.presets, name)) return `preset must be one of ${Object.keys(this.presets).map((p) => `"${p}"`).join(', ')}, got "${name}"`;
     this.ui.preset.value = name;
     this.panel.setValues(this.presets[name]);
     this.onPreset();
@@ -91,7 +91,7 @@ export class SettingsForm {
     const config = configFromPairs(present, this.fields);
     let seedText = present.find(([name]) => name === 'seed')?.[1];
     const presetName = config.preset ?? (base ? DEFAULT_PRESET : this.preset);
-    const preset = this.presets[presetName];
+    const preset = Object.hasOwn(this.presets, presetName) ? this.presets[presetName] : undefined;
     if (preset && (base || 'preset' in config)) {
       this.ui.preset.value = presetName;
       this.panel.setValues(preset);

@@ -24,6 +24,14 @@ test('text that does not parse, and a misspelt field, stay text for the validato
   assert.deepEqual(config, { n_envs: 'eight', normalize_advantage: 'yes', entropy_cof: '0.1', n_envs_x: '2' });
 });
 
+test('a prototype key is a key like any other, for the validator to reject', () => {
+  const config = configFromPairs([['__proto__', '1'], ['n_envs', '2']], FIELDS);
+  assert.deepEqual(Object.keys(config), ['__proto__', 'n_envs']);
+  assert.equal(Object.getPrototypeOf(config), Object.prototype);
+  assert.equal(JSON.stringify(config), '{"__proto__":"1","n_envs":2}');
+  assert.equal({}.n_envs, undefined);
+});
+
 test('only field names and names with an underscore count as config', () => {
   const names = FIELDS.map((f) => f.name);
   assert.ok(isConfigName('n_envs', names));

@@ -32,7 +32,9 @@ export function configFromPairs(pairs, fields) {
     if (!isConfigName(name, [...byName.keys()])) continue;
     const field = byName.get(name);
     const parsed = field ? parseFieldValue(field, field.type === 'bool' ? text.trim() : text) : { error: null };
-    config[name] = 'error' in parsed ? text : parsed.value;
+    // Defined, not assigned: `config.__proto__ = text` would set no key, and
+    // the validator could not reject a name it never sees.
+    Object.defineProperty(config, name, { value: 'error' in parsed ? text : parsed.value, enumerable: true, writable: true, configurable: true });
   }
   return config;
 }
