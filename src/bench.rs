@@ -9,10 +9,15 @@ use std::process::ExitCode;
 use std::str::FromStr;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
-/// A binary's `main`: `run` gets the command line's arguments; its error is
-/// printed to standard error and the exit status is 1.
-pub fn main_with(run: impl FnOnce(&[String]) -> Result<(), String>) -> ExitCode {
+/// A binary's `main`: `--help` (or `-h`) anywhere prints `help` to standard
+/// output and succeeds; otherwise `run` gets the command line's arguments,
+/// and its error is printed to standard error with exit status 1.
+pub fn main_with(help: &str, run: impl FnOnce(&[String]) -> Result<(), String>) -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "--help" || a == "-h") {
+        println!("{help}");
+        return ExitCode::SUCCESS;
+    }
     match run(&args) {
         Ok(()) => ExitCode::SUCCESS,
         Err(msg) => {
@@ -27,9 +32,9 @@ pub fn main_with(run: impl FnOnce(&[String]) -> Result<(), String>) -> ExitCode 
 pub const SOLVE_WINDOW: usize = 20;
 pub const SOLVE_REWARD: f64 = 475.0;
 
-/// Walks `--flag value` pairs and hands each to `take`; a flag named in
-/// `switches` takes no value and reaches `take` with `None`. `--help` and
-/// every malformed command line end in an error that carries `usage`.
+/// Walks `--flag value` (or `--flag=value`) pairs and hands each to `take`;
+/// a flag named in `switches` takes no value and reaches `take` with `None`.
+/// A malformed command line ends in an error that carries `usage`.
 pub fn read_flags(
     args: &[String],
     usage: &str,
@@ -39,10 +44,9 @@ pub fn read_flags(
     let mut args = args.iter();
     while let Some(arg) = args.next() {
         let flag = arg.strip_prefix("--").ok_or_else(|| format!("unexpected argument \"{arg}\"\n{usage}"))?;
-        if flag == "help" {
-            return Err(usage.to_string());
-        }
-        if switches.contains(&flag) {
+        if let Some((flag, value)) = flag.split_once('=') {
+            take(flag, Some(value))?;
+        } else if switches.contains(&flag) {
             take(flag, None)?;
         } else {
             let value = args.next().ok_or_else(|| format!("--{flag} needs a value\n{usage}"))?;

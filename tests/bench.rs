@@ -50,7 +50,13 @@ fn flags_take_values_switches_do_not() {
         [("learning".into(), None), ("seeds".into(), Some("0-2".into())), ("lr".into(), Some("0.001".into()))]
     );
     let ignore = |_: &str, _: Option<&str>| Ok(());
-    assert_eq!(read_flags(&["--help".into()], "usage", &[], ignore).unwrap_err(), "usage");
+    let mut seen = None;
+    read_flags(&["--lr=0.5".into()], "usage", &[], |flag, value| {
+        seen = Some((flag.to_string(), value.map(String::from)));
+        Ok(())
+    })
+    .unwrap();
+    assert_eq!(seen, Some(("lr".into(), Some("0.5".into()))));
     assert!(read_flags(&["--seeds".into()], "usage", &[], ignore).unwrap_err().contains("needs a value"));
     assert!(read_flags(&["seeds".into()], "usage", &[], ignore).unwrap_err().contains("unexpected argument"));
 }

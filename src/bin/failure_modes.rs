@@ -289,5 +289,5 @@ fn run(args: Runs) -> Result<(), String> {
 }
 
 fn main() -> ExitCode {
-    main_with(|args| parse_args(args).and_then(run))
+    main_with(USAGE, |args| parse_args(args).and_then(run))
 }

@@ -18,8 +18,11 @@ use targets::{Case, Fixtures, Outcome};
 
 const USAGE: &str = "usage: fuzz [--cases N] [--seed S] [--only ENTRY_POINT]";
 
+/// One case of an entry point, on the input its generator draws.
+type Target = fn(&mut Gen, &Fixtures) -> Case;
+
 /// Each entry point with its share of the cases.
-const TARGETS: &[(&str, u64, fn(&mut Gen, &Fixtures) -> Case)] = &[
+const TARGETS: &[(&str, u64, Target)] = &[
     ("Config::from_json_value", 25, targets::config),
     ("Config::from_json_str", 10, targets::config_text),
     ("NetworkConfig::from_json_value", 10, targets::network_config),
@@ -49,7 +52,7 @@ struct Tally {
 }
 
 fn main() -> std::process::ExitCode {
-    main_with(|args| {
+    main_with(USAGE, |args| {
         let (mut cases, mut seed, mut only) = (200_000u64, 0u64, None);
         read_flags(args, USAGE, &[], |flag, value| {
             let value = value.unwrap_or_default();
