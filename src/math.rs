@@ -61,15 +61,20 @@ fn exp_small_f32(y: f32) -> f32 {
     // ln 2 split so that k·LN2_HI is exact for the k that occur here.
     const LN2_HI: f32 = 0.693_145_751_953_125;
     const LN2_LO: f32 = 1.428_606_765_330_187e-6;
-    // Adding and removing 1.5·2^23 rounds to the nearest integer without a libm call.
+    // Adding and removing 1.5·2^23 rounds to the nearest integer without a
+    // libm call. While the sum is between 2^23 and 2^24 its bits are ROUND's
+    // plus k, which gives the integer k without a float-to-int conversion
+    // (x86 has no vector one that saturates as Rust's `as i32` must).
     const ROUND: f32 = 12_582_912.0;
-    let k = (y * LOG2_E + ROUND) - ROUND;
+    let shifted = y * LOG2_E + ROUND;
+    let k = shifted - ROUND;
+    let k_int = shifted.to_bits().wrapping_sub(ROUND.to_bits());
     let r = (y - k * LN2_HI) - k * LN2_LO;
     let p = 1.0
         + r * (1.0
             + r * (1.0 / 2.0
                 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (1.0 / 5040.0)))))));
-    p * f32::from_bits(((k as i32 + 127) as u32) << 23)
+    p * f32::from_bits(k_int.wrapping_add(127) << 23)
 }
 
 pub fn ln_f64(x: f64) -> f64 {

@@ -2,7 +2,7 @@
 //!
 //! Parameter names and shapes are those of the tutorial's PyTorch classes, so
 //! a `state_dict` moves both ways as JSON ([`ActorCritic::weights_json`]).
-use crate::autodiff::{Graph, Matrix, ParamId, Params, Tape, Var};
+use crate::autodiff::{self, Graph, Matrix, ParamId, Params, Tape, Var};
 use crate::error::{Error, Result};
 use crate::math;
 use crate::rng::Rng;
@@ -59,11 +59,11 @@ struct Linear {
 }
 
 impl Linear {
-    fn record(&self, g: &mut Graph, x: Var) -> Var {
+    /// `activation(W·x + b)`, one node on the tape.
+    fn record(&self, g: &mut Graph, x: Var, activation: autodiff::Activation) -> Var {
         let w = g.param(self.weight);
         let b = g.param(self.bias);
-        let wx = g.matmul(w, x);
-        g.add_bias(wx, b)
+        g.dense(w, x, b, activation)
     }
 }
 
@@ -176,20 +176,15 @@ impl ActorCritic {
         self.roles[id.0]
     }
 
-    fn act(&self, g: &mut Graph, x: Var) -> Var {
-        match self.shape.activation {
-            Activation::Relu => g.relu(x),
-            Activation::Tanh => g.tanh(x),
-        }
-    }
-
     /// Layers with the activation after each, or after all but the last.
     fn stack(&self, g: &mut Graph, layers: &[Linear], mut x: Var, act_last: bool) -> Var {
+        let hidden = match self.shape.activation {
+            Activation::Relu => autodiff::Activation::Relu,
+            Activation::Tanh => autodiff::Activation::Tanh,
+        };
         for (i, layer) in layers.iter().enumerate() {
-            x = layer.record(g, x);
-            if act_last || i + 1 < layers.len() {
-                x = self.act(g, x);
-            }
+            let last = i + 1 == layers.len();
+            x = layer.record(g, x, if act_last || !last { hidden } else { autodiff::Activation::Identity });
         }
         x
     }
@@ -199,7 +194,8 @@ impl ActorCritic {
         match &self.body {
             Body::Shared { trunk, actor_head, critic_head } => {
                 let features = self.stack(g, trunk, obs, true);
-                (actor_head.record(g, features), critic_head.record(g, features))
+                let identity = autodiff::Activation::Identity;
+                (actor_head.record(g, features, identity), critic_head.record(g, features, identity))
             }
             Body::Separate { actor, critic } => {
                 (self.stack(g, actor, obs, false), self.stack(g, critic, obs, false))

@@ -10,6 +10,7 @@ pub mod kernels;
 mod params;
 mod tape;
 
+pub use kernels::Activation;
 pub use params::{ParamId, Params};
 pub use tape::{log_softmax_column, Graph, Tape, Var};
 

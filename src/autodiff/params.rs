@@ -76,7 +76,7 @@ impl Params {
 
     pub fn zero_grad(&mut self) {
         for g in &mut self.grads {
-            g.fill(0.0);
+            g.as_mut_slice().fill(0.0);
         }
     }
 

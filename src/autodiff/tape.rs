@@ -8,7 +8,7 @@
 //! A [`Tape`] is meant to be reused: [`Tape::graph`] starts a new recording
 //! but keeps every node's buffers, so a network that records the same ops
 //! with the same batch size each step allocates nothing after the first.
-use super::kernels;
+use super::kernels::{self, Activation};
 use super::{Matrix, ParamId, Params};
 use crate::math;
 
@@ -25,6 +25,8 @@ enum Op {
     Param(ParamId),
     Matmul(Var, Var),
     AddBias(Var, Var),
+    /// `act(w·x + b·1ᵀ)`: a linear layer and its activation as one node.
+    Dense { w: Var, x: Var, b: Var, activation: Activation },
     Relu(Var),
     Tanh(Var),
     LogSoftmax(Var),
@@ -41,11 +43,12 @@ enum Op {
 }
 
 impl Op {
-    fn inputs(self) -> [Option<Var>; 2] {
+    fn inputs(self) -> [Option<Var>; 3] {
         match self {
-            Op::Input | Op::Param(_) => [None, None],
+            Op::Input | Op::Param(_) => [None, None, None],
+            Op::Dense { w, x, b, .. } => [Some(w), Some(x), Some(b)],
             Op::Matmul(a, b) | Op::AddBias(a, b) | Op::Add(a, b) | Op::Sub(a, b) | Op::Mul(a, b) => {
-                [Some(a), Some(b)]
+                [Some(a), Some(b), None]
             }
             Op::Relu(x)
             | Op::Tanh(x)
@@ -55,7 +58,7 @@ impl Op {
             | Op::Exp(x)
             | Op::Scale(x, _)
             | Op::Sum(x)
-            | Op::Mean(x) => [Some(x), None],
+            | Op::Mean(x) => [Some(x), None, None],
         }
     }
 }
@@ -76,6 +79,8 @@ pub struct Tape {
     reach: Vec<bool>,
     /// Room for a transposed matrix in `aᵀ·g`.
     scratch: Vec<f32>,
+    /// Room for the gradient before a dense node's activation.
+    dz: Vec<f32>,
 }
 
 /// A recording in progress: the tape plus read access to the parameters.
@@ -176,6 +181,24 @@ impl Tape {
                     }
                     if wants(b) {
                         kernels::add_at_b(values.of(a), m, k, g, n, grads.of(b), &mut self.scratch);
+                    }
+                }
+                // y = act(z), z = w·x + b·1ᵀ: dz = g·act'(z), then as Matmul and AddBias:
+                // dw = dz·xᵀ, dx = wᵀ·dz, db = Σ_columns dz
+                Op::Dense { w, x, b, activation } => {
+                    kernels::activation_grad(activation, g, y, &mut self.dz);
+                    let ((m, k), n) = (values.get(w).shape(), self.values[i].ncols());
+                    if wants(w) {
+                        kernels::add_a_bt(&self.dz, m, n, values.of(x), k, grads.of(w));
+                    }
+                    if wants(x) {
+                        kernels::add_at_b(values.of(w), m, k, &self.dz, n, grads.of(x), &mut self.scratch);
+                    }
+                    if wants(b) {
+                        let db = grads.of(b);
+                        for col in self.dz.chunks_exact(m) {
+                            add_assign(db, col);
+                        }
                     }
                 }
                 // d(x + b·1ᵀ) = g, Σ_columns g
@@ -279,7 +302,7 @@ impl Tape {
             if !matches!(self.ops[i], Op::Param(_)) {
                 let (r, c) = self.values[i].shape();
                 shape_to(&mut self.grads[i], r, c);
-                self.grads[i].fill(0.0);
+                self.grads[i].as_mut_slice().fill(0.0);
             }
         }
     }
@@ -374,10 +397,22 @@ impl Graph<'_> {
         })
     }
 
+    /// `act(w·x + b·1ᵀ)`: [`Graph::matmul`], [`Graph::add_bias`] and the
+    /// activation in one node, with the same bits; one pass over the output
+    /// forward, and no gradient buffers between the three backward.
+    pub fn dense(&mut self, w: Var, x: Var, b: Var, activation: Activation) -> Var {
+        let ((m, k), (k2, n)) = (self.shape(w), self.shape(x));
+        assert_eq!(k, k2, "dense layer of {m}×{k} weights on a {k2}×{n} input");
+        assert_eq!(self.shape(b), (m, 1), "bias must be a {m}×1 column");
+        self.record(Op::Dense { w, x, b, activation }, m, n, |out, values| {
+            kernels::dense(values.of(w), m, k, values.of(x), n, values.of(b), activation, out)
+        })
+    }
+
     /// `relu(x) = max(x, 0)`.
     pub fn relu(&mut self, x: Var) -> Var {
         let (r, c) = self.shape(x);
-        self.record(Op::Relu(x), r, c, |out, values| map(out, values.of(x), |xi| if xi > 0.0 { xi } else { 0.0 }))
+        self.record(Op::Relu(x), r, c, |out, values| map(out, values.of(x), kernels::relu))
     }
 
     /// `tanh(x)`.

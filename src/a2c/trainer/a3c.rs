@@ -56,7 +56,7 @@ impl Trainer {
         if let Some(w) = worker {
             let from = &self.snapshots[w].params;
             for id in from.ids() {
-                self.net.params.grad_mut(id).copy_from(from.grad(id));
+                self.net.params.grad_mut(id).as_mut_slice().copy_from_slice(from.grad(id).as_slice());
             }
         }
     }

@@ -27,7 +27,7 @@ pub(super) fn grad_cosine(tape: &mut Tape, net: &mut ActorCritic, policy_part: V
         net.params.zero_grad();
         tape.backward(&mut net.params, loss);
         for &id in &shared {
-            out.extend(net.params.grad(id).iter().map(|&g| g as f64));
+            out.extend(net.params.grad(id).as_slice().iter().map(|&g| g as f64));
         }
     }
     let dot: f64 = flat[0].iter().zip(&flat[1]).map(|(a, b)| a * b).sum();
@@ -42,7 +42,7 @@ pub(super) fn layer_grad_norms(params: &Params) -> Vec<(String, f32)> {
     for id in params.ids() {
         let name = params.name(id);
         let layer = layer_of(name);
-        let sq: f64 = params.grad(id).iter().map(|&g| g as f64 * g as f64).sum();
+        let sq: f64 = params.grad(id).as_slice().iter().map(|&g| g as f64 * g as f64).sum();
         match layers.last_mut() {
             Some((l, s)) if l == layer => *s += sq,
             _ => layers.push((layer.to_string(), sq)),
