@@ -82,7 +82,7 @@ fn report(args: &Runs, results: &[Vec<Scatter>]) -> String {
 }
 
 fn main() -> std::process::ExitCode {
-    main_with(|argv| {
+    main_with(USAGE, |argv| {
         let mut args = Runs {
             presets: RUNS.iter().map(|(p, _)| p.to_string()).collect(),
             seeds: (0..5).collect(),
