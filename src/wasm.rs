@@ -463,6 +463,14 @@ pub fn presets_version() -> u32 {
     config::PRESETS_VERSION
 }
 
+/// The solve test the benchmarks apply to a run's finished episodes:
+/// `{window, reward}`, solved once the mean of the last `window` episodes
+/// reaches `reward` (the page's seed summary applies the same test).
+#[wasm_bindgen(js_name = solveTest)]
+pub fn solve_test() -> JsValue {
+    from_json(&serde_json::json!({ "window": crate::bench::SOLVE_WINDOW, "reward": crate::bench::SOLVE_REWARD }))
+}
+
 /// The full, normalised config for `obj`, or an Error naming the field.
 #[wasm_bindgen(js_name = validateConfig)]
 pub fn validate_config(obj: JsValue) -> JsResult<JsValue> {

@@ -213,6 +213,12 @@ export interface A2cPlayground extends HTMLElement {
   exportRun(): Promise<string>;
   /** Resume a run saved by exportRun() exactly where it was saved. */
   importRun(json: string): Promise<void>;
+  /** The last "Run N seeds": one entry per seed in seed order, each seed's latest metrics (null before it starts); null before any. */
+  readonly seedRuns: { seed: number; metrics: Metrics | null }[] | null;
+  /** Trains seeds seed … seed + N − 1 (N: the seeds attribute), each to \`steps\` env steps in a worker of its own; resolves to seedRuns. */
+  runSeeds(options?: { steps?: number }): Promise<{ seed: number; metrics: Metrics | null }[]>;
+  /** Stops a run of seeds. */
+  stopSeeds(): void;
   /** Every update's metrics, one column per metric. */
   metricsCsv(): Promise<string>;
   addEventListener<K extends keyof A2cPlaygroundEventMap>(type: K, listener: (this: A2cPlayground, ev: A2cPlaygroundEventMap[K]) => any, options?: boolean | AddEventListenerOptions): void;

@@ -13,13 +13,16 @@
 //   charts              comma list of the views to show (lib/attributes.js CHARTS)
 //   compare             A3C workers of a second run trained beside this one, at equal
 //                       env steps (starts both afresh; absent or 0: none)
+//   seeds               how many seeds "Run N seeds" trains, 1 (default) to 16
 //   sync-hash           keep the run's settings in the page's URL hash and start from it
 // Methods: play(), pause(), reset(), step() (one update), watch({greedy}),
 //   playYourself(), stopPolicy(), poke(direction), restart() (a fresh worker); promises: forward(obs),
 //   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv(),
-//   lastUpdate() (the trainer's lastUpdate(): the batch the "Inside one update" panel shows).
+//   lastUpdate() (the trainer's lastUpdate(): the batch the "Inside one update" panel shows),
+//   runSeeds({steps}) (trains the seeds, each to `steps` env steps; resolves to seedRuns), stopSeeds().
 // Properties: metrics (the latest metrics object, in the learner's names),
-//   config (the run's full config), shareLink (a link that reproduces the current run).
+//   config (the run's full config), shareLink (a link that reproduces the current run),
+//   seedRuns ([{seed, metrics}] of the last "Run N seeds", in seed order, or null).
 // Events: a2c-update (detail = metrics, at most once per frame),
 //         a2c-run (detail = config: a new run is in place),
 //         a2c-error (detail = message).
@@ -52,6 +55,7 @@ import { encodeRun, decodePairs, staleLink } from './lib/share.js';
 import { metricsObject } from './lib/metrics.js';
 import { speedRate } from './lib/protocol.js';
 import { CompareGate } from './lib/compare.js';
+import { SeedsPanel } from './seeds-panel.js';
 
 const COLOR_NAMES = ['bg', 'fg', 'muted', 'grid', 'accent', 'second', 'pole', 'ref', 'old', 'new'];
 // Watch and play are drawn in real time whatever the training speed.
@@ -81,6 +85,19 @@ export class A2cPlayground extends HTMLElement {
     this.view = new RunView(this.ui);
     this.share = new SharePanel(this.ui, this);
     this.inspect = new Inspector(this.ui, (method, arg) => this.client.request(method, arg));
+    this.seeds = new SeedsPanel(this.ui, {
+      settings: async () => {
+        if (!this.form) return null;
+        const { settings, errors } = await this.form.state.settled();
+        return Object.keys(errors).length > 0 ? null : settings;
+      },
+      solve: () => this.catalog?.solve ?? null,
+      colors: () => this.colors,
+      parallel: () => navigator.hardwareConcurrency || 2,
+      beforeRun: () => this.pause(),
+      emitError: (message) => this.emitError(message),
+      onCount: () => this.run && this.writeHash(),
+    });
     this.pad = new PushPad(root, this.ui, { hold: (action) => this.client.notice('key', { action }), poke: (d) => this.poke(d) });
     this.bindControls();
     this.connection();
@@ -92,7 +109,7 @@ export class A2cPlayground extends HTMLElement {
 
   // What the element knows of its worker, reset each time it connects.
   connection() {
-    // From the worker's 'loaded': {fields, presets, notes: Map, presetsVersion}.
+    // From the worker's 'loaded': {fields, presets, notes: Map, presetsVersion, solve}.
     this.catalog = null;
     // The run in place: {config, preset, names, metrics, fresh, compare:
     // {workers, a3cIsMain, names, metrics} | null}, or null before the first.
@@ -117,6 +134,7 @@ export class A2cPlayground extends HTMLElement {
       this.colors = readColors(this);
       this.view.charts.setColors(this.colors);
       this.inspect.recolor();
+      this.seeds.redraw();
       this.frames.invalidate();
     };
     this.scheme.addEventListener('change', this.onScheme);
@@ -149,6 +167,7 @@ export class A2cPlayground extends HTMLElement {
     document.removeEventListener('visibilitychange', this.onVisibility);
     removeEventListener('hashchange', this.onHash);
     this.view.charts.destroy();
+    this.seeds.stop('the element was removed from the page');
     this.client.stop('the element was removed from the page');
   }
 
@@ -229,9 +248,21 @@ export class A2cPlayground extends HTMLElement {
     return this.client.request('lastUpdate');
   }
 
+  runSeeds({ steps } = {}) {
+    return this.seeds.run({ steps });
+  }
+
+  stopSeeds() {
+    this.seeds.stop('stopped');
+  }
+
+  get seedRuns() {
+    return this.seeds.seedRuns;
+  }
+
   get shareLink() {
     if (!this.run) return null;
-    const hash = encodeRun(this.run.config, this.run.preset, this.catalog.fields, { compare: this.run.compare?.workers });
+    const hash = encodeRun(this.run.config, this.run.preset, this.catalog.fields, { compare: this.run.compare?.workers, seeds: this.seeds.count > 1 ? this.seeds.count : null });
     const page = this.hasAttribute('sync-hash') ? new URL(location.href) : new URL(PLAYGROUND_PAGE);
     page.hash = hash;
     return page.href;
@@ -256,6 +287,7 @@ export class A2cPlayground extends HTMLElement {
       scatterPoints: this.view.scatterPoints,
       scatterCompleted: this.view.scatterCompleted,
       mapDraws: this.inspect.mapDraws,
+      seeds: this.seeds.debugState,
       formErrors: { ...form?.errors },
       changed: [...(form?.changed ?? [])],
       config: run && { ...run.config },
@@ -335,8 +367,8 @@ export class A2cPlayground extends HTMLElement {
     this.updateControls();
   }
 
-  onLoaded({ fields, presets, notes, presetsVersion }) {
-    this.catalog = { fields, presets, notes: new Map(notes.map((n) => [n.name, n])), presetsVersion };
+  onLoaded({ fields, presets, notes, presetsVersion, solve }) {
+    this.catalog = { fields, presets, notes: new Map(notes.map((n) => [n.name, n])), presetsVersion, solve };
     const check = (config) => this.client.request('validate', config);
     this.compareGate = new CompareGate(check);
     this.form = new SettingsForm(this.ui, this.catalog, check, {
@@ -496,7 +528,7 @@ export class A2cPlayground extends HTMLElement {
     if (['controls', 'hide', 'charts'].some((n) => names.has(n))) this.applyLayout();
     if (!this.catalog) return;
     const fieldNames = this.catalog.fields.map((f) => f.name);
-    const settings = [...names].filter((n) => n === 'preset' || n === 'seed' || n === 'compare' || isConfigName(n, fieldNames));
+    const settings = [...names].filter((n) => n === 'preset' || n === 'seed' || n === 'compare' || n === 'seeds' || isConfigName(n, fieldNames));
     if (settings.length === 0) return;
     // A new preset replaces every field, and the field attributes apply on top of it.
     const pairs = names.has('preset') ? this.attributePairs() : settings.map((n) => [n, this.getAttribute(n)]);
@@ -527,6 +559,8 @@ export class A2cPlayground extends HTMLElement {
     const removed = pairs.filter(([, text]) => text === null).map(([name]) => name);
     const compare = present.find(([name]) => name === 'compare');
     if (compare || removed.includes('compare')) this.setCompare(compare ? compare[1] : null, false);
+    const seeds = present.find(([name]) => name === 'seeds');
+    if (seeds || removed.includes('seeds')) this.seeds.setCount(seeds ? seeds[1] : null);
     const given = this.form.applyPairs(present, removed, base);
     // The validator's messages for the settings as given (a typo in a
     // number, an unknown name) go to the host page as a2c-error.

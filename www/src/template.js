@@ -149,6 +149,20 @@ export const TEMPLATE = `
   </div>
   <section class="charts" role="group" aria-label="Training curves">
     <div class="chart" data-panel="reward"><h3>Episode reward</h3><div data-chart="reward"></div>${explainHtml('reward')}</div>
+    <div class="chart" data-panel="seeds">
+      <h3 data-ref="seedsTitle">Reward over seeds</h3>
+      <div class="compare-bar controls-only">
+        <label for="seeds-count">Seeds</label>
+        <input type="text" inputmode="numeric" id="seeds-count" data-ref="seedsCount" aria-describedby="seeds-err">
+        <label for="seeds-budget">env steps each</label>
+        <input type="text" inputmode="numeric" id="seeds-budget" class="wide" data-ref="seedsBudget" aria-describedby="seeds-err">
+        <button type="button" data-ref="seedsRun"></button>
+        <span class="err" id="seeds-err" data-ref="seedsErr" aria-live="polite"></span>
+      </div>
+      <canvas class="bands" data-ref="seedsCanvas" role="img" aria-label="The median, interquartile and min–max bands of the seeds' mean reward against env steps, each seed a thin line"></canvas>
+      <p class="hint" data-ref="seedsSummary" aria-live="polite"></p>
+      <p class="hint">One seed's curve proves little: the same settings on the next seeds may solve twice as fast or not at all. Each seed trains in a worker of its own, from the seed above on; the dark band holds the middle half of the seeds, the light one all of them.</p>
+    </div>
     <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div>${explainHtml('losses')}</div>
     <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div>${explainHtml('entropy')}</div>
     <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div>${explainHtml('grad_norm')}</div>

@@ -16,6 +16,8 @@ import { wasmBytes } from './wasm-source.js';
 // Updates run in slices this long before the worker yields to read messages
 // (a pause must take effect promptly) and to post a batch.
 const SLICE_MS = 10;
+// A train request's longest stretch: few enough messages, and a prompt stop.
+const TRAIN_SLICE_MS = 100;
 // Window over which steps per second are measured.
 const SPS_WINDOW_MS = 250;
 // Watch and play run in real time: CartPole's tau = 0.02 s.
@@ -107,6 +109,7 @@ async function load() {
       presets: Object.fromEntries(wasm.presetNames().map((name) => [name, wasm.presetConfig(name)])),
       notes: wasm.presetNotes().map(normalizeNote),
       presetsVersion: wasm.presetsVersion(),
+      solve: wasm.solveTest(),
     });
   } catch (error) {
     fail('The training code (WebAssembly) could not be loaded', explainLoadError(error));
@@ -169,6 +172,7 @@ const requests = {
   debugMemory: () => ({ wasmBytes: wasmExports.memory.buffer.byteLength }),
   lastUpdate: () => need('lastUpdate').trainer.lastUpdate(),
   stateMap: (spec) => need('stateMap').trainer.stateMap(spec),
+  train: (steps) => train(need('train'), steps),
 };
 
 function need(method) {
@@ -255,6 +259,29 @@ function tick() {
   }
   flush();
   schedule();
+}
+
+// Whole updates, without drawing, until the run has `steps` env steps or
+// TRAIN_SLICE_MS have passed (so a caller that stops it waits no longer):
+// {latest: metricsArray(), steps, rewards}, each episode finished on the way
+// with the env step of its update. One run of a page's several seeds.
+function train(run, steps) {
+  if (!Number.isSafeInteger(steps) || steps < 1) throw new Error(`train: expected a whole number of env steps, at least 1, got ${steps}`);
+  setRunning(false);
+  stopPolicy();
+  const start = performance.now();
+  const at = [];
+  const rewards = [];
+  let latest = null;
+  while (run.globalStep < steps && performance.now() - start < TRAIN_SLICE_MS) {
+    latest = update(run);
+    const finished = run.trainer.takeFinished();
+    for (const reward of finished.rewards) {
+      at.push(finished.global_step);
+      rewards.push(reward);
+    }
+  }
+  return { latest: latest ?? run.trainer.metricsArray(), steps: Float64Array.from(at), rewards: Float64Array.from(rewards) };
 }
 
 // Runs fn; a throw from wasm stops training and is reported. Returns success.

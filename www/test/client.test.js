@@ -45,7 +45,7 @@ test('notices are posted as they are, pushes reach onPush', () => {
 
 test('a name the protocol does not have is a mistake in the page', () => {
   const { c } = client();
-  assert.throws(() => c.request('train'), /unknown request "train"/);
+  assert.throws(() => c.request('learn'), /unknown request "learn"/);
   assert.throws(() => c.notice('reset'), /unknown notice "reset"/);
 });
 

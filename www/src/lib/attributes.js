@@ -7,7 +7,7 @@
 import { parseFieldValue } from './fields.js';
 
 // What the `charts` attribute can list, and what `hide` can hide besides fields.
-export const CHARTS = ['cartpole', 'reward', 'losses', 'entropy', 'grad_norm', 'sps', 'scatter', 'diagnostics', 'compare', 'maps', 'update'];
+export const CHARTS = ['cartpole', 'reward', 'seeds', 'losses', 'entropy', 'grad_norm', 'sps', 'scatter', 'diagnostics', 'compare', 'maps', 'update'];
 export const PANELS = [...CHARTS, 'controls', 'stats', 'policy', 'notes', 'share', 'settings', 'differences'];
 export const CONTROLS = ['full', 'minimal', 'none'];
 
@@ -70,4 +70,24 @@ export function layoutFrom({ controls, charts, hide }, fieldNames) {
     else for (const name of hidden.names) (PANELS.includes(name) ? panels : fields).add(name);
   }
   return { panels, fields, errors };
+}
+
+// How many seeds "Run N seeds" trains (the `seeds` attribute), and the env
+// steps each trains: each returns {value} or {error} naming what it reads.
+export const MAX_SEEDS = 16;
+export const SEED_BUDGET = { min: 1000, max: 10_000_000, initial: 50_000 };
+
+export function parseSeedCount(text) {
+  return wholeNumber(text, 1, MAX_SEEDS, 'seeds: expected how many seeds to run');
+}
+
+export function parseSeedBudget(text) {
+  return wholeNumber(text, SEED_BUDGET.min, SEED_BUDGET.max, 'env steps per seed: expected how many each seed trains');
+}
+
+function wholeNumber(text, min, max, what) {
+  const trimmed = String(text).trim().replaceAll(',', '');
+  const value = /^\d+$/.test(trimmed) ? Number(trimmed) : NaN;
+  if (value >= min && value <= max) return { value };
+  return { error: `${what}, a whole number from ${min.toLocaleString('en-US')} to ${max.toLocaleString('en-US')}, got "${text}"` };
 }

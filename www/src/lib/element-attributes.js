@@ -3,7 +3,7 @@
 // does: the package's type declarations document them from this table, and
 // the course snippets in the READMEs are checked against it.
 
-import { CHARTS, PANELS, CONTROLS } from './attributes.js';
+import { CHARTS, PANELS, CONTROLS, MAX_SEEDS } from './attributes.js';
 import { SPEEDS } from './protocol.js';
 
 // values: the words accepted (a comma list of them where `list`), or null for
@@ -17,5 +17,6 @@ export const ELEMENT_ATTRIBUTES = [
   { name: 'charts', values: CHARTS, list: true, doc: 'Comma list of the views to show (default: all).' },
   { name: 'hide', values: null, list: true, doc: `Comma list of config fields or panels to leave out; panels: ${PANELS.join(', ')}.` },
   { name: 'compare', values: null, doc: 'A3C workers of a second run trained beside this one at equal env steps (absent or 0: none).' },
+  { name: 'seeds', values: null, doc: `How many seeds "Run N seeds" trains, the seed and the ones after it, each in a worker of its own: 1 (default) to ${MAX_SEEDS}.` },
   { name: 'sync-hash', flag: true, doc: 'Present: keep the run\'s settings in the page\'s URL hash and start from it.' },
 ];

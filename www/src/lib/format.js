@@ -16,3 +16,8 @@ export function fixed(v, digits) {
   const text = v.toFixed(digits);
   return Number(text) === 0 ? (0).toFixed(digits) : text;
 }
+
+// A whole number with thousands separators: 45384 → "45,384".
+export function thousands(v) {
+  return Math.round(v).toLocaleString('en-US');
+}

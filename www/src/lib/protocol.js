@@ -27,6 +27,7 @@ export const REQUESTS = [
   'debugMemory', //  → {wasmBytes}: the size of the trainer's wasm memory (make soak watches it)
   'lastUpdate', //   → the trainer's lastUpdate(): the last update's batch and losses, or null
   'stateMap', //     {plane, fixed, size} → the trainer's stateMap(): V(s) and π(right|s) over a grid of states
+  'train', //        env steps → {latest: metricsArray(), steps, rewards: Float64Array}: updates towards that many in all, undrawn (one of several seeds' runs)
 ];
 // A run, as reset and importRun answer: {config, names, metrics, compare:
 // {config, names, metrics} | null}, where metrics is a Float64Array in the
@@ -44,7 +45,7 @@ export const NOTICES = [
 ];
 
 export const PUSHES = [
-  'loaded', //  {fields, presets: {name: config}, notes, presetsVersion}, presets in menu order
+  'loaded', //  {fields, presets: {name: config}, notes, presetsVersion, solve: solveTest()}, presets in menu order
   'batch', //   everything new since the last pull (lib/batch.js), at most one per pull
   'running', // {running}
   'policy', //  {mode, greedy, ended}: policy mode changed or one of its episodes ended

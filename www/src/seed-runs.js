@@ -1,0 +1,76 @@
+// Several seeds of the current settings (seed, seed + 1, …), each trained
+// to the same env-step budget in a worker of its own, at most as many at a
+// time as the machine has cores, apart from the element's own run. Each
+// worker is the page's usual one (worker.js through client.js), asked only
+// to reset and train; this gathers what they answer.
+
+import { WorkerClient } from './client.js';
+import { SeedCurve } from './lib/seed-stats.js';
+import { metricsObject } from './lib/metrics.js';
+
+export class SeedRuns {
+  // config: valid settings, whose seed is the first; count: how many seeds;
+  // budget: env steps per seed; solve: the trainer's solveTest();
+  // onChange(): something new to draw.
+  constructor({ config, count, budget, solve, onChange }) {
+    this.budget = budget;
+    this.solve = solve;
+    this.onChange = onChange;
+    this.config = config;
+    // One per seed, in seed order: {seed, metrics, curve}.
+    this.runs = Array.from({ length: count }, (_, i) => ({ seed: config.seed + i, metrics: null, curve: new SeedCurve(solve) }));
+    this.clients = new Set();
+    this.stopped = null;
+    this.done = false;
+  }
+
+  // Resolves once every seed has trained its budget; rejects with the first
+  // failure (a refused config, a crashed worker) or stop()'s reason.
+  async start(parallel) {
+    let next = 0;
+    const lane = async () => {
+      while (next < this.runs.length && this.stopped === null) await this.train(this.runs[next++]);
+    };
+    try {
+      await Promise.all(Array.from({ length: Math.min(parallel, this.runs.length) }, lane));
+    } catch (error) {
+      this.stop(error.message);
+      throw error;
+    }
+    if (this.stopped !== null) throw new Error(this.stopped);
+    this.done = true;
+    this.onChange();
+  }
+
+  stop(why) {
+    this.stopped ??= why;
+    for (const client of this.clients) client.stop(why);
+    this.clients.clear();
+  }
+
+  async train(run) {
+    let failure = null;
+    const client = new WorkerClient((message) => {
+      if (message.type === 'error') failure ??= message.message;
+    });
+    this.clients.add(client);
+    client.start();
+    try {
+      const { names } = await client.request('reset', { config: { ...this.config, seed: run.seed }, compare: null });
+      const stepAt = names.indexOf('global_step');
+      let step = 0;
+      while (step < this.budget) {
+        const { latest, steps, rewards } = await client.request('train', this.budget);
+        step = latest[stepAt];
+        run.metrics = metricsObject(names, latest);
+        run.curve.add(steps, rewards, step);
+        this.onChange();
+      }
+    } catch (error) {
+      throw new Error(`seed ${run.seed}: ${failure ?? error.message}`);
+    } finally {
+      client.stop(`seed ${run.seed} has trained its ${this.budget} env steps`);
+      this.clients.delete(client);
+    }
+  }
+}

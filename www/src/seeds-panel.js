@@ -1,0 +1,133 @@
+// The element's "Seeds" panel: how many seeds and how many env steps each,
+// the "Run N seeds" button, the bands chart (render/bands.js) and the solve
+// summary under it. The runs themselves are seed-runs.js's.
+
+import { SeedRuns } from './seed-runs.js';
+import { drawBands } from './render/bands.js';
+import { setText } from './render/text.js';
+import { bands, solveSummary } from './lib/seed-stats.js';
+import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './lib/attributes.js';
+import { thousands } from './lib/format.js';
+
+export class SeedsPanel {
+  // host: {settings(): Promise of valid settings or null, solve(): the
+  // trainer's solveTest() or null before it has loaded, colors(), parallel(),
+  // beforeRun() (the element's own run pauses), emitError(message),
+  // onCount() (the count changed: the link keeps it)}.
+  constructor(ui, host) {
+    this.ui = ui;
+    this.host = host;
+    this.count = 1;
+    this.runs = null;
+    this.drawn = { bandPoints: 0, seedLines: 0 };
+    this.frame = 0;
+    ui.seedsBudget.value = String(SEED_BUDGET.initial);
+    ui.seedsCount.addEventListener('change', () => this.setCount(ui.seedsCount.value));
+    ui.seedsRun.addEventListener('click', () => (this.running ? this.stop('stopped') : this.run().catch(() => {})));
+    new ResizeObserver(() => this.redraw()).observe(ui.seedsCanvas);
+    this.showCount();
+  }
+
+  get running() {
+    return this.runs !== null && !this.runs.done && this.runs.stopped === null;
+  }
+
+  // `seeds` (the attribute, a link's key or the field) as text; null: 1.
+  // A wrong one is shown and reported, and the count stays.
+  setCount(text) {
+    const parsed = text === null ? { value: 1 } : parseSeedCount(text);
+    if (parsed.error) {
+      setText(this.ui.seedsErr, parsed.error);
+      this.host.emitError(parsed.error);
+      return;
+    }
+    setText(this.ui.seedsErr, '');
+    this.count = parsed.value;
+    this.showCount();
+    this.host.onCount();
+  }
+
+  showCount() {
+    this.ui.seedsCount.value = String(this.count);
+    setText(this.ui.seedsRun, this.running ? 'Stop seeds' : `Run ${this.count} seed${this.count === 1 ? '' : 's'}`);
+  }
+
+  // Trains the seeds of the current settings to `steps` env steps each (the
+  // budget field's when absent). Resolves to seedRuns once all have; rejects,
+  // saying why, if the settings or the budget are wrong or a seed fails.
+  async run({ steps } = {}) {
+    const budget = steps === undefined ? parseSeedBudget(this.ui.seedsBudget.value) : parseSeedBudget(String(steps));
+    const solve = this.host.solve();
+    const settings = await this.host.settings();
+    const why = budget.error
+      ?? (solve === null ? 'seeds: the trainer has not loaded yet' : null)
+      ?? (settings === null ? 'seeds: the settings are not valid; correct them first' : null);
+    if (why) {
+      setText(this.ui.seedsErr, why);
+      this.host.emitError(why);
+      throw new Error(why);
+    }
+    setText(this.ui.seedsErr, '');
+    this.ui.seedsBudget.value = String(budget.value);
+    this.stop('a new run of seeds started');
+    this.host.beforeRun();
+    const runs = new SeedRuns({ config: settings, count: this.count, budget: budget.value, solve, onChange: () => this.redraw() });
+    this.runs = runs;
+    this.showCount();
+    try {
+      await runs.start(this.host.parallel());
+    } catch (error) {
+      if (this.runs === runs && runs.stopped !== 'stopped') {
+        setText(this.ui.seedsErr, error.message);
+        this.host.emitError(error.message);
+      }
+      throw error;
+    } finally {
+      if (this.runs === runs) this.showCount();
+      this.redraw();
+    }
+    return this.seedRuns;
+  }
+
+  stop(why) {
+    this.runs?.stop(why);
+    this.showCount();
+  }
+
+  // [{seed, metrics}], in seed order, or null before any run of seeds.
+  get seedRuns() {
+    return this.runs && this.runs.runs.map(({ seed, metrics }) => ({ seed, metrics }));
+  }
+
+  // At most one drawing per animation frame, however many seeds report.
+  redraw() {
+    if (this.frame) return;
+    this.frame = requestAnimationFrame(() => {
+      this.frame = 0;
+      this.draw();
+    });
+  }
+
+  draw() {
+    const { runs, ui } = this;
+    if (!runs) return;
+    const curves = runs.runs.map((r) => r.curve);
+    const rows = bands(curves, runs.budget);
+    setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds`);
+    this.drawn = drawBands(ui.seedsCanvas, { rows, curves, budget: runs.budget, reward: runs.solve.reward }, this.host.colors());
+    setText(ui.seedsSummary, summaryText(solveSummary(curves, runs.solve.reward), runs, curves));
+  }
+
+  get debugState() {
+    return { count: this.count, running: this.running, done: this.runs?.done ?? false, ...this.drawn, summary: this.ui.seedsSummary.textContent };
+  }
+}
+
+function summaryText({ seeds, solved, median, min, max }, { budget, solve, done }, curves) {
+  const trained = Math.min(...curves.map((c) => c.step));
+  const so = done ? '' : ` (so far: every seed has trained at least ${thousands(trained)})`;
+  const rule = `a ${solve.window}-episode mean of ${solve.reward}`;
+  if (solved === 0) return `No seed of ${seeds} reached ${rule} within ${thousands(budget)} env steps${so}.`;
+  const mid = median === null ? `the median seed did not reach it within ${thousands(budget)}` : `median ${thousands(median)} env steps to reach it`;
+  return `${solved} of ${seeds} seeds reached ${rule}; ${mid}; the solved ones took ${thousands(min)} to ${thousands(max)} env steps${so}.`;
+}
