@@ -161,7 +161,7 @@ export const TEMPLATE = `
       </div>
       <canvas class="bands" data-ref="seedsCanvas" role="img" aria-label="The median, interquartile and min–max bands of the seeds' mean reward against env steps, each seed a thin line"></canvas>
       <p class="hint" data-ref="seedsSummary" aria-live="polite"></p>
-      <p class="hint">One seed's curve proves little: the same settings on the next seeds may solve twice as fast or not at all. Each seed trains in a worker of its own, from the seed above on; the dark band holds the middle half of the seeds, the light one all of them.</p>
+      ${explainHtml('seeds')}
     </div>
     <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div>${explainHtml('losses')}</div>
     <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div>${explainHtml('entropy')}</div>

@@ -14,6 +14,11 @@ export const EXPLAIN = {
     'the mean of the last 100 episodes; 475 counts as solved. Healthy: the mean climbs and stays near 500. ' +
     'A mean that flattens far below while the entropy falls is entropy collapse; a slow creep is a critic too slow to give useful advantages; ' +
     'a climb to 500 and then a sudden crash is the coupling instability.',
+  seeds:
+    "One seed's curve proves little: the same settings on the next seeds may solve twice as fast, or not at all. " +
+    'Run N seeds trains the settings above on seed, seed + 1, …, each in a worker of its own, and draws the mean of each ' +
+    "seed's last 20 episodes against env steps (thin lines), the median over seeds (the thick line), the middle half of the seeds " +
+    '(the dark band) and all of them (the light band). Healthy: a narrow band that reaches 475; a wide one says the result hangs on luck.',
   losses:
     'policy_loss L_π = −mean(log π(a_t|s_t)·Â_t) over the batch (left axis) and value_loss L_V = mean((R_t − V(s_t))²) ' +
     '(right axis), two of the three terms of L = L_π + c1·L_V − c2·H. With normalised advantages L_π stays near 0 and says little on its own; ' +

@@ -49,7 +49,7 @@ const shownText = (page) => page.evaluate(() => [...document.querySelector('a2c-
 
 test('every "What am I seeing?" disclosure, every panel and every setting\'s doc opens by keyboard', TIMEOUT, async () => {
   const { page, problems } = await open();
-  const panels = ['cartpole', 'reward', 'losses', 'entropy', 'grad_norm', 'sps', 'compare', 'scatter', 'diagnostics', 'maps', 'update'];
+  const panels = ['cartpole', 'reward', 'seeds', 'losses', 'entropy', 'grad_norm', 'sps', 'compare', 'scatter', 'diagnostics', 'maps', 'update'];
   // The collapsible panels first, so the disclosures inside them can be reached.
   for (const selector of ['details[data-panel="update"]', 'details.settings', 'details.differences']) {
     const details = shadow(page, selector);
