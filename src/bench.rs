@@ -219,6 +219,17 @@ impl Episodes {
     }
 }
 
+/// The median of the steps to solve, with a run that never solved counting
+/// as later than any that did; none when the median itself is unsolved (or
+/// there are no runs).
+pub fn median_solve(solved_at: impl IntoIterator<Item = Option<u64>>) -> Option<f64> {
+    let mut at: Vec<u64> = solved_at.into_iter().map(|s| s.unwrap_or(u64::MAX)).collect();
+    at.sort_unstable();
+    let n = at.len();
+    let (lo, hi) = (*at.get(n.saturating_sub(1) / 2)?, at[n / 2]);
+    (hi != u64::MAX).then(|| (lo as f64 + hi as f64) / 2.0)
+}
+
 /// A whole number with thousands separators: `45,384`.
 pub fn thousands(x: f64) -> String {
     let digits = format!("{:.0}", x.round());

@@ -18,3 +18,5 @@ pub mod a2c;
 pub mod wasm;
 // What the benchmark binaries share.
 pub mod bench;
+// Several seeds of one setting for the command line (`a2c --seeds`).
+pub mod seeds;

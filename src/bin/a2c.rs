@@ -1,29 +1,33 @@
 //! Native command line: `a2c --preset seed --seed 42 --total-timesteps 500000`.
 //!
 //! Every config key is a flag of the same name (`--n_steps 5`, `--gae_lambda 0.9`);
-//! the run's own flags are `--total-timesteps`, `--log-interval` and `--csv FILE`.
+//! the run's own flags are `--total-timesteps`, `--log-interval` and `--csv FILE`;
+//! `--seeds 0-9` (seeds and ranges) trains those seeds in parallel and prints their summary.
 use a2c_playground::a2c::config::{flag_value, Config};
 use a2c_playground::a2c::csv;
 use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::trainer::Trainer;
-use a2c_playground::bench::main_with;
+use a2c_playground::bench::{main_with, parse_seeds};
+use a2c_playground::seeds;
 use serde_json::{Map, Value};
 use std::io::Write;
 use std::process::ExitCode;
 
 const USAGE: &str = "usage: a2c [--preset fast|seed|sb3] [--<config key> VALUE ...] \
-[--total-timesteps N] [--log-interval UPDATES] [--csv FILE]";
+[--total-timesteps N] [--log-interval UPDATES] [--csv FILE] [--seeds 0-4,7]";
 
 struct Run {
     config: Config,
     total_timesteps: u64,
     log_interval: u64,
     csv: Option<String>,
+    /// `--seeds`: these seeds of the config keys given, rather than one run.
+    seeds: Option<(Vec<u64>, Map<String, Value>)>,
 }
 
 fn parse_args(args: &[String]) -> Result<Run, String> {
     let mut keys = Map::new();
-    let (mut total_timesteps, mut log_interval, mut csv) = (500_000u64, 10u64, None);
+    let (mut total_timesteps, mut log_interval, mut csv, mut seeds) = (500_000u64, 10u64, None, None);
     let mut i = 0;
     while i < args.len() {
         let arg = &args[i];
@@ -46,14 +50,16 @@ fn parse_args(args: &[String]) -> Result<Run, String> {
             "total-timesteps" => total_timesteps = whole(&value)?,
             "log-interval" => log_interval = whole(&value)?.max(1),
             "csv" => csv = Some(value),
+            "seeds" => seeds = Some(parse_seeds(&value)?),
             _ => {
                 keys.insert(name, flag_value(&value));
             }
         }
         i += 1;
     }
-    let config = Config::from_json_value(&Value::Object(keys)).map_err(|e| e.to_string())?;
-    Ok(Run { config, total_timesteps, log_interval, csv })
+    let config = Config::from_json_value(&Value::Object(keys.clone())).map_err(|e| e.to_string())?;
+    let seeds = seeds.map(|s| (s, keys));
+    Ok(Run { config, total_timesteps, log_interval, csv, seeds })
 }
 
 /// The tutorial's log line.
@@ -71,6 +77,10 @@ fn log_line(m: &Metrics) -> String {
 }
 
 fn run(run: Run) -> Result<(), String> {
+    if let Some((list, keys)) = &run.seeds {
+        println!("{}", seeds::run(keys, list.clone(), run.total_timesteps, run.csv.as_deref())?);
+        return Ok(());
+    }
     let mut csv_file = match &run.csv {
         Some(path) => {
             let mut f = std::fs::File::create(path).map_err(|e| format!("--csv {path}: {e}"))?;

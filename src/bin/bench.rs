@@ -10,7 +10,7 @@
 use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::trainer::Trainer;
 use a2c_playground::bench::{
-    main_with, number_flag, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW,
+    main_with, median_solve, number_flag, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW,
 };
 use serde_json::{Map, Value};
 use std::process::{Command, ExitCode};
@@ -241,16 +241,6 @@ fn learn(config: Config, steps: u64) -> Result<Learning, String> {
     Ok(Learning { solved_at: episodes.solved_at(), final_mean: trainer.metrics().mean_reward })
 }
 
-/// The median of the steps to solve, with a run that never solved counting
-/// as later than any that did; none when the median itself is unsolved.
-fn median_solve(runs: &[Learning]) -> Option<f64> {
-    let mut at: Vec<u64> = runs.iter().map(|r| r.solved_at.unwrap_or(u64::MAX)).collect();
-    at.sort_unstable();
-    let n = at.len();
-    let (lo, hi) = (at[(n - 1) / 2], at[n / 2]);
-    (hi != u64::MAX).then(|| (lo as f64 + hi as f64) / 2.0)
-}
-
 fn learning_section(args: &Args) -> Result<String, String> {
     let started = Instant::now();
     let results = args.runs.run_all(|_, config| learn(config, args.steps))?;
@@ -278,7 +268,7 @@ fn learning_section(args: &Args) -> Result<String, String> {
         thousands(args.steps as f64)
     );
     for (preset, runs) in args.runs.presets.iter().zip(&results) {
-        let median = median_solve(runs).map_or(format!("not by {}", thousands(args.steps as f64)), thousands);
+        let median = median_solve(runs.iter().map(|r| r.solved_at)).map_or(format!("not by {}", thousands(args.steps as f64)), thousands);
         let by = runs.iter().filter(|r| r.solved_at.is_some_and(|n| n <= SOLVE_BY)).count();
         let stayed = runs.iter().filter(|r| r.final_mean.is_some_and(|m| m >= SOLVE_REWARD)).count();
         s += &format!("| {preset} | {median} | {by}/{n} | {stayed}/{n} |\n");
