@@ -2,24 +2,27 @@
 //!
 //! Every config key is a flag of the same name (`--n_steps 5`, `--gae_lambda=0.9`),
 //! listed by `--help` from the field table; the run's own flags are in [`RUN_FLAGS`].
+//! `--seeds 0-9` (seeds and ranges) trains those seeds in parallel and prints their summary.
 use a2c_playground::a2c::config::{fields, flag_value, preset_names, Config, Kind, PRESET_KEY};
 use a2c_playground::a2c::csv;
 use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::trainer::Trainer;
-use a2c_playground::bench::{main_with, number_flag, read_flags, thousands};
+use a2c_playground::bench::{main_with, number_flag, parse_seeds, read_flags, thousands};
+use a2c_playground::seeds;
 use serde_json::{Map, Value};
 use std::io::{IsTerminal, Write};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 const USAGE: &str = "usage: a2c [--preset NAME] [--<config key> VALUE ...] [--total-timesteps N]
-           [--log-interval UPDATES] [--csv FILE] [--quiet | --progress]  (--help lists every flag)";
+           [--log-interval UPDATES] [--csv FILE] [--seeds 0-4,7] [--quiet | --progress]  (--help lists every flag)";
 
 /// The run's own flags: the flag and its value, what it does, its default.
 const RUN_FLAGS: &[(&str, &str, &str)] = &[
     ("total-timesteps N", "Train until at least N env steps.", "500000"),
     ("log-interval UPDATES", "Print the log line every UPDATES updates.", "10"),
-    ("csv FILE", "Write every update's metrics to FILE as CSV (the columns of metricNames()).", "none"),
+    ("csv FILE", "Write every update's metrics to FILE as CSV (the columns of metricNames()); with --seeds, a seed column first and one row per seed per update.", "none"),
+    ("seeds LIST", "Train these seeds (e.g. 0-9 or 0-4,7) in parallel threads, one per core, and print how many solved (a 20-episode mean of 475) and the median env steps to solve.", "one run at --seed"),
     ("quiet", "No progress line.", ""),
     ("progress", "The progress line even when standard error is not a terminal (a log file, a pipe).", ""),
     ("help", "This list.", ""),
@@ -106,6 +109,8 @@ struct Run {
     log_interval: u64,
     csv: Option<String>,
     progress: Show,
+    /// `--seeds`: these seeds of the config keys given, rather than one run.
+    seeds: Option<(Vec<u64>, Map<String, Value>)>,
 }
 
 fn parse_args(args: &[String]) -> Result<Run, String> {
@@ -116,6 +121,7 @@ fn parse_args(args: &[String]) -> Result<Run, String> {
         log_interval: 10,
         csv: None,
         progress: Show::OnTerminal,
+        seeds: None,
     };
     read_flags(args, USAGE, &["quiet", "progress"], |flag, value| {
         let value = value.unwrap_or_default();
@@ -124,6 +130,7 @@ fn parse_args(args: &[String]) -> Result<Run, String> {
             "total-timesteps" => run.total_timesteps = whole(value)?,
             "log-interval" => run.log_interval = whole(value)?.max(1),
             "csv" => run.csv = Some(value.to_string()),
+            "seeds" => run.seeds = Some((parse_seeds(value)?, Map::new())),
             "quiet" | "progress" if !value.is_empty() => return Err(format!("--{flag} takes no value")),
             "quiet" => run.progress = Show::Never,
             "progress" => run.progress = Show::Always,
@@ -131,7 +138,10 @@ fn parse_args(args: &[String]) -> Result<Run, String> {
         }
         Ok(())
     })?;
-    run.config = Config::from_json_value(&Value::Object(keys)).map_err(|e| e.to_string())?;
+    run.config = Config::from_json_value(&Value::Object(keys.clone())).map_err(|e| e.to_string())?;
+    if let Some((_, seed_keys)) = &mut run.seeds {
+        *seed_keys = keys;
+    }
     Ok(run)
 }
 
@@ -211,6 +221,10 @@ fn clock(seconds: f64) -> String {
 }
 
 fn run(run: Run) -> Result<(), String> {
+    if let Some((list, keys)) = &run.seeds {
+        println!("{}", seeds::run(keys, list.clone(), run.total_timesteps, run.csv.as_deref())?);
+        return Ok(());
+    }
     let mut csv_file = match &run.csv {
         Some(path) => {
             let mut f = std::fs::File::create(path).map_err(|e| format!("--csv {path}: {e}"))?;
