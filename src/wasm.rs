@@ -173,6 +173,16 @@ fn set(obj: &Object, key: &str, value: &JsValue) {
     Reflect::set(obj, &JsValue::from_str(key), value).expect("setting a key on a fresh object");
 }
 
+/// `obj[key] = value` for a key a user chose: defined, not assigned, since
+/// assigning `"__proto__"` would set the prototype and lose the value.
+fn define(obj: &Object, key: &str, value: &JsValue) {
+    let descriptor = Object::new();
+    for (name, v) in [("value", value), ("enumerable", &JsValue::TRUE), ("writable", &JsValue::TRUE), ("configurable", &JsValue::TRUE)] {
+        set(&descriptor, name, v);
+    }
+    Object::define_property(obj, &JsValue::from_str(key), &descriptor);
+}
+
 fn forward_object(probs: &[f32], values: &[f32]) -> JsValue {
     let obj = Object::new();
     set(&obj, "probs", &Float32Array::from(probs).into());
@@ -550,7 +560,7 @@ pub fn check_config(obj: JsValue) -> JsValue {
     };
     let errors = Object::new();
     for (field, message) in &checked.errors {
-        set(&errors, field, &JsValue::from_str(message));
+        define(&errors, field, &JsValue::from_str(message));
     }
     let obj = Object::new();
     set(&obj, "config", &checked.config.map_or(JsValue::NULL, |c| from_json(&c.to_json_value())));

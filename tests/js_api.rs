@@ -163,6 +163,10 @@ fn config_values_json_cannot_hold_are_refused_under_their_key() {
     let given = validate_config(with("lr", &JsValue::UNDEFINED)).unwrap();
     assert_eq!(js_sys::JSON::stringify(&given).unwrap(), js_sys::JSON::stringify(&defaults).unwrap());
     assert_js_error(validate_config(obj(r#"{"__proto__": 1}"#)), r#"unknown config key "__proto__""#);
+    // checkConfig's error for it is a key of its own, not the errors' prototype.
+    let errors = get(&check_config(obj(r#"{"__proto__": 1}"#)), "errors");
+    let message = Object::get_own_property_descriptor(errors.unchecked_ref::<Object>(), &"__proto__".into());
+    assert!(get(&message, "value").as_string().unwrap().contains("unknown config key"));
     // Whole numbers stay whole in messages; nesting is bounded.
     assert_js_error(validate_config(obj(r#"{"n_envs": 300}"#)), "got 300");
     let cyclic = Object::new();

@@ -117,11 +117,12 @@ fn settings_input(g: &mut Gen, f: &Fixtures, names: &[&str]) -> (Value, Vec<Stri
         0 => Map::new(),
         _ => full.iter().filter(|(k, _)| names.contains(&k.as_str())).map(|(k, v)| (k.clone(), v.clone())).collect(),
     };
+    let mut changed = Vec::new();
     if names.contains(&PRESET_KEY) && g.chance(0.3) {
         let preset = *g.pick(a2c_playground::a2c::config::preset_names());
         obj.insert(PRESET_KEY.into(), preset.into());
+        changed.push(PRESET_KEY.to_string());
     }
-    let mut changed = Vec::new();
     for _ in 0..1 + g.below(3) {
         let key = match g.below(4) {
             0 if !obj.is_empty() => {

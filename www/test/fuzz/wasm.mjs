@@ -67,8 +67,11 @@ function settingsInput(g, names, bases) {
   const full = g.pick(bases);
   const input = {};
   if (g.below(4) > 0) for (const k of names) if (k in full) setOwn(input, k, full[k]);
-  if (names.includes('preset') && g.chance(0.3)) input.preset = g.pick(presetNames());
   const changed = [];
+  if (names.includes('preset') && g.chance(0.3)) {
+    input.preset = g.pick(presetNames());
+    changed.push('preset');
+  }
   for (let i = 1 + g.below(3); i > 0; i--) {
     const keys = Object.keys(input);
     let key;
@@ -182,7 +185,7 @@ function weightsInput(g, valid) {
   let w = JSON.parse(valid);
   for (let i = 1 + g.below(2); i > 0; i--) {
     if (g.chance(0.05)) w = g.value(2);
-    if (typeof w !== 'object' || w === null || Array.isArray(w)) break;
+    if (typeof w !== 'object' || w === null || Array.isArray(w) || ArrayBuffer.isView(w)) break;
     const names = Object.keys(w);
     if (names.length === 0) break;
     const name = g.pick(names);
@@ -251,7 +254,8 @@ function unchangedOnRejection(t, call, names) {
 
 function trainerWeights(g) {
   return withTrainer(g, (t, run) => {
-    const r = unchangedOnRejection(t, () => t.loadWeights(weightsInput(g, run.weights)), ['weights']);
+    const input = weightsInput(g, run.weights);
+    const r = unchangedOnRejection(t, () => t.loadWeights(input), ['weights']);
     if (r.rejected) return r.rejected;
     const u = attempt(() => t.update());
     if (u.error) rejectedNaming(u.error, ['diverged']);
