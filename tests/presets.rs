@@ -21,7 +21,7 @@ fn every_preset_parses_validates_and_has_a_note() {
         let note = preset_notes(name).unwrap_or_else(|| panic!("{name} has no note"));
         assert!(!note.title.is_empty() && !note.summary.is_empty(), "{name}: empty note");
         if let Some(lesson) = note.lesson {
-            for text in [lesson.symptom, lesson.cause, lesson.remedy] {
+            for text in [lesson.symptom, lesson.cause, lesson.remedy, lesson.remedy_shows] {
                 assert!(text.len() > 40, "{name}: a lesson text this short explains nothing: {text:?}");
             }
             assert!([lesson.failure_preset, lesson.remedy_preset].contains(&name), "{name}: its lesson is another pair's");
@@ -71,7 +71,7 @@ fn presets_fingerprint() -> u64 {
 fn preset_values_change_only_with_the_presets_version() {
     assert_eq!(
         (PRESETS_VERSION, presets_fingerprint()),
-        (1, 0x4daa_7966_cc7a_b401),
+        (2, 0x72b9_9e25_326b_b82d),
         "a preset's values changed: bump PRESETS_VERSION (old run links made from preset diffs then say they cannot replay) and update this constant"
     );
 }
@@ -132,4 +132,17 @@ fn a_slow_critic_explains_little_of_the_returns_and_the_remedy_most() {
     assert!(slow < 0.2, "critic-too-slow: explained variance {slow}");
     let fixed = explained_variance_40k_to_50k("critic-too-slow-fixed");
     assert!(fixed > 0.5, "critic-too-slow-fixed: explained variance {fixed}");
+}
+
+/// What a student reads: no repository paths, and the mean the page plots.
+#[test]
+fn notes_name_no_repository_paths_and_speak_of_the_100_episode_mean() {
+    for &name in preset_names() {
+        let note = preset_notes(name).unwrap();
+        let lesson = note.lesson.map_or(vec![], |l| vec![l.symptom, l.cause, l.remedy, l.remedy_shows]);
+        for text in [note.title, note.summary].into_iter().chain(lesson) {
+            assert!(![".md", "bench/", "src/"].iter().any(|p| text.contains(p)), "{name}: a repository path in {text:?}");
+            assert!(!text.contains("20-episode"), "{name}: the page plots the 100-episode mean: {text:?}");
+        }
+    }
 }

@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { normalizeNote } from '../src/lib/notes.js';
 
 test("a nested lesson: only the failure preset offers its remedy", () => {
-  const lesson = { symptom: 's', cause: 'c', remedy: 'r', failure_preset: 'critic-too-slow', remedy_preset: 'critic-too-slow-fixed' };
+  const lesson = { symptom: 's', cause: 'c', remedy: 'r', remedy_shows: 'shows', failure_preset: 'critic-too-slow', remedy_preset: 'critic-too-slow-fixed' };
   const failure = normalizeNote({ name: 'critic-too-slow', title: 'Critic too slow', summary: 'sum', lesson });
   assert.equal(failure.remedy_preset, 'critic-too-slow-fixed');
   assert.equal(failure.symptom, 's');
@@ -11,6 +11,7 @@ test("a nested lesson: only the failure preset offers its remedy", () => {
   const remedy = normalizeNote({ name: 'critic-too-slow-fixed', title: 'Remedied', summary: 'sum', lesson });
   assert.equal(remedy.remedy_preset, null);
   assert.equal(remedy.cause, 'c');
+  assert.equal(remedy.symptom, 'shows', "the remedy's note says what the remedy shows");
 });
 
 test('a general preset has a title and maybe a summary, no failure text', () => {

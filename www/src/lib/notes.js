@@ -1,7 +1,7 @@
 // What the page says about a preset, from the trainer's presetNotes(): each
 // preset's {name, title, summary, lesson}, where lesson is null or the
-// failure mode it shows or cures ({symptom, cause, remedy, failure_preset,
-// remedy_preset}, shared by the failure preset and its remedy). The page
+// failure mode it shows or cures ({symptom, cause, remedy, remedy_shows,
+// failure_preset, remedy_preset}, shared by the failure preset and its remedy). The page
 // gets one flat shape: {name, title, summary, symptom, cause, remedy,
 // remedy_preset}, where remedy_preset is only set on the preset that shows
 // the failure, since the remedy's own note has nothing further to apply.
@@ -12,7 +12,8 @@ export function normalizeNote({ name, title, summary, lesson }) {
     name,
     title: text(title) ?? name,
     summary: text(summary),
-    symptom: text(lesson?.symptom),
+    // Under "What you see": the failure's symptom, or what its remedy shows instead.
+    symptom: text(lesson?.remedy_preset === name ? lesson.remedy_shows : lesson?.symptom),
     cause: text(lesson?.cause),
     remedy: text(lesson?.remedy),
     remedy_preset: lesson?.failure_preset === name ? text(lesson.remedy_preset) : null,

@@ -33,6 +33,8 @@ pub struct Lesson {
     pub cause: &'static str,
     /// What the remedy preset changes, and why that helps.
     pub remedy: &'static str,
+    /// What the remedy preset shows instead of the symptom.
+    pub remedy_shows: &'static str,
     /// The preset that shows the failure.
     pub failure_preset: &'static str,
     /// The preset the page's "apply the remedy" button switches to.
@@ -79,7 +81,7 @@ pub fn preset_notes(name: &str) -> Option<&'static PresetNote> {
 
 /// Every preset for the page, in [`preset_names`] order: its `name`, `title`,
 /// `summary`, `lesson` (null, or `symptom`, `cause`, `remedy`,
-/// `failure_preset` and `remedy_preset`) and its full `config`.
+/// `remedy_shows`, `failure_preset` and `remedy_preset`) and its full `config`.
 pub fn presets_json() -> Result<Value> {
     let describe = |p: &Preset| -> Result<Value> {
         let note =

@@ -9,7 +9,10 @@ use crate::nn::{Activation, Architecture};
 /// bump this, and links carrying an older version then say they cannot
 /// replay instead of running something else. Adding a preset, or changing
 /// its text, needs no bump.
-pub const PRESETS_VERSION: u32 = 1;
+///
+/// 2: `critic-too-slow`'s critic learns at 1e-6 (it was 1e-5, at which some
+/// seeds learned well enough to pass a 100-episode mean of 200).
+pub const PRESETS_VERSION: u32 = 2;
 
 const fn preset(
     name: &'static str,
@@ -83,7 +86,7 @@ const FAST: Preset = preset(
     "fast",
     "Fast",
     "Stable-Baselines3's A2C retuned with our learning benchmark to solve CartPole in the fewest steps \
-     (bench/fast_search.md).",
+     (searched over seeds 0–29).",
     None,
     || Config {
         n_envs: 12,
@@ -130,6 +133,9 @@ const ENTROPY_COLLAPSE_LESSON: Lesson = Lesson {
     remedy: "Same learning rate, plus an entropy schedule: the coefficient starts at 0.5, strong enough to hold the \
         entropy up while the policy is still learning, and falls linearly to 0 over 200,000 steps, so that the policy can \
         become nearly deterministic once it is good.",
+    remedy_shows: "The entropy stays well above 0.2 while the reward climbs, and the 100-episode mean passes 400 \
+        after about 80,000 to 115,000 steps; only then, as the coefficient keeps falling, does the policy become nearly \
+        deterministic.",
     failure_preset: "entropy-collapse",
     remedy_preset: "entropy-collapse-fixed",
 };
@@ -162,13 +168,15 @@ const ENTROPY_COLLAPSE_FIXED: Preset = preset(
 const CRITIC_TOO_SLOW_LESSON: Lesson = Lesson {
     symptom: "The explained variance stays near 0 and the value loss does not come down: V(s) says nothing about \
         the returns that follow, and the reward creeps up far more slowly than with a working critic.",
-    cause: "The critic learns at 1e-5, thirty times slower than the actor, with one step per update, so V stays near \
+    cause: "The critic learns at 1e-6, three hundred times slower than the actor, with one step per update, so V stays near \
         its starting value of about 0. The returns are built from the critic too (GAE adds V of the state where the \
         rollout stops), so with V near 0 they count only the 8 rewards inside the rollout: the actor learns with an \
         8-step horizon and a baseline that removes none of the variance.",
     remedy: "The tutorial's first two strategies: the critic learns at 1e-3, about three times the actor's 3e-4, \
         and takes five steps on each batch before the actor's one. V then tracks the returns (explained variance above \
         0.8 between 40,000 and 50,000 steps), and bootstrapping from it carries reward from beyond the rollout.",
+    remedy_shows: "The explained variance rises above 0.8 by 40,000 to 50,000 steps and the value loss follows the \
+        returns: V(s) predicts what follows, and the reward climbs to the 500-step limit.",
     failure_preset: "critic-too-slow",
     remedy_preset: "critic-too-slow-fixed",
 };
@@ -176,10 +184,10 @@ const CRITIC_TOO_SLOW_LESSON: Lesson = Lesson {
 const CRITIC_TOO_SLOW: Preset = preset(
     "critic-too-slow",
     "Critic too slow",
-    "The critic learns at 1e-5: watch the explained variance stay near 0 and the reward creep.",
+    "The critic learns at 1e-6: watch the explained variance stay near 0 and the reward creep.",
     Some(&CRITIC_TOO_SLOW_LESSON),
     || Config {
-        critic_lr: Some(1e-5),
+        critic_lr: Some(1e-6),
         critic_updates: 1,
         ..CRITIC_TOO_SLOW_FIXED.config()
     },
@@ -203,9 +211,9 @@ const CRITIC_TOO_SLOW_FIXED: Preset = preset(
 );
 
 const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
-    symptom: "The reward climbs fast and holds the 500-step limit, then crashes: the 20-episode mean falls from \
-        above 400 to below 150 and takes tens of thousands of steps to come back. At the crash the value loss and the \
-        gradient norm jump by orders of magnitude.",
+    symptom: "The reward climbs fast and holds the 500-step limit, then crashes: episodes fall back from 500 steps \
+        to below 150, the 100-episode mean drops with them, and it takes tens of thousands of steps to come back. At the \
+        crash the value loss and the gradient norm jump by orders of magnitude.",
     cause: "Actor and critic are two heads on one trunk of 128 ReLU units, trained at lr 3e-3 (ten times the \
         tutorial's) without gradient clipping. While every episode lasts 500 steps, V learns to predict about the same \
         for every state. The first episode that fails again brings value errors in the thousands; the gradient of that \
@@ -214,6 +222,8 @@ const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
     remedy: "Separate actor and critic networks of the same size, so no weight receives both gradients; the gradient \
         norm clipped at 0.5, so no single update moves far; and lr 1e-4. A separate critic at 1e-4 learns too slowly to \
         be a useful baseline (see \"Critic too slow\"), so the critic gets 1e-3 and five steps per update.",
+    remedy_shows: "The reward climbs to the 500-step limit and stays there: no crash within 300,000 steps, and the \
+        gradient norm, clipped at 0.5, stays small.",
     failure_preset: "coupling-instability",
     remedy_preset: "coupling-instability-fixed",
 };
