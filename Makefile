@@ -83,9 +83,21 @@ dist: npm-packages
 	$(HEADER) "Building the static site into www/dist/"
 	npm --prefix www run build
 
+# The JAX peer the throughput is compared with: a script kept beside the
+# checkout, not part of it (src/bin/bench/jax.rs says more). The bench installs
+# JAX into a virtual environment of its own when the script is there; without
+# the script it says so and leaves the JAX columns out.
+export JAX_PEER ?= ../shared/peers/jax_a2c_speed.py
+JAX_VENV := target/jax-venv
+export JAX_PYTHON ?= $(JAX_VENV)/bin/python
+
 bench:
 	$(HEADER) "Benchmarks: cargo run --release --bin bench"
 	@$(ENSURE) wasm
+	@if [ ! -f "$(JAX_PEER)" ]; then echo "  no JAX peer at $(JAX_PEER) (set JAX_PEER): the JAX columns stay empty"; \
+	elif ! "$(JAX_PYTHON)" -c 'import jax, gymnax, optax' 2>/dev/null; then \
+	  echo "  installing JAX, gymnax and optax from PyPI into $(JAX_VENV)/"; \
+	  python3 -m venv $(JAX_VENV) && $(JAX_VENV)/bin/pip install --quiet jax gymnax optax; fi
 	@# The wasm half runs in Node from its own build (bench/wasm_throughput.mjs reads it).
 	@# A part alone: make bench BENCH_ARGS="--learning --presets fast --seeds 0-4" (see src/bin/bench.rs).
 	wasm-pack build --release --target nodejs --out-dir target/pkg-node

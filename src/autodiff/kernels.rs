@@ -83,11 +83,10 @@ macro_rules! widest {
     };
 }
 
-/// `out[r, c] = finish(out[r, c], Σ_s a[r, s] · b[s·ss + c·sc], r)` for `a`
-/// of shape `m × s_len` and `out` of shape `m × n_cols`; the strides let `b`
-/// be read as itself or transposed. The sum over `s` runs in ascending order
-/// from zero; `finish` stores it, adds it to what is there, or adds a bias
-/// and applies an activation.
+/// `out[r, c] = finish(out[r, c], Σ_s a[r, s] · b[s·ss + c·sc])` for `a` of
+/// shape `m × s_len` and `out` of shape `m × n_cols`; the strides let `b` be
+/// read as itself or transposed. The sum over `s` runs in ascending order
+/// from zero; `finish` stores it or adds it to what is there.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn axpy_gemm<const MR: usize>(
@@ -99,14 +98,12 @@ fn axpy_gemm<const MR: usize>(
     sc: usize,
     out: &mut [f32],
     n_cols: usize,
-    finish: impl Fn(f32, f32, usize) -> f32 + Copy,
+    finish: impl Fn(f32, f32) -> f32 + Copy,
 ) {
     assert_eq!(a.len(), m * s_len);
     assert_eq!(out.len(), m * n_cols);
     if m * s_len * n_cols == 0 {
-        for (i, o) in out.iter_mut().enumerate() {
-            *o = finish(*o, 0.0, i % m.max(1));
-        }
+        out.iter_mut().for_each(|o| *o = finish(*o, 0.0));
         return;
     }
     assert!((s_len - 1) * ss + (n_cols - 1) * sc < b.len(), "axpy_gemm: b is too short");
@@ -134,7 +131,7 @@ fn rows<const MR: usize, const NC: usize>(
     sc: usize,
     out: &mut [f32],
     c0: usize,
-    finish: impl Fn(f32, f32, usize) -> f32 + Copy,
+    finish: impl Fn(f32, f32) -> f32 + Copy,
 ) {
     let mut r0 = 0;
     while r0 + MR <= m {
@@ -164,7 +161,7 @@ fn block<const MRB: usize, const NC: usize>(
     out: &mut [f32],
     r0: usize,
     c0: usize,
-    finish: impl Fn(f32, f32, usize) -> f32 + Copy,
+    finish: impl Fn(f32, f32) -> f32 + Copy,
 ) {
     debug_assert!(r0 + MRB <= m && c0 + NC <= out.len() / m);
     let mut acc = [[0.0f32; MRB]; NC];
@@ -183,7 +180,7 @@ fn block<const MRB: usize, const NC: usize>(
     for (c, acc_c) in acc.iter().enumerate() {
         let col = &mut out[(c0 + c) * m + r0..(c0 + c) * m + r0 + MRB];
         for r in 0..MRB {
-            col[r] = finish(col[r], acc_c[r], r0 + r);
+            col[r] = finish(col[r], acc_c[r]);
         }
     }
 }
@@ -191,7 +188,7 @@ fn block<const MRB: usize, const NC: usize>(
 #[inline(always)]
 fn matmul_generic<const MR: usize>(a: &[f32], m: usize, k: usize, b: &[f32], n: usize, out: &mut [f32]) {
     assert_eq!(b.len(), k * n);
-    axpy_gemm::<MR>(a, m, k, b, 1, k, out, n, |_, sum, _| sum);
+    axpy_gemm::<MR>(a, m, k, b, 1, k, out, n, |_, sum| sum);
 }
 
 widest! {
@@ -213,7 +210,7 @@ fn dense_generic<const MR: usize>(
 ) {
     assert_eq!(x.len(), k * n);
     assert_eq!(bias.len(), m);
-    axpy_gemm::<MR>(w, m, k, x, 1, k, out, n, |_, sum, _| sum);
+    axpy_gemm::<MR>(w, m, k, x, 1, k, out, n, |_, sum| sum);
     // A second pass over the output, still in L1 cache, vectorises the
     // activation whole; one loop per activation, so none tests which it is per element.
     let columns = out.chunks_exact_mut(m);
@@ -250,7 +247,7 @@ widest! {
 #[inline(always)]
 fn add_a_bt_generic<const MR: usize>(a: &[f32], m: usize, n: usize, b: &[f32], k: usize, out: &mut [f32]) {
     assert_eq!(b.len(), k * n);
-    axpy_gemm::<MR>(a, m, n, b, k, 1, out, k, |old, sum, _| old + sum);
+    axpy_gemm::<MR>(a, m, n, b, k, 1, out, k, |old, sum| old + sum);
 }
 
 widest! {
@@ -279,7 +276,7 @@ fn add_at_b_generic<const MR: usize>(
         }
     }
     assert_eq!(b.len(), m * n);
-    axpy_gemm::<MR>(scratch, k, m, b, 1, m, out, n, |old, sum, _| old + sum);
+    axpy_gemm::<MR>(scratch, k, m, b, 1, m, out, n, |old, sum| old + sum);
 }
 
 widest! {

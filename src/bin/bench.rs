@@ -2,13 +2,19 @@
 //!
 //! `bench [--throughput] [--learning] [--presets fast,sb3,seed] [--seeds 0-9]
 //! [--steps 200000] [--seconds 3] [--runs 3] [--threads 2] [--no-wasm]
-//! [--out bench/results.md] [--<config key> VALUE ...]`
+//! [--no-jax] [--no-scaling] [--out bench/results.md] [--<config key> VALUE ...]`
 //!
-//! With neither `--throughput` nor `--learning` it runs both. A config key
-//! flag overrides that key in every preset benchmarked, which is how the
-//! `fast` preset was searched for; results written with overrides say so.
+//! With neither `--throughput` nor `--learning` it runs both. The throughput
+//! part also runs the JAX peer (see `jax.rs`) on the `sb3` configuration and
+//! a scaling table over hidden widths and numbers of envs, ours beside JAX.
+//! A config key flag overrides that key in every preset benchmarked, which is
+//! how the `fast` preset was searched for; results written with overrides say so.
+#[path = "bench/jax.rs"]
+mod jax;
+
 use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::trainer::Trainer;
+use a2c_playground::nn::ActorCritic;
 use a2c_playground::bench::{
     main_with, number_flag, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW,
 };
@@ -22,7 +28,15 @@ const SOLVE_BY: u64 = 150_000;
 const WARMUP_SECONDS: f64 = 0.5;
 
 const USAGE: &str = "usage: bench [--throughput] [--learning] [--presets fast,sb3,seed] [--seeds 0-9] \
-[--steps 200000] [--seconds 3] [--runs 3] [--threads 2] [--no-wasm] [--out FILE] [--<config key> VALUE ...]";
+[--steps 200000] [--seconds 3] [--runs 3] [--threads 2] [--no-wasm] [--no-jax] [--no-scaling] [--out FILE] \
+[--<config key> VALUE ...]";
+
+/// The configuration the JAX peer implements: separate tanh networks, RMSprop, clipping.
+const PEER_PRESET: &str = "sb3";
+/// The scaling table's rows: the peer's preset with (hidden_dim, n_envs) changed.
+const SCALING: [(usize, usize); 6] = [(64, 8), (128, 8), (256, 8), (512, 8), (64, 32), (64, 128)];
+/// Seconds of each timed run in the scaling table, one run per row and platform.
+const SCALING_SECONDS: f64 = 2.0;
 
 struct Args {
     throughput: bool,
@@ -34,6 +48,8 @@ struct Args {
     /// Timed runs of each preset for the throughput's median.
     timed_runs: usize,
     wasm: bool,
+    jax: bool,
+    scaling: bool,
 }
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
@@ -51,12 +67,16 @@ fn parse_args(args: &[String]) -> Result<Args, String> {
         seconds: 3.0,
         timed_runs: 3,
         wasm: true,
+        jax: true,
+        scaling: true,
     };
-    read_flags(args, USAGE, &["throughput", "learning", "no-wasm"], |flag, value| {
+    read_flags(args, USAGE, &["throughput", "learning", "no-wasm", "no-jax", "no-scaling"], |flag, value| {
         match (flag, value) {
             ("throughput", None) => a.throughput = true,
             ("learning", None) => a.learning = true,
             ("no-wasm", None) => a.wasm = false,
+            ("no-jax", None) => a.jax = false,
+            ("no-scaling", None) => a.scaling = false,
             ("steps", Some(v)) => a.steps = number_flag(flag, v, "a whole number", |_| true)?,
             ("seconds", Some(v)) => a.seconds = number_flag(flag, v, "a number > 0", |&s| s > 0.0)?,
             ("runs", Some(v)) => a.timed_runs = number_flag(flag, v, "a whole number ≥ 1", |&n| n > 0)?,
@@ -125,13 +145,13 @@ fn median_run(mut runs: Vec<Timing>) -> Timing {
 
 /// Runs bench/wasm_throughput.mjs on the Node build in target/pkg-node; its
 /// stdout is a JSON object of preset name → list of runs.
-fn time_wasm(args: &Args) -> Result<Map<String, Value>, String> {
+fn time_wasm(presets: &[String], overrides: &Map<String, Value>, seconds: f64, runs: usize) -> Result<Map<String, Value>, String> {
     let output = Command::new("node")
         .arg("bench/wasm_throughput.mjs")
-        .args(["--presets", &args.runs.presets.join(",")])
-        .args(["--seconds", &args.seconds.to_string(), "--runs", &args.timed_runs.to_string()])
+        .args(["--presets", &presets.join(",")])
+        .args(["--seconds", &seconds.to_string(), "--runs", &runs.to_string()])
         .args(["--warmup", &WARMUP_SECONDS.to_string()])
-        .args(["--overrides", &Value::Object(args.runs.overrides.clone()).to_string()])
+        .args(["--overrides", &Value::Object(overrides.clone()).to_string()])
         .stderr(std::process::Stdio::inherit())
         .output()
         .map_err(|e| format!("could not run node: {e}"))?;
@@ -160,8 +180,8 @@ fn wasm_runs(results: &Map<String, Value>, preset: &str) -> Option<Vec<Timing>> 
 /// The throughput the playground aims for, in steps per second: (wasm, native).
 fn throughput_targets(preset: &str) -> Option<(f64, f64)> {
     match preset {
-        "sb3" => Some((100_000.0, 120_000.0)),
-        "seed" => Some((12_000.0, 15_000.0)),
+        "sb3" => Some((150_000.0, 120_000.0)),
+        "seed" => Some((27_000.0, 48_000.0)),
         _ => None,
     }
 }
@@ -176,7 +196,11 @@ fn throughput_section(args: &Args) -> Result<String, String> {
         eprintln!("native {preset}: {:.0} steps/s", median_run(runs.clone()).steps_per_second());
         native.push(median_run(runs));
     }
-    let wasm = if args.wasm { time_wasm(args) } else { Err("skipped (--no-wasm)".into()) };
+    let wasm = if args.wasm {
+        time_wasm(&args.runs.presets, &args.runs.overrides, args.seconds, args.timed_runs)
+    } else {
+        Err("skipped (--no-wasm)".into())
+    };
     let mut s = format!(
         "## Throughput\n\nEnv steps per second of full training (rollout + update), {} of ≥ {} s \
          after a {WARMUP_SECONDS} s warm-up, one thread. User CPU is the process's user time per step, which \
@@ -218,6 +242,114 @@ fn throughput_section(args: &Args) -> Result<String, String> {
     }
     s += "\nFor scale, on this machine: Stable-Baselines3 2.9 (PyTorch, one thread) runs the `sb3` configuration at \
           about 8,500 steps/s, and the tutorial's loop in PyTorch about 9,500 steps/s at 256 hidden units.\n";
+    let peer = if args.jax { jax::Peer::find() } else { Err("skipped (--no-jax)".into()) };
+    if let Some(i) = args.runs.presets.iter().position(|p| p == PEER_PRESET) {
+        let wasm_run = wasm.as_ref().ok().and_then(|w| wasm_runs(w, PEER_PRESET)).map(median_run);
+        s += &against_jax(&peer, &args.runs.config(PEER_PRESET, 0)?, native[i], wasm_run);
+    }
+    if args.scaling {
+        s += &scaling_section(args, &peer)?;
+    }
+    Ok(s)
+}
+
+/// Env steps the JAX peer times on its own configuration.
+const JAX_STEPS: u64 = 200_000;
+
+/// The JAX peer on its configuration, beside our medians of the same run.
+fn against_jax(peer: &Result<jax::Peer, String>, config: &Config, native: Timing, wasm: Option<Timing>) -> String {
+    let h = config.network.hidden_dim;
+    let mut s = format!(
+        "\n### Against JAX\n\nThe `{PEER_PRESET}` configuration (separate {h}×{h} tanh networks, {} envs × {} steps, \
+         RMSprop, gradient clipping) written in JAX and gymnax, the whole update jitted and scanned by XLA, on one CPU \
+         thread, run in the same benchmark after ours; ours are the medians above.\n\n",
+        config.n_envs, config.n_steps
+    );
+    let jax = peer
+        .as_ref()
+        .map_err(String::clone)
+        .and_then(|p| p.run(config.n_envs, config.n_steps, h, JAX_STEPS));
+    let jax = match jax {
+        Ok(m) => m,
+        Err(e) => return s + &format!("JAX: {e}; not compared.\n"),
+    };
+    eprintln!("jax {PEER_PRESET}: {:.0} steps/s", jax.steps_per_second);
+    s += "| | env steps/s | vs JAX | target |\n|---|---:|---:|---:|\n";
+    s += &format!("| JAX {}, jit + `lax.scan`, one thread | {} | 1 | |\n", jax.version, thousands(jax.steps_per_second));
+    for (name, timing, target) in [("ours, native", Some(native), 1.0), ("ours, wasm (Node)", wasm, 0.42)] {
+        s += &match timing {
+            Some(t) => {
+                let ratio = t.steps_per_second() / jax.steps_per_second;
+                let verdict = if ratio >= target { "met" } else { "missed" };
+                format!("| {name} | {} | {ratio:.2}× | ≥ {target:.2}× {verdict} |\n", thousands(t.steps_per_second()))
+            }
+            None => format!("| {name} | not run | | ≥ {target:.2}× |\n"),
+        };
+    }
+    s
+}
+
+/// FLOPs of the matmuls per env step: every weight's multiply and add in the
+/// acting forward pass, the update's forward pass and the update's two
+/// backward products (the weight's and the input's gradient), so 8 per
+/// weight. Biases, activations, the loss, the optimiser and the env are left out.
+fn flops_per_env_step(config: &Config) -> Result<f64, String> {
+    let net = ActorCritic::new(config.network.shape(), 0).map_err(|e| e.to_string())?;
+    let p = &net.params;
+    let weights: usize = p.ids().filter(|&id| p.name(id).ends_with(".weight")).map(|id| p.value(id).len()).sum();
+    Ok(8.0 * weights as f64)
+}
+
+/// Throughput and GFLOP/s as the work per step grows, ours beside JAX.
+fn scaling_section(args: &Args, peer: &Result<jax::Peer, String>) -> Result<String, String> {
+    let mut s = format!(
+        "\n### Scaling\n\nThe `{PEER_PRESET}` configuration with the hidden width (of both layers of both networks) \
+         or the number of envs changed; steps/s of one run of ≥ {SCALING_SECONDS} s per platform (wall clock), and \
+         the GFLOP/s they mean, counting the matmuls only (8 FLOP per weight per env step: acting forward pass, \
+         update forward pass, two backward products).\n\n"
+    );
+    if let Err(e) = peer {
+        s += &format!("JAX: {e}; its columns are empty.\n\n");
+    }
+    s += "| hidden | envs | kFLOP/step | native steps/s | GFLOP/s | wasm steps/s | GFLOP/s | JAX steps/s | GFLOP/s | native vs JAX |\n";
+    s += "|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+    for (hidden, n_envs) in SCALING {
+        let mut overrides = args.runs.overrides.clone();
+        overrides.insert("hidden_dim".into(), hidden.into());
+        overrides.insert("n_envs".into(), n_envs.into());
+        let runs = Runs { presets: vec![PEER_PRESET.into()], seeds: vec![0], threads: 1, out: None, overrides };
+        let config = runs.config(PEER_PRESET, 0)?;
+        let flops = flops_per_env_step(&config)?;
+        let native = time_native(config.clone(), SCALING_SECONDS)?.steps_per_second();
+        let wasm = if args.wasm {
+            let w = time_wasm(&runs.presets, &runs.overrides, SCALING_SECONDS, 1)?;
+            wasm_runs(&w, PEER_PRESET).map(median_run).map(|t| t.steps_per_second())
+        } else {
+            None
+        };
+        // As many steps as ours took, so both runs last about as long, and
+        // at least 50 updates.
+        let jax_steps = ((native * SCALING_SECONDS) as u64).max((50 * n_envs * config.n_steps) as u64);
+        let jax = peer.as_ref().ok().and_then(|p| {
+            p.run(n_envs, config.n_steps, hidden, jax_steps)
+                .map_err(|e| eprintln!("jax: {e}"))
+                .ok()
+        });
+        let jax = jax.map(|m| m.steps_per_second);
+        let cells = |v: Option<f64>| match v {
+            Some(v) => format!("{} | {:.1}", thousands(v), v * flops / 1e9),
+            None => "– | –".to_string(),
+        };
+        let ratio = jax.map_or("–".to_string(), |j| format!("{:.2}×", native / j));
+        eprintln!("scaling {hidden} wide, {n_envs} envs: native {native:.0}, wasm {wasm:?}, jax {jax:?} steps/s");
+        s += &format!(
+            "| {hidden} | {n_envs} | {:.0} | {} | {} | {} | {ratio} |\n",
+            flops / 1e3,
+            cells(Some(native)),
+            cells(wasm),
+            cells(jax)
+        );
+    }
     Ok(s)
 }
 
