@@ -15,7 +15,8 @@ use std::process::ExitCode;
 use std::time::{Duration, Instant};
 
 const USAGE: &str = "usage: a2c [--preset NAME] [--<config key> VALUE ...] [--total-timesteps N]
-           [--log-interval UPDATES] [--csv FILE] [--seeds 0-4,7] [--quiet | --progress]  (--help lists every flag)";
+           [--log-interval UPDATES] [--csv FILE] [--seeds 0-4,7] [--quiet | --progress]
+           (--help lists every flag)";
 
 /// The run's own flags: the flag and its value, what it does, its default.
 const RUN_FLAGS: &[(&str, &str, &str)] = &[
