@@ -169,7 +169,9 @@ async function form(g) {
   const { errors } = await state.settled();
   for (const name of Object.keys(syntaxErrors)) if (errors[name] !== syntaxErrors[name]) throw new Broken(`the syntax error of ${name} is lost`);
   if (state.invalid !== (Object.keys(errors).length > 0) || (state.invalid && state.config !== null)) throw new Broken('an invalid form has a config');
-  if (state.invalid && !state.status(null).startsWith('Fix')) throw new Broken('an invalid form does not say so');
+  // An unknown preset is said in its own words; any other wrong field asks to fix the highlighted ones.
+  const said = state.status(null);
+  if (state.invalid && !(said.startsWith('Fix') || (errors.preset && said === errors.preset))) throw new Broken('an invalid form does not say so');
   return state.invalid ? 'rejected' : 'accepted';
 }
 
