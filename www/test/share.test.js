@@ -38,5 +38,8 @@ test('an older link with only the changed fields replays only on the presets it 
   const pairs = decodePairs('#preset=seed&seed=3&lr=0.001');
   assert.equal(staleLink(pairs, FIELDS, DIFF_LINKS_PRESETS_VERSION), null);
   assert.deepEqual(configFromPairs(pairs, FIELDS), { preset: 'seed', seed: 3, lr: 0.001 });
-  assert.match(staleLink(pairs, FIELDS, 2), /made when the presets had other values \(version 1; now 2\).*cannot replay its run exactly/);
+  assert.equal(staleLink(pairs, FIELDS, 2), null, 'seed has kept its version-1 values');
+  const changed = decodePairs('#preset=critic-too-slow&seed=3');
+  assert.equal(staleLink(changed, FIELDS, DIFF_LINKS_PRESETS_VERSION), null);
+  assert.match(staleLink(changed, FIELDS, 2), /made when the presets had other values \(version 1; now 2\).*cannot replay its run exactly/);
 });

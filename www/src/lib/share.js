@@ -12,6 +12,12 @@
 // only what differed from their preset.
 export const DIFF_LINKS_PRESETS_VERSION = 1;
 
+// The presets whose values have changed since then (the trainer's
+// presets_version history: 2 gave critic-too-slow's critic 1e-6 instead of
+// 1e-5). A link naming only what differed from any other preset, or naming
+// no preset at all (it then means fast, unchanged), still replays exactly.
+export const CHANGED_SINCE_DIFF_LINKS = ['critic-too-slow'];
+
 // config: the run's full config; preset: its preset's name; fields:
 // configFields(). extra: further pairs (e.g. compare) appended as given.
 export function encodeRun(config, preset, fields, extra = {}) {
@@ -39,5 +45,7 @@ export function decodePairs(text) {
 export function staleLink(pairs, fields, presetsVersion) {
   const named = new Set(pairs.map(([name]) => name));
   if (fields.every((f) => named.has(f.name)) || presetsVersion === DIFF_LINKS_PRESETS_VERSION) return null;
+  const preset = pairs.find(([name]) => name === 'preset')?.[1];
+  if (!CHANGED_SINCE_DIFF_LINKS.includes(preset)) return null;
   return `This link was made when the presets had other values (version ${DIFF_LINKS_PRESETS_VERSION}; now ${presetsVersion}) and names only the settings that differed from its preset, so it cannot replay its run exactly. Its settings are in the form on today's presets; nothing was started.`;
 }

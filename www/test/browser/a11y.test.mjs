@@ -154,6 +154,8 @@ test('the figure from the keyboard alone: train, watch and poke, play yourself; 
 
     // Each chart has a one-line summary of its latest values and a table of them.
     const reward = page.locator('a2c-playground [data-panel="reward"]');
+    // The summary follows the chart, which redraws a few times a second.
+    await reward.locator('.chart-text p', { hasText: /^Episode reward at / }).waitFor({ timeout: 20_000 });
     assert.match(await reward.locator('.chart-text p').textContent(), /^Episode reward at [\d.k]+ env steps: episode [\d.]+, 100-episode mean [\d.]+ \(\d+ points\)\.$/);
     await reward.locator('.table-toggle').click();
     const cells = await reward.locator('table.values tbody tr').first().locator('td').allTextContents();
