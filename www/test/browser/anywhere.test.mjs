@@ -4,35 +4,19 @@
 // they cannot work (opaque origin, file://) saying what to do instead; a
 // chart library that fails or a locale Intl rejects; a worker that dies.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { serve, DIST } from './serve.mjs';
-import { launch, openPage, stateOf, until } from './browser.mjs';
+import { openPage, stateOf, until } from './browser.mjs';
+import { siteAndBrowser, collectErrors } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 90_000 };
 const SINGLE = 'a2c-playground.html';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-// Collects a2c-error details in window.a2cErrors.
-function collectErrors() {
-  window.a2cErrors = [];
-  document.addEventListener('a2c-error', (e) => window.a2cErrors.push(e.detail));
-}
+const site = siteAndBrowser();
 
 const loaded = (target, selector = 'a2c-playground') => target.waitForFunction((sel) => document.querySelector(sel)?.debugState.loaded, selector, { timeout: 30_000 });
 
@@ -44,8 +28,8 @@ async function stepN(target, n) {
 }
 
 // A host page at the server's origin (the test server by default) holding one sandboxed iframe.
-async function hostPage(src, at = server) {
-  const page = await browser.context.newPage();
+async function hostPage(src, at = site.server) {
+  const page = await site.browser.context.newPage();
   const host = `${at.url}__host.html`;
   await page.route(host, (route) => route.fulfill({
     contentType: 'text/html',
@@ -57,12 +41,12 @@ async function hostPage(src, at = server) {
 }
 
 test('the single file works from disk with the network off, with the same URL parameters as embed.html', TIMEOUT, async () => {
-  const page = await browser.context.newPage();
+  const page = await site.browser.context.newPage();
   const requests = [];
   page.on('request', (req) => requests.push(req.url()));
   const problems = [];
   page.on('pageerror', (err) => problems.push(err.message));
-  await browser.context.setOffline(true);
+  await site.browser.context.setOffline(true);
   try {
     await page.goto(`${pathToFileURL(`${DIST}${SINGLE}`).href}?preset=fast&seed=4&charts=reward,cartpole`);
     await loaded(page);
@@ -76,7 +60,7 @@ test('the single file works from disk with the network off, with the same URL pa
     await mkdir(RESULTS, { recursive: true });
     await page.screenshot({ path: `${RESULTS}single-file.png`, fullPage: true });
   } finally {
-    await browser.context.setOffline(false);
+    await site.browser.context.setOffline(false);
     await page.close();
   }
 });
@@ -96,7 +80,7 @@ test('embed.html in a sandboxed iframe, and index.html from disk, say to use the
   const shown = await frame.waitForFunction(() => document.querySelector('.a2c-origin-problem')?.textContent, null, { timeout: 20_000 });
   assert.match(await shown.jsonValue(), /opaque origin.*allow-same-origin.*a2c-playground\.html/s);
   await page.close();
-  const disk = await browser.context.newPage();
+  const disk = await site.browser.context.newPage();
   await disk.goto(pathToFileURL(`${DIST}index.html`).href);
   const line = await disk.waitForFunction(() => document.querySelector('.a2c-origin-problem')?.textContent, null, { timeout: 20_000 });
   assert.match(await line.jsonValue(), /file:\/\/.*a2c-playground\.html/s);
@@ -118,11 +102,11 @@ test('where the element itself loads in an opaque origin, it says so and points 
 });
 
 test('under a locale Intl rejects (navigator.language "C") the charts still draw', TIMEOUT, async () => {
-  const page = await browser.context.newPage();
+  const page = await site.browser.context.newPage();
   await page.addInitScript(() => Object.defineProperty(Navigator.prototype, 'language', { get: () => 'C' }));
   const problems = [];
   page.on('pageerror', (err) => problems.push(err.message));
-  await page.goto(server.url);
+  await page.goto(site.server.url);
   await loaded(page);
   assert.equal(await page.evaluate(() => navigator.language), 'C');
   await stepN(page, 5);
@@ -132,9 +116,9 @@ test('under a locale Intl rejects (navigator.language "C") the charts still draw
 });
 
 test('a chart library that fails to load costs the charts only: one line each, and training goes on', TIMEOUT, async () => {
-  const page = await browser.context.newPage();
+  const page = await site.browser.context.newPage();
   await page.route('**/assets/charts-*.js', (route) => route.fulfill({ contentType: 'text/javascript', body: "throw new RangeError('invalid language tag: C');" }));
-  await page.goto(server.url);
+  await page.goto(site.server.url);
   await loaded(page);
   await page.evaluate(() => document.querySelector('a2c-playground').play());
   const state = await until(page, (s) => s.episodes >= 5 && s.cartpole, 30_000, 'expected training and the cart to go on');
@@ -149,7 +133,7 @@ test('a chart library that fails to load costs the charts only: one line each, a
 });
 
 test('a worker that dies: the figure says so and offers Restart, fires a2c-error, and the other figure carries on', TIMEOUT, async () => {
-  const { page } = await openPage(browser.context, `${server.url}embed.html?preset=fast&seed=1&controls=minimal&charts=reward`, { init: collectErrors });
+  const { page } = await openPage(site.browser.context, `${site.server.url}embed.html?preset=fast&seed=1&controls=minimal&charts=reward`, { init: collectErrors });
   await loaded(page);
   await page.evaluate(() => {
     const other = document.createElement('a2c-playground');

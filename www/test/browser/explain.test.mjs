@@ -4,13 +4,13 @@
 // misspelled preset says so once, and the A3C comparison with Reset and the
 // remedy behave on every preset.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
-import { serve } from './serve.mjs';
 import { launch, openPage, stateOf, until } from './browser.mjs';
+import { siteAndBrowser, collectErrors } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 120_000 };
@@ -19,25 +19,9 @@ const TIMEOUT = { timeout: 120_000 };
 const pkg = await import('../../pkg/a2c_playground.js');
 pkg.initSync({ module: readFileSync(new URL('../../pkg/a2c_playground_bg.wasm', import.meta.url)) });
 
-let server;
-let browser;
+const site = siteAndBrowser({ width: 1280, height: 1000 });
 
-before(async () => {
-  server = await serve();
-  browser = await launch({ width: 1280, height: 1000 });
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-function collectErrors() {
-  window.a2cErrors = [];
-  document.addEventListener('a2c-error', (e) => window.a2cErrors.push(e.detail));
-}
-
-async function open(url = server.url, context = browser.context) {
+async function open(url = site.server.url, context = site.browser.context) {
   const opened = await openPage(context, url, { init: collectErrors });
   await opened.page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.loaded, null, { timeout: 20_000 });
   return opened;
@@ -99,7 +83,7 @@ test('the playground page starts at ×5, with max one click away; the element al
   assert.equal(await shadow(page, 'select[data-ref="speed"]').inputValue(), 'max');
   assert.ok(await shadow(page, 'button[data-ref="speedMax"]').isHidden(), 'at max, the button goes');
   await page.close();
-  const embedded = await open(`${server.url}embed.html`);
+  const embedded = await open(`${site.server.url}embed.html`);
   assert.equal(await shadow(embedded.page, 'select[data-ref="speed"]').inputValue(), 'max');
   await embedded.page.close();
 });
@@ -112,7 +96,7 @@ function readBack(text, like) {
 test("the lesson's captions quote their figures' presets", TIMEOUT, async () => {
   const tall = await launch({ width: 1280, height: 6000 });
   try {
-    const { page, problems } = await openPage(tall.context, `${server.url}examples/lesson.html`);
+    const { page, problems } = await openPage(tall.context, `${site.server.url}examples/lesson.html`);
     await page.waitForFunction(() => [...document.querySelectorAll('a2c-playground')].every((el) => el.config), null, { timeout: 30_000 });
     const figures = await page.evaluate(() => [...document.querySelectorAll('figure')].map((f) => {
       const el = f.querySelector('a2c-playground');
@@ -146,9 +130,9 @@ test("the lesson's captions quote their figures' presets", TIMEOUT, async () => 
 
 test('a misspelled preset says so once, where the author looks, and keeps the form', TIMEOUT, async () => {
   const cases = [
-    { url: `${server.url}embed.html?preset=entropy_collapse&seed=1`, name: 'entropy_collapse' },
-    { url: `${server.url}embed.html?preset=nosuch`, name: 'nosuch' },
-    { url: `${server.url}#preset=nosuch`, name: 'nosuch' },
+    { url: `${site.server.url}embed.html?preset=entropy_collapse&seed=1`, name: 'entropy_collapse' },
+    { url: `${site.server.url}embed.html?preset=nosuch`, name: 'nosuch' },
+    { url: `${site.server.url}#preset=nosuch`, name: 'nosuch' },
   ];
   for (const { url, name } of cases) {
     const { page, problems } = await open(url);

@@ -3,33 +3,22 @@
 // lastUpdate(), the value and policy maps redraw while training, and a
 // solved agent's scatter has completed returns.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
-import { serve } from './serve.mjs';
 import { launch, openPage, stateOf, until } from './browser.mjs';
 import { lossNumber } from '../../src/render/update-table.js';
+import { siteAndBrowser } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 120_000 };
 // The table prints 3 decimals (render/update-table.js DIGITS).
 const PRINTED = 0.0005 + 1e-6;
 
-let server;
-let browser;
+const site = siteAndBrowser({ width: 1280, height: 1400 });
 
-before(async () => {
-  server = await serve();
-  browser = await launch({ width: 1280, height: 1400 });
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-async function open(url = server.url, context = browser.context) {
+async function open(url = site.server.url, context = site.browser.context) {
   const opened = await openPage(context, url);
   await opened.page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.config, null, { timeout: 20_000 });
   return opened;
@@ -121,7 +110,7 @@ test("the update table shows lastUpdate()'s numbers, and Step shows exactly one 
 });
 
 test('with several critic steps, the loss line lists each one and Step says how many gradient steps it takes', TIMEOUT, async () => {
-  const { page, problems } = await open(`${server.url}#preset=critic-too-slow-fixed`);
+  const { page, problems } = await open(`${site.server.url}#preset=critic-too-slow-fixed`);
   await until(page, (s) => s.config.critic_updates > 1, 10_000, 'expected critic-too-slow-fixed');
   await openUpdatePanel(page);
   await shadow(page, 'button[data-ref="step"]').click();
@@ -184,7 +173,7 @@ test("a solved agent's scatter has completed returns, marked apart; screenshots"
   // A phone, in the dark: nothing wider than the screen; the table scrolls in its panel.
   const phone = await launch({ width: 390, height: 844, colorScheme: 'dark' });
   try {
-    const { page: small } = await open(server.url, phone.context);
+    const { page: small } = await open(site.server.url, phone.context);
     await shadow(small, 'details[data-panel="update"] > summary').click();
     await shadow(small, 'button[data-ref="step"]').click();
     await small.waitForFunction(() => document.querySelector('a2c-playground').shadowRoot.querySelectorAll('table.update tbody tr').length > 0, null, { timeout: 10_000 });

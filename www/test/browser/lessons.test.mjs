@@ -2,28 +2,17 @@
 // and playing with the policy, in headless Chromium against the built site
 // (www/dist).
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { serve } from './serve.mjs';
-import { launch, openPage, stateOf, until } from './browser.mjs';
+import { openPage, stateOf, until } from './browser.mjs';
+import { siteAndBrowser } from './site.mjs';
 
 const TIMEOUT = { timeout: 90_000 };
 
-let server;
-let browser;
-
-before(async () => {
-  server = await serve();
-  browser = await launch({ width: 1280, height: 2400 });
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
+const site = siteAndBrowser({ width: 1280, height: 2400 });
 
 async function open() {
-  const opened = await openPage(browser.context, server.url);
+  const opened = await openPage(site.browser.context, site.server.url);
   await opened.page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.config, null, { timeout: 20_000 });
   return opened;
 }

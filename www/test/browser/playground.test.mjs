@@ -1,29 +1,19 @@
 // The playground in headless Chromium, against the built site (www/dist).
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { serve } from './serve.mjs';
 import { launch, openPage, stateOf, until, afterFrames } from './browser.mjs';
+import { siteAndBrowser } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 90_000 };
 
-let server;
-let browser;
+const site = siteAndBrowser();
 
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-async function open(url = server.url, context = browser.context) {
+async function open(url = site.server.url, context = site.browser.context) {
   const opened = await openPage(context, url);
   await opened.page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.loaded, null, { timeout: 20_000 });
   return opened;
@@ -243,7 +233,7 @@ test('keyboard: Tab reaches Train and Space starts training', TIMEOUT, async () 
 test('phone width: panels stack without sideways scrolling; dark scheme applies', TIMEOUT, async () => {
   const phone = await launch({ width: 390, height: 844, colorScheme: 'dark' });
   try {
-    const { page, problems } = await open(server.url, phone.context);
+    const { page, problems } = await open(site.server.url, phone.context);
     const layout = await page.evaluate(() => ({
       scroll: document.documentElement.scrollWidth,
       width: innerWidth,
@@ -260,13 +250,13 @@ test('phone width: panels stack without sideways scrolling; dark scheme applies'
 });
 
 test('a wasm load failure is shown in words and fires a2c-error', TIMEOUT, async () => {
-  const page = await browser.context.newPage();
+  const page = await site.browser.context.newPage();
   await page.route('**/*.wasm', (route) => route.fulfill({ status: 404, body: 'gone' }));
   await page.addInitScript(() => {
     window.a2cErrors = [];
     document.addEventListener('a2c-error', (e) => window.a2cErrors.push(e.detail));
   });
-  await page.goto(server.url);
+  await page.goto(site.server.url);
   await page.waitForFunction(() => window.a2cErrors.length > 0, null, { timeout: 20_000 });
   const shown = await page.locator('a2c-playground .error').textContent();
   assert.match(shown, /could not be loaded/);

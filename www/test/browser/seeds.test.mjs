@@ -2,37 +2,21 @@
 // seeds attribute and its hash key, one worker per seed, the bands and the
 // summary, and each seed's run the same as the element's own run of it.
 
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
-import { serve } from './serve.mjs';
 import { launch, openPage, stateOf, until } from './browser.mjs';
+import { siteAndBrowser, collectErrors } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 60_000 };
 // Small, so three seeds train in a few seconds on a busy machine.
 const BUDGET = 4000;
 
-let server;
-let browser;
+const site = siteAndBrowser();
 
-before(async () => {
-  server = await serve();
-  browser = await launch();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.close();
-});
-
-function collectErrors() {
-  window.a2cErrors = [];
-  document.addEventListener('a2c-error', (e) => window.a2cErrors.push(e.detail));
-}
-
-async function open(url, context = browser.context) {
+async function open(url, context = site.browser.context) {
   const opened = await openPage(context, url, { init: collectErrors });
   await opened.page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.metrics, null, { timeout: 20_000 });
   return opened;
@@ -44,7 +28,7 @@ function exact({ fps, ...rest }) {
 }
 
 test('seeds="3" trains three seeds, draws their bands and summary, each the same run as the element trains alone', TIMEOUT, async () => {
-  const { page, problems } = await open(server.url);
+  const { page, problems } = await open(site.server.url);
   await page.evaluate(() => document.querySelector('a2c-playground').setAttribute('seeds', '3'));
   await until(page, (s) => s.seeds.count === 3, 5_000, 'expected the seeds attribute to be taken');
   assert.match(await page.evaluate(() => location.hash), /(^#|&)seeds=3(&|$)/, 'the hash keeps the seeds');
@@ -87,7 +71,7 @@ test('seeds="3" trains three seeds, draws their bands and summary, each the same
 test('a link with seeds=2 sets the count; the panel on a phone in the dark', TIMEOUT, async () => {
   const phone = await launch({ width: 390, height: 844, colorScheme: 'dark' });
   try {
-    const { page: first } = await open(server.url);
+    const { page: first } = await open(site.server.url);
     await first.evaluate(() => document.querySelector('a2c-playground').setAttribute('seeds', '2'));
     await until(first, (s) => s.seeds.count === 2, 5_000, 'expected the seeds attribute to be taken');
     const link = await first.evaluate(() => document.querySelector('a2c-playground').shareLink);
