@@ -50,7 +50,12 @@ try {
   console.log(`soak: headless Chromium, preset fast, speed max, ${STEPS.toLocaleString('en')} env steps; load average ${loadavg()[0].toFixed(1)} on ${cpus().length} cores`);
   console.log('targets from the first row to the last: steps/s and frames/s fall <= 10%, busy share rises <= 10 points, heap grows <= 10%, frames/s >= 55');
   console.log(`   env steps   steps/s    fps avg  load  busy %   heap MB  wasm MB  DOM nodes frames/s  chart pts (≤ ${CHART_BOUND})  scatter (≤ ${SCATTER_BOUND})`);
-  await page.evaluate(() => document.querySelector('a2c-playground').play());
+  // index.html starts at a watchable pace; the soak is of max speed.
+  await page.evaluate(() => {
+    const el = document.querySelector('a2c-playground');
+    el.setAttribute('speed', 'max');
+    el.play();
+  });
   let last = await sample();
   let next = EVERY;
   while (next <= STEPS) {

@@ -19,7 +19,7 @@ export class SeedsPanel {
     this.host = host;
     this.count = 1;
     this.runs = null;
-    this.drawn = { bandPoints: 0, seedLines: 0 };
+    this.drawn = { bandPoints: 0, seedLines: 0, done: false };
     this.frame = 0;
     ui.seedsBudget.value = String(SEED_BUDGET.initial);
     ui.seedsCount.addEventListener('change', () => this.setCount(ui.seedsCount.value));
@@ -114,12 +114,14 @@ export class SeedsPanel {
     const curves = runs.runs.map((r) => r.curve);
     const rows = bands(curves, runs.budget);
     setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds`);
-    this.drawn = drawBands(ui.seedsCanvas, { rows, curves, budget: runs.budget, reward: runs.solve.reward }, this.host.colors());
+    // What was drawn, and whether from finished runs: the drawing trails
+    // the runs by an animation frame.
+    this.drawn = { ...drawBands(ui.seedsCanvas, { rows, curves, budget: runs.budget, reward: runs.solve.reward }, this.host.colors()), done: runs.done };
     setText(ui.seedsSummary, summaryText(solveSummary(curves, runs.solve.reward), runs, curves));
   }
 
   get debugState() {
-    return { count: this.count, running: this.running, done: this.runs?.done ?? false, ...this.drawn, summary: this.ui.seedsSummary.textContent };
+    return { count: this.count, running: this.running, ...this.drawn, summary: this.ui.seedsSummary.textContent };
   }
 }
 
