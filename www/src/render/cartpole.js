@@ -48,25 +48,7 @@ export class CartPoleView {
     const { width, height } = fitCanvas(canvas, ctx);
     const g = cartPoleGeometry(x, theta, width, height);
 
-    ctx.strokeStyle = colors.muted;
-    ctx.lineWidth = 1;
-    ctx.beginPath();
-    ctx.moveTo(g.trackLeft, g.trackY);
-    ctx.lineTo(g.trackRight, g.trackY);
-    for (const end of [g.trackLeft, g.trackRight]) {
-      ctx.moveTo(end, g.trackY - 0.12 * g.scale);
-      ctx.lineTo(end, g.trackY + 0.12 * g.scale);
-    }
-    ctx.stroke();
-    ctx.fillStyle = colors.muted;
-    ctx.font = '11px system-ui, sans-serif';
-    // Under the track, inside the ticks, so no tick crosses them.
-    ctx.textBaseline = 'top';
-    ctx.textAlign = 'left';
-    ctx.fillText('−2.4 m', g.trackLeft + 4, g.trackY + 2);
-    ctx.textAlign = 'right';
-    ctx.fillText('+2.4 m', g.trackRight - 4, g.trackY + 2);
-    ctx.textBaseline = 'alphabetic';
+    ctx.drawImage(this.trackLayer(g, width, height, colors), 0, 0, width, height);
 
     ctx.fillStyle = colors.fg;
     ctx.fillRect(g.cart.x, g.cart.y, g.cart.w, g.cart.h);
@@ -86,5 +68,38 @@ export class CartPoleView {
 
     this.last = { x, theta, geometry: g };
     return g;
+  }
+
+  // The track and its labels, the same every frame, drawn once per size and
+  // colours off the page: text drawn on the page's canvas makes the browser
+  // bring the page's style and layout up to date first, every frame.
+  trackLayer(g, width, height, colors) {
+    const dpr = globalThis.devicePixelRatio || 1;
+    const key = `${width}x${height}@${dpr} ${colors.muted}`;
+    if (this.track?.key === key) return this.track.layer;
+    const [w, h] = [Math.round(width * dpr), Math.round(height * dpr)];
+    const layer = typeof OffscreenCanvas === 'function' ? new OffscreenCanvas(w, h) : Object.assign(document.createElement('canvas'), { width: w, height: h });
+    const ctx = layer.getContext('2d');
+    ctx.scale(dpr, dpr);
+    ctx.strokeStyle = colors.muted;
+    ctx.lineWidth = 1;
+    ctx.beginPath();
+    ctx.moveTo(g.trackLeft, g.trackY);
+    ctx.lineTo(g.trackRight, g.trackY);
+    for (const end of [g.trackLeft, g.trackRight]) {
+      ctx.moveTo(end, g.trackY - 0.12 * g.scale);
+      ctx.lineTo(end, g.trackY + 0.12 * g.scale);
+    }
+    ctx.stroke();
+    ctx.fillStyle = colors.muted;
+    ctx.font = '11px system-ui, sans-serif';
+    // Under the track, inside the ticks, so no tick crosses them.
+    ctx.textBaseline = 'top';
+    ctx.textAlign = 'left';
+    ctx.fillText('−2.4 m', g.trackLeft + 4, g.trackY + 2);
+    ctx.textAlign = 'right';
+    ctx.fillText('+2.4 m', g.trackRight - 4, g.trackY + 2);
+    this.track = { key, layer };
+    return layer;
   }
 }

@@ -48,7 +48,9 @@ export class ChartSet {
     this.data = data;
     const spec = CHARTS.find((c) => c.id === id);
     const columns = this.chartData(spec);
-    this.plots.get(id).setData(columns);
+    // Drawn now rather than in uPlot's microtask: its canvas text then comes
+    // before this frame's readouts change, so it forces no layout.
+    this.plots.get(id).batch((plot) => plot.setData(columns));
     this.texts.get(id).show(['env steps', ...spec.series.map((s) => s.label)], lastRows(columns), columns[0].length);
   }
 
