@@ -43,7 +43,8 @@ export const EXPLAIN = {
   scatter:
     "The critic's report card: each point is one step s_t of a recently finished episode, V(s_t) predicted against G_t, " +
     'the discounted return that followed. On y = x the critic is perfect; the scatter explained variance 1 − Var(G − V)/Var(G) is 1 then, ' +
-    '0 for a critic no better than the mean. An episode cut by the time limit has its return completed past the limit (hollow squares), ' +
+    '0 for a critic no better than the mean, and far below 0 once solved, when every return is nearly the same and small errors outweigh Var(G): ' +
+    'read the distance from y = x then. An episode cut by the time limit has its return completed past the limit (hollow squares), ' +
     'so a solved agent still shows its critic. A flat row of points near V = 0 is a critic too slow; points far above or below the line after a crash are the coupling instability.',
   diagnostics:
     'The batch explained variance 1 − Var(R_t − V(s_t))/Var(R_t) over each update\'s batch, and grad_cosine, the cosine between the ' +
