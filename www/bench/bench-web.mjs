@@ -3,7 +3,9 @@
 // update" open (both fetch from the worker while training). Prints numbers;
 // asserts nothing (timing depends on the machine). The targets: 100-episode mean ≥ 475 within 3 s of
 // pressing Train, no main-thread task over 50 ms during a 20 s run, ≥ 55
-// frames per second while training, the built site ≤ 300 KB gzipped.
+// frames per second while training, the built site ≤ 300 KB gzipped; and
+// "Run 5 seeds" of fast to 50,000 env steps each within 4 s, with no
+// main-thread task over 50 ms. BENCH_PARTS=run or BENCH_PARTS=seeds runs one part.
 
 import { readdir, readFile } from 'node:fs/promises';
 import { join } from 'node:path';
@@ -13,6 +15,8 @@ import { serve, DIST } from '../test/browser/serve.mjs';
 import { launch, openPage } from '../test/browser/browser.mjs';
 
 const RUN_MS = Number(process.env.BENCH_RUN_MS ?? 20_000);
+const PARTS = (process.env.BENCH_PARTS ?? 'run,seeds').split(',');
+const SEEDS = { count: 5, steps: 50_000, targetS: 4 };
 
 // The single file (a2c-playground.html) repeats the whole site in one page,
 // so it is counted on its own line, not in the site's total.
@@ -84,6 +88,14 @@ const loadBefore = loadavg()[0];
 const server = await serve();
 const browser = await launch({ width: 1280, height: 800 });
 try {
+  if (PARTS.includes('run')) await trainingRun();
+  if (PARTS.includes('seeds')) await seedsRun();
+} finally {
+  await browser.close();
+  await server.close();
+}
+
+async function trainingRun() {
   const { page, problems } = await openPage(browser.context, server.url, { init: instrument });
   await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.loaded, null, { timeout: 30_000 });
   await page.waitForTimeout(500);
@@ -138,7 +150,49 @@ try {
   const single = await readFile(join(DIST, SINGLE_FILE));
   console.log(`  the single file (${SINGLE_FILE})  : ${kb(gzipSync(single, { level: 9 }).length)} gzipped, ${kb(single.length)} raw`);
   if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);
-} finally {
-  await browser.close();
-  await server.close();
+  await page.close();
+}
+
+// "Run 5 seeds" of fast on a fresh page: wall time from the call to every
+// seed's budget trained, the main thread's long tasks meanwhile, and where
+// the time went (the first seed's first reply is its worker's start-up).
+async function seedsRun() {
+  const loadAtStart = loadavg()[0];
+  const { page, problems } = await openPage(browser.context, server.url, { init: instrument });
+  await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.metrics, null, { timeout: 30_000 });
+  await page.evaluate((count) => document.querySelector('a2c-playground').setAttribute('seeds', String(count)), SEEDS.count);
+  await page.waitForFunction((count) => document.querySelector('a2c-playground').debugState.seeds.count === count, SEEDS.count);
+  await page.waitForTimeout(500);
+  const stopTrace = await startTrace(browser.context, page);
+  const r = await page.evaluate(async (steps) => {
+    const el = document.querySelector('a2c-playground');
+    const t0 = performance.now();
+    const runs = await el.runSeeds({ steps });
+    const wall = performance.now() - t0;
+    const long = window.benchRecord.longTasks.filter((e) => e.start >= t0 && e.start <= t0 + wall);
+    return {
+      wall,
+      cores: navigator.hardwareConcurrency,
+      steps: runs.map((run) => run.metrics.global_step),
+      trainerSps: runs.map((run) => run.metrics.fps),
+      longTasks: long.length,
+      longestTask: long.reduce((m, e) => Math.max(m, e.duration), 0),
+      summary: el.debugState.seeds.summary,
+    };
+  }, SEEDS.steps);
+  const traced = longMainTasks(await stopTrace());
+  const busy = traced.filter((t) => t.cpu > 50);
+  const total = r.steps.reduce((a, b) => a + b, 0);
+  console.log(`seeds benchmark: "Run ${SEEDS.count} seeds" of fast to ${thousands(SEEDS.steps)} env steps each, ${r.cores} at a time (navigator.hardwareConcurrency)`);
+  console.log(`  wall time, call to every seed trained: ${(r.wall / 1000).toFixed(2)} s (${thousands(Math.round(total / (r.wall / 1000)))} env steps per s over all seeds)   target <= ${SEEDS.targetS} s`);
+  console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms)` : ''}   target 0`);
+  console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time; load average ${loadAtStart.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
+  console.log(`  each seed's trainer steps per s: ${r.trainerSps.map((v) => thousands(Math.round(v))).join(', ')}`);
+  console.log(`  ${r.summary}`);
+  if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);
+  await page.close();
+}
+
+function thousands(n) {
+  return n.toLocaleString('en-US');
 }

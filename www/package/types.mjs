@@ -225,6 +225,8 @@ export interface A2cPlayground extends HTMLElement {
   importRun(json: string): Promise<void>;
   /** The last "Run N seeds": one entry per seed in seed order, each seed's latest metrics (null before it starts); null before any. */
   readonly seedRuns: { seed: number; metrics: Metrics | null }[] | null;
+  /** The last "Run N seeds" when the compare attribute chose a comparison: one entry per setting, the current settings first (their runs are seedRuns), each with the same seeds; null otherwise. */
+  readonly compareSeedRuns: { label: string; settings: ConfigInput; runs: { seed: number; metrics: Metrics | null }[] }[] | null;
   /** Trains seeds seed … seed + N − 1 (N: the seeds attribute), each to \`steps\` env steps in a worker of its own; resolves to seedRuns. */
   runSeeds(options?: { steps?: number }): Promise<{ seed: number; metrics: Metrics | null }[]>;
   /** Stops a run of seeds. */

@@ -11,8 +11,10 @@
 //   controls            "full" (default) | "minimal" (Train and Reset) | "none"
 //   hide                comma list of config fields or panels (lib/attributes.js PANELS)
 //   charts              comma list of the views to show (lib/attributes.js CHARTS)
-//   compare             A3C workers of a second run trained beside this one, at equal
-//                       env steps (starts both afresh; absent or 0: none)
+//   compare             the comparison (lib/compare.js): "a3c" or a number of A3C
+//                       workers (a second run trained beside this one, at equal env
+//                       steps; starts both afresh), "remedy" (the preset against its
+//                       remedy, in "Run N seeds"); absent, "none" or 0: none
 //   seeds               how many seeds "Run N seeds" trains, 1 (default) to 16
 //   sync-hash           keep the run's settings in the page's URL hash and start from it
 // Methods: play(), pause(), reset(), step() (one update), watch({greedy}),
@@ -22,7 +24,9 @@
 //   runSeeds({steps}) (trains the seeds, each to `steps` env steps; resolves to seedRuns), stopSeeds().
 // Properties: metrics (the latest metrics object, in the learner's names),
 //   config (the run's full config), shareLink (a link that reproduces the current run),
-//   seedRuns ([{seed, metrics}] of the last "Run N seeds", in seed order, or null).
+//   seedRuns ([{seed, metrics}] of the last "Run N seeds", in seed order, or null),
+//   compareSeedRuns ([{label, settings, runs: [{seed, metrics}]}], a setting each,
+//   when that run compared settings; else null).
 // Events: a2c-update (detail = metrics, at most once per frame),
 //         a2c-run (detail = config: a new run is in place),
 //         a2c-error (detail = message).
@@ -49,15 +53,14 @@ import { WorkerClient } from './client.js';
 import { FrameLoop } from './frames.js';
 import { SettingsForm } from './settings-form.js';
 import { PushPad } from './push-pad.js';
-import { parseFieldValue } from './lib/fields.js';
 import { isConfigName, layoutFrom } from './lib/attributes.js';
 import { encodeRun, decodePairs, staleLink } from './lib/share.js';
 import { metricsObject } from './lib/metrics.js';
 import { speedRate } from './lib/protocol.js';
-import { CompareGate } from './lib/compare.js';
+import { CompareGate, parseCompare, compareText } from './lib/compare.js';
 import { SeedsPanel } from './seeds-panel.js';
 
-const COLOR_NAMES = ['bg', 'fg', 'muted', 'grid', 'accent', 'second', 'pole', 'ref', 'old', 'new'];
+const COLOR_NAMES = ['bg', 'fg', 'muted', 'grid', 'accent', 'second', 'third', 'pole', 'ref', 'old', 'new'];
 // Watch and play are drawn in real time whatever the training speed.
 const POLICY_SPEED = '1';
 // The playground page, which reads a run from its hash: index.html next to
@@ -91,6 +94,7 @@ export class A2cPlayground extends HTMLElement {
         const { settings, errors } = await this.form.state.settled();
         return Object.keys(errors).length > 0 ? null : settings;
       },
+      sides: (settings) => this.comparisonSides(settings),
       solve: () => this.catalog?.solve ?? null,
       colors: () => this.colors,
       parallel: () => navigator.hardwareConcurrency || 2,
@@ -260,9 +264,13 @@ export class A2cPlayground extends HTMLElement {
     return this.seeds.seedRuns;
   }
 
+  get compareSeedRuns() {
+    return this.seeds.compareSeedRuns;
+  }
+
   get shareLink() {
     if (!this.run) return null;
-    const hash = encodeRun(this.run.config, this.run.preset, this.catalog.fields, { compare: this.run.compare?.workers, seeds: this.seeds.count > 1 ? this.seeds.count : null });
+    const hash = encodeRun(this.run.config, this.run.preset, this.catalog.fields, { compare: compareText(this.own.compare), seeds: this.seeds.count > 1 ? this.seeds.count : null });
     const page = this.hasAttribute('sync-hash') ? new URL(location.href) : new URL(PLAYGROUND_PAGE);
     page.hash = hash;
     return page.href;
@@ -292,6 +300,7 @@ export class A2cPlayground extends HTMLElement {
       changed: [...(form?.changed ?? [])],
       config: run && { ...run.config },
       compare: run?.compare?.workers ?? null,
+      compareChoice: compareText(this.own.compare),
       compareMetrics: run?.compare?.metrics ?? null,
       presets: Object.keys(catalog?.presets ?? {}),
       notes: [...(catalog?.notes.keys() ?? [])],
@@ -478,8 +487,9 @@ export class A2cPlayground extends HTMLElement {
   // nothing. Settings that have no A3C form start alone, and the page says
   // so where the run was asked for (the status line, or beside the remedy).
   async startRun(settings, action) {
-    let workers = this.own.compare;
-    const alone = workers === null ? null : await this.compareGate.reason(settings, workers);
+    const choice = this.own.compare;
+    let workers = choice?.name === 'a3c' ? choice.workers : null;
+    const alone = workers === null ? null : (await this.compareGate.sides(choice, settings, this.catalog)).reason ?? null;
     if (alone) {
       this.setCompare(null, false);
       workers = null;
@@ -499,18 +509,36 @@ export class A2cPlayground extends HTMLElement {
     }
   }
 
-  // The comparison switch is off limits, with the reason beside it, for
-  // settings that have no A3C form; if it is on, it says that the next run
-  // goes without it.
+  // The settings "Run N seeds" trains: the comparison's sides, or the
+  // settings alone, saying why, when these settings have no such comparison.
+  async comparisonSides(settings) {
+    const choice = this.own.compare;
+    const found = choice && (await this.compareGate.sides(choice, settings, this.catalog));
+    if (!found?.sides) return { sides: [{ label: settings.preset, settings }], alone: found ? `The seeds run without the comparison: ${found.reason}.` : null };
+    return { sides: found.sides, alone: null };
+  }
+
+  // A choice these settings have no form of is off limits in the menu, with
+  // the reason beside it; the one chosen says so, that the next run goes
+  // without it. Choices other than A3C train in "Run N seeds", which the
+  // line beside the menu says.
   async checkCompare() {
     const { settings, invalid } = this.form.state;
     const ui = this.ui;
-    // The rule is about A3C at all, so the number typed (or any) will do.
-    const workers = this.own.compare ?? (Number(ui.compareWorkers.value) || 1);
-    const reason = settings && !invalid ? await this.compareGate.reason(settings, workers) : null;
-    ui.compareOn.disabled = reason !== null && !ui.compareOn.checked;
-    ui.compareBlocked.textContent = reason === null ? ''
-      : `${ui.compareOn.checked ? 'The next run goes without the A3C comparison' : 'No A3C comparison for these settings'}: ${reason}.`;
+    const chosen = this.own.compare;
+    const lines = [];
+    for (const option of ui.compareChoice.options) {
+      if (option.value === 'none') continue;
+      // The rule for A3C is about A3C at all, so the number typed (or any) will do.
+      const choice = option.value === chosen?.name ? chosen : { name: option.value, workers: Number(ui.compareWorkers.value) || 1 };
+      const found = settings && !invalid ? await this.compareGate.sides(choice, settings, this.catalog) : null;
+      const reason = found?.reason ?? null;
+      const isChosen = option.value === chosen?.name;
+      option.disabled = reason !== null && !isChosen;
+      if (reason !== null) lines.push(`${isChosen ? 'The next run goes without the comparison' : 'Not for these settings'} "${option.textContent}": ${reason}.`);
+      else if (isChosen && choice.name !== 'a3c' && found) lines.push(`"Run N seeds" in the Seeds panel trains ${found.sides.map((s) => s.label).join(' and ')} on the same seeds.`);
+    }
+    ui.compareBlocked.textContent = lines.join(' ');
   }
 
   // --- attributes, links and layout -----------------------------------------
@@ -575,28 +603,29 @@ export class A2cPlayground extends HTMLElement {
     if (then && Object.keys(errors).length === 0) this.act(then);
   }
 
-  // `compare`: A3C workers for the run trained beside this one, as text.
+  // `compare` (lib/compare.js's parseCompare) as text; null: none. A wrong
+  // one is shown and reported, and the comparison stays. Only a change to
+  // or from A3C, which trains beside the run, starts the run afresh.
   setCompare(text, restart) {
-    const field = this.catalog?.fields.find((f) => f.name === 'a3c_workers');
-    let workers = null;
-    if (text !== null && text.trim() !== '' && text.trim() !== '0') {
-      const parsed = parseFieldValue(field ?? { name: 'compare', type: 'int' }, text);
-      const max = field?.max ?? 64;
-      if ('error' in parsed || parsed.value < 1 || parsed.value > max) {
-        const message = `compare: expected the number of A3C workers, an integer from 1 to ${max} (0 or empty: no comparison), got "${text}"`;
-        this.ui.compareErr.textContent = message;
-        this.emitError(message);
-        return;
-      }
-      workers = parsed.value;
+    const max = this.catalog?.fields.find((f) => f.name === 'a3c_workers')?.max ?? 64;
+    const parsed = text === null ? { value: null } : parseCompare(text, max);
+    if (parsed.error) {
+      this.ui.compareErr.textContent = parsed.error;
+      this.emitError(parsed.error);
+      return;
     }
+    const choice = parsed.value;
+    const beside = (c) => (c?.name === 'a3c' ? c.workers : null);
+    const changed = beside(choice) !== beside(this.own.compare);
     this.ui.compareErr.textContent = '';
-    this.own.compare = workers;
-    this.ui.compareOn.checked = workers !== null;
-    if (workers !== null) this.ui.compareWorkers.value = String(workers);
+    this.own.compare = choice;
+    this.ui.compareChoice.value = choice?.name ?? 'none';
+    if (choice?.name === 'a3c') this.ui.compareWorkers.value = String(choice.workers);
+    this.ui.compareWorkers.disabled = choice !== null && choice.name !== 'a3c';
     this.applyLayout();
     if (this.form) this.checkCompare();
-    if (restart && this.run) this.act('reset');
+    if (this.run) this.writeHash();
+    if (restart && changed && this.run) this.act('reset');
   }
 
   writeHash() {
@@ -616,9 +645,9 @@ export class A2cPlayground extends HTMLElement {
       if (report !== this.own.layoutErrors) for (const message of layout.errors) this.emitError(message);
       this.own.layoutErrors = report;
     }
-    // An empty comparison chart is clutter unless its switch is at hand.
+    // An empty comparison chart is clutter unless its menu is at hand; only A3C trains beside the run.
     const controls = this.getAttribute('controls') ?? 'full';
-    if (this.own.compare === null && controls !== 'full') layout.panels.add('compare');
+    if (this.own.compare?.name !== 'a3c' && controls !== 'full') layout.panels.add('compare');
     for (const panel of this.panels) panel.hidden = layout.panels.has(panel.dataset.panel);
     // A column goes when its panels do (a panel inside another, such as the
     // policy buttons in the cart's panel, goes with its own), and the other
@@ -699,8 +728,9 @@ export class A2cPlayground extends HTMLElement {
     ui.playYourself.addEventListener('click', () => this.playYourself());
     ui.stopPolicy.addEventListener('click', () => this.stopPolicy());
     ui.cartpole.addEventListener('click', (e) => this.onCanvasClick(e));
-    ui.compareOn.addEventListener('change', () => this.setCompare(ui.compareOn.checked ? ui.compareWorkers.value : null, true));
-    ui.compareWorkers.addEventListener('change', () => ui.compareOn.checked && this.setCompare(ui.compareWorkers.value, true));
+    const chooseCompare = () => this.setCompare(ui.compareChoice.value === 'a3c' ? ui.compareWorkers.value : ui.compareChoice.value, true);
+    ui.compareChoice.addEventListener('change', chooseCompare);
+    ui.compareWorkers.addEventListener('change', () => ui.compareChoice.value === 'a3c' && chooseCompare());
   }
 
   setSpeed(speed) {

@@ -1,4 +1,4 @@
-// Several seeds of the current settings (seed, seed + 1, …), each trained
+// Several seeds (seed, seed + 1, …) of one or more settings, each trained
 // to the same env-step budget in a worker of its own, at most as many at a
 // time as the machine has cores, apart from the element's own run. Each
 // worker is the page's usual one (worker.js through client.js), asked only
@@ -9,16 +9,26 @@ import { SeedCurve } from './lib/seed-stats.js';
 import { metricsObject } from './lib/metrics.js';
 
 export class SeedRuns {
-  // config: valid settings, whose seed is the first; count: how many seeds;
-  // budget: env steps per seed; solve: the trainer's solveTest();
-  // onChange(): something new to draw.
-  constructor({ config, count, budget, solve, onChange }) {
+  // sides: [{label, settings}], valid settings whose seed is the first (all
+  // the same); count: how many seeds; budget: env steps per seed; solve: the
+  // trainer's solveTest(); onChange(): something new to draw.
+  constructor({ sides, count, budget, solve, onChange }) {
     this.budget = budget;
     this.solve = solve;
     this.onChange = onChange;
-    this.config = config;
-    // One per seed, in seed order: {seed, metrics, curve}.
-    this.runs = Array.from({ length: count }, (_, i) => ({ seed: config.seed + i, metrics: null, curve: new SeedCurve(solve) }));
+    // One per setting, each with one run per seed in seed order: {seed, metrics, curve}.
+    this.sets = sides.map(({ label, settings }) => ({
+      label,
+      settings,
+      runs: Array.from({ length: count }, (_, i) => ({
+        seed: settings.seed + i,
+        settings,
+        name: sides.length > 1 ? `${label}, seed ${settings.seed + i}` : `seed ${settings.seed + i}`,
+        metrics: null,
+        curve: new SeedCurve(solve),
+      })),
+    }));
+    this.runs = this.sets[0].runs;
     this.clients = new Set();
     this.stopped = null;
     this.done = false;
@@ -27,12 +37,14 @@ export class SeedRuns {
   // Resolves once every seed has trained its budget; rejects with the first
   // failure (a refused config, a crashed worker) or stop()'s reason.
   async start(parallel) {
+    // Seed by seed, each setting in turn, so the settings' bands grow alike.
+    const queue = this.runs.flatMap((_, i) => this.sets.map((set) => set.runs[i]));
     let next = 0;
     const lane = async () => {
-      while (next < this.runs.length && this.stopped === null) await this.train(this.runs[next++]);
+      while (next < queue.length && this.stopped === null) await this.train(queue[next++]);
     };
     try {
-      await Promise.all(Array.from({ length: Math.min(parallel, this.runs.length) }, lane));
+      await Promise.all(Array.from({ length: Math.min(parallel, queue.length) }, lane));
     } catch (error) {
       this.stop(error.message);
       throw error;
@@ -56,7 +68,7 @@ export class SeedRuns {
     this.clients.add(client);
     client.start();
     try {
-      const { names } = await client.request('reset', { config: { ...this.config, seed: run.seed }, compare: null });
+      const { names } = await client.request('reset', { config: { ...run.settings, seed: run.seed }, compare: null });
       const stepAt = names.indexOf('global_step');
       let step = 0;
       while (step < this.budget) {
@@ -67,9 +79,9 @@ export class SeedRuns {
         this.onChange();
       }
     } catch (error) {
-      throw new Error(`seed ${run.seed}: ${failure ?? error.message}`);
+      throw new Error(`${run.name}: ${failure ?? error.message}`);
     } finally {
-      client.stop(`seed ${run.seed} has trained its ${this.budget} env steps`);
+      client.stop(`${run.name} has trained its ${this.budget} env steps`);
       this.clients.delete(client);
     }
   }

@@ -1,6 +1,7 @@
 // The element's "Seeds" panel: how many seeds and how many env steps each,
-// the "Run N seeds" button, the bands chart (render/bands.js) and the solve
-// summary under it. The runs themselves are seed-runs.js's.
+// the "Run N seeds" button, the bands chart (render/bands.js), one set of
+// bands per setting compared, and the solve summary under it, a line per
+// setting. The runs themselves are seed-runs.js's.
 
 import { SeedRuns } from './seed-runs.js';
 import { drawBands } from './render/bands.js';
@@ -10,7 +11,9 @@ import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './lib/attributes.j
 import { thousands } from './lib/format.js';
 
 export class SeedsPanel {
-  // host: {settings(): Promise of valid settings or null, solve(): the
+  // host: {settings(): Promise of valid settings or null, sides(settings):
+  // Promise of {sides: [{label, settings}] (the comparison's, or the
+  // settings alone), alone: why the comparison was left out, or null}, solve(): the
   // trainer's solveTest() or null before it has loaded, colors(), parallel(),
   // beforeRun() (the element's own run pauses), emitError(message),
   // onCount() (the count changed: the link keeps it)}.
@@ -19,7 +22,7 @@ export class SeedsPanel {
     this.host = host;
     this.count = 1;
     this.runs = null;
-    this.drawn = { bandPoints: 0, seedLines: 0, done: false };
+    this.drawn = { bandPoints: 0, seedLines: 0, sets: [], done: false };
     this.frame = 0;
     ui.seedsBudget.value = String(SEED_BUDGET.initial);
     ui.seedsCount.addEventListener('change', () => this.setCount(ui.seedsCount.value));
@@ -67,11 +70,12 @@ export class SeedsPanel {
       this.host.emitError(why);
       throw new Error(why);
     }
-    setText(this.ui.seedsErr, '');
+    const { sides, alone } = await this.host.sides(settings);
+    setText(this.ui.seedsErr, alone ?? '');
     this.ui.seedsBudget.value = String(budget.value);
     this.stop('a new run of seeds started');
     this.host.beforeRun();
-    const runs = new SeedRuns({ config: settings, count: this.count, budget: budget.value, solve, onChange: () => this.redraw() });
+    const runs = new SeedRuns({ sides, count: this.count, budget: budget.value, solve, onChange: () => this.redraw() });
     this.runs = runs;
     this.showCount();
     try {
@@ -94,9 +98,18 @@ export class SeedsPanel {
     this.showCount();
   }
 
-  // [{seed, metrics}], in seed order, or null before any run of seeds.
+  // [{seed, metrics}] of the first setting (the current one), in seed
+  // order, or null before any run of seeds.
   get seedRuns() {
-    return this.runs && this.runs.runs.map(({ seed, metrics }) => ({ seed, metrics }));
+    return this.runs && seedsOf(this.runs.runs);
+  }
+
+  // [{label, settings, runs: [{seed, metrics}]}], a setting each, when the
+  // last run of seeds compared settings; else null.
+  get compareSeedRuns() {
+    const sets = this.runs?.sets;
+    if (!sets || sets.length < 2) return null;
+    return sets.map(({ label, settings, runs }) => ({ label, settings: { ...settings }, runs: seedsOf(runs) }));
   }
 
   // At most one drawing per animation frame, however many seeds report.
@@ -111,18 +124,26 @@ export class SeedsPanel {
   draw() {
     const { runs, ui } = this;
     if (!runs) return;
-    const curves = runs.runs.map((r) => r.curve);
-    const rows = bands(curves, runs.budget);
-    setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds`);
+    const sets = runs.sets.map(({ label, runs: seeds }) => {
+      const curves = seeds.map((r) => r.curve);
+      return { label, curves, rows: bands(curves, runs.budget) };
+    });
+    const labels = sets.map((set) => set.label);
+    setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds${sets.length > 1 ? `: ${labels.join(' against ')}` : ''}`);
     // What was drawn, and whether from finished runs: the drawing trails
     // the runs by an animation frame.
-    this.drawn = { ...drawBands(ui.seedsCanvas, { rows, curves, budget: runs.budget, reward: runs.solve.reward }, this.host.colors()), done: runs.done };
-    setText(ui.seedsSummary, summaryText(solveSummary(curves, runs.solve.reward), runs, curves));
+    this.drawn = { ...drawBands(ui.seedsCanvas, { sets, budget: runs.budget, reward: runs.solve.reward }, this.host.colors()), sets: labels, done: runs.done };
+    const lines = sets.map(({ label, curves }) => summaryText(solveSummary(curves, runs.solve.reward), runs, curves));
+    setText(ui.seedsSummary, sets.length === 1 ? lines[0] : lines.map((line, i) => `${labels[i]}: ${line}`).join('\n'));
   }
 
   get debugState() {
     return { count: this.count, running: this.running, ...this.drawn, summary: this.ui.seedsSummary.textContent };
   }
+}
+
+function seedsOf(runs) {
+  return runs.map(({ seed, metrics }) => ({ seed, metrics }));
 }
 
 function summaryText({ seeds, solved, median, min, max }, { budget, solve, done }, curves) {

@@ -4,6 +4,7 @@
 // texts of the "What am I seeing?" disclosures are in lib/explain.js.
 
 import { explainHtml, differencesHtml } from './lib/explain.js';
+import { COMPARISONS } from './lib/compare.js';
 
 export const TEMPLATE = `
 <div class="bar" role="toolbar" aria-label="Training controls" data-panel="controls">
@@ -160,7 +161,7 @@ export const TEMPLATE = `
         <span class="err" id="seeds-err" data-ref="seedsErr" aria-live="polite"></span>
       </div>
       <canvas class="bands" data-ref="seedsCanvas" role="img" aria-label="The median, interquartile and min–max bands of the seeds' mean reward against env steps, each seed a thin line"></canvas>
-      <p class="hint" data-ref="seedsSummary" aria-live="polite"></p>
+      <p class="hint seeds-summary" data-ref="seedsSummary" aria-live="polite"></p>
       ${explainHtml('seeds')}
     </div>
     <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div>${explainHtml('losses')}</div>
@@ -168,15 +169,18 @@ export const TEMPLATE = `
     <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div>${explainHtml('grad_norm')}</div>
     <div class="chart" data-panel="sps"><h3>Env steps per second</h3><div data-chart="sps"></div>${explainHtml('sps')}</div>
     <div class="chart" data-panel="compare">
-      <h3>A2C vs A3C at equal env steps</h3>
+      <h3>Compare at equal env steps</h3>
       <div class="compare-bar controls-only">
-        <input type="checkbox" id="compare-on" data-ref="compareOn">
-        <label for="compare-on">train an A3C run beside this one, with</label>
-        <label class="sr-only" for="compare-workers">A3C workers</label>
+        <label for="compare-choice">Compare</label>
+        <select id="compare-choice" data-ref="compareChoice" aria-describedby="compare-err compare-blocked">
+          <option value="none">nothing</option>
+          ${COMPARISONS.map((c) => `<option value="${c.name}">${c.menu}</option>`).join('')}
+        </select>
+        <label for="compare-workers">A3C workers</label>
         <input type="text" inputmode="numeric" id="compare-workers" data-ref="compareWorkers" value="4" aria-describedby="compare-err">
-        <span>workers (starts both afresh)</span>
+        <span>(A3C trains beside this run; a change starts both afresh)</span>
         <span class="err" id="compare-err" data-ref="compareErr" aria-live="polite"></span>
-        <span class="hint blocked" data-ref="compareBlocked" aria-live="polite"></span>
+        <span class="hint blocked" id="compare-blocked" data-ref="compareBlocked" aria-live="polite"></span>
       </div>
       <div data-chart="compare"></div>
       <p class="hint" data-ref="compareNow"></p>

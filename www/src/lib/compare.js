@@ -1,30 +1,104 @@
-// Whether the A3C run of a comparison can be trained beside a run of these
-// settings. The validator has the last word (some settings, such as several
-// critic steps per update, have no A3C form), so the reason it gives is the
-// one the page shows.
+// The comparisons the page offers: each choice turns the current settings
+// into the labelled settings trained side by side, on the same seeds and to
+// the same env steps. The first side is always the current settings (the
+// element's own run, whose seeds seedRuns keeps). A choice is {name} or, for
+// A3C, {name: 'a3c', workers}; the `compare` attribute and the link's hash
+// key write it as text (compareText) and read it back (parseCompare).
+// DOM-free, so Node tests it.
 
+// A3C's workers when the choice names none (compare="a3c"), and the control's first value.
+export const A3C_WORKERS = 4;
+
+// name: the attribute's value; menu: the control's option; sides(current,
+// context) → [{label, settings}] or {reason} when these settings have no such
+// comparison. context: {workers, presets: {name: config}, notes: Map of
+// lib/notes.js's shapes}.
+export const COMPARISONS = [
+  {
+    name: 'a3c',
+    menu: 'A2C against A3C',
+    // A run that is itself A3C is compared with plain A2C.
+    sides: (current, { workers }) => ((current.a3c_workers ?? 0) > 0
+      ? [side(`A3C, ${current.a3c_workers} workers`, current), side('A2C', { ...current, a3c_workers: 0 })]
+      : [side('A2C', current), side(`A3C, ${workers} workers`, { ...current, a3c_workers: workers })]),
+  },
+  {
+    name: 'remedy',
+    menu: 'this preset against its remedy',
+    sides: (current, { presets, notes }) => {
+      const remedy = notes.get(current.preset)?.remedy_preset;
+      if (!remedy || !presets[remedy]) {
+        const failures = [...notes.values()].filter((n) => n.remedy_preset).map((n) => n.name);
+        return { reason: `${current.preset} has no remedy preset (the presets with one: ${failures.join(', ')})` };
+      }
+      const edited = Object.entries(presets[current.preset] ?? {}).some(([k, v]) => k !== 'seed' && k !== 'preset' && current[k] !== v);
+      return [side(edited ? `${current.preset} (edited)` : current.preset, current), side(remedy, { ...presets[remedy], preset: remedy, seed: current.seed })];
+    },
+  },
+];
+
+function side(label, settings) {
+  return { label, settings };
+}
+
+const NONE = ['', '0', 'none'];
+
+// The `compare` text (an attribute, a link's key, the control) as a choice:
+// {value: choice | null (no comparison)} or {error} naming what is accepted.
+// A number keeps its old meaning, A3C with that many workers.
+export function parseCompare(text, maxWorkers) {
+  const word = String(text).trim();
+  if (NONE.includes(word)) return { value: null };
+  if (/^\d+$/.test(word) && Number(word) >= 1 && Number(word) <= maxWorkers) return { value: { name: 'a3c', workers: Number(word) } };
+  if (word === 'a3c') return { value: { name: 'a3c', workers: A3C_WORKERS } };
+  if (COMPARISONS.some((c) => c.name === word)) return { value: { name: word } };
+  const names = COMPARISONS.map((c) => `"${c.name}"`).join(', ');
+  return { error: `compare: expected one of ${names} (A3C with ${A3C_WORKERS} workers), a number of A3C workers from 1 to ${maxWorkers}, or "none", 0 or empty for no comparison; got "${text}"` };
+}
+
+// A choice as the text parseCompare reads: A3C as its number of workers, as links have always said it.
+export function compareText(choice) {
+  if (choice === null) return null;
+  return choice.name === 'a3c' ? String(choice.workers) : choice.name;
+}
+
+// The choice's sides for these settings: {sides} or {reason}.
+export function comparisonSides(choice, current, context) {
+  const entry = COMPARISONS.find((c) => c.name === choice.name);
+  const sides = entry.sides(current, { ...context, workers: choice.workers ?? A3C_WORKERS });
+  return Array.isArray(sides) ? { sides } : sides;
+}
+
+// Whether the sides of a comparison can be trained. The validator has the
+// last word (some settings, such as several critic steps per update, have no
+// A3C form), so the reason it gives is the one the page shows.
 export class CompareGate {
   // check(config) → Promise<{errors: {field | "": message}}>: the validator.
   constructor(check) {
     this.check = check;
-    this.key = null;
-    this.answer = null;
+    this.answers = new Map();
   }
 
-  // Resolves to null when the settings can be compared with `workers` A3C
-  // workers, else to the validator's reason. A run that is itself A3C is
-  // compared with plain A2C, which every valid setting allows. The answer
-  // for the latest settings is kept, so asking again costs nothing.
-  reason(settings, workers) {
-    if ((settings.a3c_workers ?? 0) > 0) return Promise.resolve(null);
-    const key = JSON.stringify([settings, workers]);
-    if (key !== this.key) {
-      this.key = key;
-      this.answer = this.check({ ...settings, a3c_workers: workers }).then(
+  // Resolves to {sides} when every side is valid, else to {reason}. The
+  // first side is the current settings, valid already. Answers are kept
+  // for the latest settings, so asking again costs nothing.
+  async sides(choice, current, context) {
+    const found = comparisonSides(choice, current, context);
+    if (found.reason) return found;
+    const reasons = await Promise.all(found.sides.slice(1).map(({ settings }) => this.reason(settings)));
+    const wrong = reasons.filter((r) => r !== null);
+    return wrong.length === 0 ? found : { reason: [...new Set(wrong)].join('; ') };
+  }
+
+  reason(settings) {
+    const key = JSON.stringify(settings);
+    if (!this.answers.has(key)) {
+      if (this.answers.size > 16) this.answers.clear();
+      this.answers.set(key, this.check(settings).then(
         ({ errors }) => (Object.keys(errors).length === 0 ? null : [...new Set(Object.values(errors))].join('; ')),
         (error) => error.message,
-      );
+      ));
     }
-    return this.answer;
+    return this.answers.get(key);
   }
 }

@@ -5,6 +5,7 @@
 
 import { CHARTS, PANELS, CONTROLS, MAX_SEEDS } from './attributes.js';
 import { SPEEDS } from './protocol.js';
+import { COMPARISONS } from './compare.js';
 
 // values: the words accepted (a comma list of them where `list`), or null for
 // free text; flag: present or absent.
@@ -16,7 +17,7 @@ export const ELEMENT_ATTRIBUTES = [
   { name: 'controls', values: CONTROLS, doc: '"full" (default), "minimal" (Train and Reset only) or "none".' },
   { name: 'charts', values: CHARTS, list: true, doc: 'Comma list of the views to show (default: all).' },
   { name: 'hide', values: null, list: true, doc: `Comma list of config fields or panels to leave out; panels: ${PANELS.join(', ')}.` },
-  { name: 'compare', values: null, doc: 'A3C workers of a second run trained beside this one at equal env steps (absent or 0: none).' },
+  { name: 'compare', values: null, doc: `The comparison: ${COMPARISONS.map((c) => `"${c.name}" (${c.menu})`).join(', ')}, or a number of A3C workers (as "a3c", with that many). A3C trains beside this run at equal env steps; every choice trains each of its settings on the same seeds in "Run N seeds" (compareSeedRuns). Absent, "none" or 0: none.` },
   { name: 'seeds', values: null, doc: `How many seeds "Run N seeds" trains, the seed and the ones after it, each in a worker of its own: 1 (default) to ${MAX_SEEDS}.` },
   { name: 'sync-hash', flag: true, doc: 'Present: keep the run\'s settings in the page\'s URL hash and start from it.' },
 ];

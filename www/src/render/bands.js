@@ -1,8 +1,9 @@
-// Several seeds of one setting on one chart: the min–max band, the
-// interquartile band and the median of the solve test's window mean over
-// seeds against env steps, each seed as a thin line under them, and the
-// solve threshold dashed. Drawn by hand, since uPlot has no bands over a
-// varying number of series.
+// Several seeds of one or more settings on one chart: for each setting, in
+// a colour of its own, the min–max band, the interquartile band and the
+// median of the solve test's window mean over seeds against env steps, each
+// seed as a thin line under them; the solve threshold dashed and, when
+// settings are compared, a legend naming each. Drawn by hand, since uPlot
+// has no bands over a varying number of series.
 
 import { fitCanvas } from './canvas.js';
 import { niceTicks } from '../lib/ticks.js';
@@ -11,11 +12,15 @@ import { formatNumber } from '../lib/format.js';
 const PAD = { left: 40, right: 22, top: 8, bottom: 30 };
 // CartPole-v1's most reward in an episode.
 const TOP = 500;
+// The settings' colours in order (the element's colour names): blue, orange
+// and purple stay apart for every kind of colour blindness, light or dark.
+export const SET_COLORS = ['accent', 'second', 'third'];
 
-// canvas: the chart's; rows: bands() rows [x, min, q1, median, q3, max];
-// curves: the seeds' SeedCurves; budget: env steps per seed; reward: the
-// solve threshold. Returns what it drew: {bandPoints, seedLines}.
-export function drawBands(canvas, { rows, curves, budget, reward }, colors) {
+// canvas: the chart's; sets: one per setting, {label, rows: bands() rows
+// [x, min, q1, median, q3, max], curves: its seeds' SeedCurves}; budget: env
+// steps per seed; reward: the solve threshold. Returns what it drew:
+// {bandPoints, seedLines, bandSets}, the points and lines summed over sets.
+export function drawBands(canvas, { sets, budget, reward }, colors) {
   const ctx = canvas.getContext('2d');
   const { width, height } = fitCanvas(canvas, ctx);
   const plot = { x: PAD.left, y: PAD.top, w: width - PAD.left - PAD.right, h: height - PAD.top - PAD.bottom };
@@ -46,20 +51,54 @@ export function drawBands(canvas, { rows, curves, budget, reward }, colors) {
   ctx.textBaseline = 'bottom';
   ctx.fillText(`solved (${reward})`, plot.x + plot.w, py(reward) - 2);
 
-  ctx.strokeStyle = colors.muted;
-  ctx.globalAlpha = 0.45;
-  for (const curve of curves) line(ctx, curve.means.map(([x, m]) => [px(x), py(m)]));
-
-  ctx.fillStyle = colors.accent;
-  ctx.globalAlpha = 0.15;
-  band(ctx, rows.map((r) => [px(r[0]), py(r[1]), py(r[5])]));
-  ctx.globalAlpha = 0.3;
-  band(ctx, rows.map((r) => [px(r[0]), py(r[2]), py(r[4])]));
+  // One setting alone keeps its seeds grey, so the median stands out; compared, each seed takes its setting's colour.
+  const single = sets.length === 1;
+  sets.forEach(({ curves }, i) => {
+    ctx.strokeStyle = single ? colors.muted : colors[SET_COLORS[i]];
+    ctx.globalAlpha = single ? 0.45 : 0.3;
+    ctx.lineWidth = 1;
+    for (const curve of curves) line(ctx, curve.means.map(([x, m]) => [px(x), py(m)]));
+  });
+  sets.forEach(({ rows }, i) => {
+    ctx.fillStyle = colors[SET_COLORS[i]];
+    ctx.globalAlpha = single ? 0.15 : 0.1;
+    band(ctx, rows.map((r) => [px(r[0]), py(r[1]), py(r[5])]));
+    ctx.globalAlpha = single ? 0.3 : 0.22;
+    band(ctx, rows.map((r) => [px(r[0]), py(r[2]), py(r[4])]));
+  });
   ctx.globalAlpha = 1;
-  ctx.strokeStyle = colors.accent;
   ctx.lineWidth = 2;
-  line(ctx, rows.map((r) => [px(r[0]), py(r[3])]));
-  return { bandPoints: rows.length, seedLines: curves.filter((c) => c.means.length > 0).length };
+  sets.forEach(({ rows }, i) => {
+    ctx.strokeStyle = colors[SET_COLORS[i]];
+    line(ctx, rows.map((r) => [px(r[0]), py(r[3])]));
+  });
+  if (!single) legend(ctx, sets.map(({ label }, i) => [label, colors[SET_COLORS[i]]]), plot, colors);
+  return {
+    bandPoints: sets.reduce((n, s) => n + s.rows.length, 0),
+    seedLines: sets.reduce((n, s) => n + s.curves.filter((c) => c.means.length > 0).length, 0),
+    bandSets: sets.filter((s) => s.rows.length > 0).length,
+  };
+}
+
+// The settings' names at the plot's top left, each after a stroke of its colour, on the background.
+function legend(ctx, entries, plot, colors) {
+  ctx.font = '12px system-ui, sans-serif';
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'middle';
+  const rowHeight = 16;
+  const width = Math.min(plot.w - 8, 28 + Math.max(...entries.map(([label]) => ctx.measureText(label).width)));
+  ctx.fillStyle = colors.bg;
+  ctx.globalAlpha = 0.85;
+  ctx.fillRect(plot.x + 4, plot.y + 2, width, rowHeight * entries.length + 4);
+  ctx.globalAlpha = 1;
+  entries.forEach(([label, color], i) => {
+    const y = plot.y + 4 + rowHeight * i + rowHeight / 2;
+    ctx.strokeStyle = color;
+    ctx.lineWidth = 3;
+    line(ctx, [[plot.x + 8, y], [plot.x + 24, y]]);
+    ctx.fillStyle = colors.fg;
+    ctx.fillText(label, plot.x + 28, y);
+  });
 }
 
 function line(ctx, points) {

@@ -168,18 +168,18 @@ test('a misspelled preset says so once, where the author looks, and keeps the fo
 
 test('the A3C comparison with Reset and the remedy, on every preset', TIMEOUT, async () => {
   const { page, problems } = await open();
-  await shadow(page, 'input[data-ref="compareOn"]').check();
+  await shadow(page, 'select[data-ref="compareChoice"]').selectOption('a3c');
   await until(page, (s) => s.compare !== null && s.config !== null, 10_000, 'expected a compared run');
   const presets = (await stateOf(page)).presets;
   for (const name of presets) {
     const preset = pkg.presetConfig(name);
     const comparable = preset.critic_updates === 1;
     // Compare on, pick the preset, press Reset.
-    if (!(await shadow(page, 'input[data-ref="compareOn"]').isChecked())) {
+    if ((await shadow(page, 'select[data-ref="compareChoice"]').inputValue()) !== 'a3c') {
       await shadow(page, 'select[data-ref="preset"]').selectOption('fast');
       await shadow(page, 'button[data-ref="reset"]').click();
       await until(page, (s) => s.config?.critic_updates === 1 && s.changed.length === 0, 10_000, 'expected fast');
-      await shadow(page, 'input[data-ref="compareOn"]').check();
+      await shadow(page, 'select[data-ref="compareChoice"]').selectOption('a3c');
       await until(page, (s) => s.compare !== null, 10_000, 'expected a compared fast run');
     }
     await shadow(page, 'select[data-ref="preset"]').selectOption(name);
@@ -198,16 +198,16 @@ test('the A3C comparison with Reset and the remedy, on every preset', TIMEOUT, a
     } else {
       assert.equal(state.compare, null, `${name}: runs alone`);
       assert.match(await shadow(page, '[data-ref="status"]').textContent(), new RegExp(`^${name} runs without the A3C comparison: critic_updates`));
-      // The switch says why it is off.
-      assert.ok(await shadow(page, 'input[data-ref="compareOn"]').isDisabled(), `${name}: the switch is disabled`);
-      assert.match(await shadow(page, '[data-ref="compareBlocked"]').textContent(), /^No A3C comparison for these settings: critic_updates/);
+      // The menu says why it is off.
+      assert.ok(await shadow(page, 'select[data-ref="compareChoice"] option[value="a3c"]').isDisabled(), `${name}: the A3C choice is disabled`);
+      assert.match(await shadow(page, '[data-ref="compareBlocked"]').textContent(), /^Not for these settings "A2C against A3C": critic_updates/);
     }
   }
   // The remedy of a failure that can be compared, to one that cannot: said beside the button.
   await shadow(page, 'select[data-ref="preset"]').selectOption('fast');
   await shadow(page, 'button[data-ref="reset"]').click();
   await until(page, (s) => s.config?.critic_updates === 1 && s.changed.length === 0, 10_000, 'expected fast');
-  await shadow(page, 'input[data-ref="compareOn"]').check();
+  await shadow(page, 'select[data-ref="compareChoice"]').selectOption('a3c');
   await shadow(page, 'select[data-ref="preset"]').selectOption('coupling-instability');
   await shadow(page, 'button[data-ref="reset"]').click();
   await until(page, (s) => s.compare !== null && s.config?.max_grad_norm > 1000 && s.changed.length === 0, 10_000, 'expected coupling-instability compared');

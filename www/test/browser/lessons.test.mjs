@@ -73,7 +73,7 @@ test('a failure-mode preset explains itself, and "apply the remedy" trains the r
 test('A2C and A3C side by side at equal env steps: two learning curves', TIMEOUT, async () => {
   const { page, problems } = await open();
   await page.locator('a2c-playground input[data-ref="compareWorkers"]').fill('4');
-  await page.locator('a2c-playground input[data-ref="compareOn"]').check();
+  await page.locator('a2c-playground select[data-ref="compareChoice"]').selectOption('a3c');
   await until(page, (s) => s.compare === 4 && s.metrics.updates === 0, 10_000, 'expected a fresh pair of runs');
   await button(page, 'train').click();
   const state = await until(page, (s) => s.compareEpisodes > 10 && s.episodes > 10 && s.chartPoints.compare > 0, 20_000, 'expected both runs to finish episodes');
@@ -83,8 +83,8 @@ test('A2C and A3C side by side at equal env steps: two learning curves', TIMEOUT
   assert.ok(gap >= 0 && gap < batch * 4, `the A3C run is at ${state.compareMetrics.global_step} env steps, the A2C run at ${state.metrics.global_step}`);
   assert.match(await shadowText(page, 'compareNow'), /A2C .* after .* A3C .* after/);
   await button(page, 'train').click();
-  // Unchecking goes back to one run, afresh.
-  await page.locator('a2c-playground input[data-ref="compareOn"]').uncheck();
+  // Nothing to compare: one run again, afresh.
+  await page.locator('a2c-playground select[data-ref="compareChoice"]').selectOption('none');
   await until(page, (s) => s.compare === null && s.metrics.updates === 0, 10_000, 'expected a single fresh run');
   assert.deepEqual(problems, []);
   await page.close();
