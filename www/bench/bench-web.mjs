@@ -37,9 +37,21 @@ async function siteSize(dir) {
   return { raw, gzipped, files };
 }
 
-// Runs in the page before it loads: records long tasks, frames and updates.
+// Runs in the page before it loads: records long tasks, frames, updates and
+// each worker's start-up (created to its 'loaded' push).
 function instrument() {
-  const rec = { longTasks: [], frames: [], updates: [], t0: null };
+  const rec = { longTasks: [], frames: [], updates: [], workers: [], t0: null };
+  const NativeWorker = window.Worker;
+  window.Worker = class extends NativeWorker {
+    constructor(...args) {
+      super(...args);
+      const times = { created: performance.now(), loaded: null };
+      rec.workers.push(times);
+      this.addEventListener('message', (e) => {
+        if (e.data?.type === 'loaded') times.loaded ??= performance.now();
+      });
+    }
+  };
   window.benchRecord = rec;
   new PerformanceObserver((list) => {
     for (const e of list.getEntries()) rec.longTasks.push({ start: e.startTime, duration: e.duration });
@@ -177,9 +189,12 @@ async function seedsRun() {
       trainerSps: runs.map((run) => run.metrics.fps),
       longTasks: long.length,
       longestTask: long.reduce((m, e) => Math.max(m, e.duration), 0),
-      summary: el.debugState.seeds.summary,
+      startups: window.benchRecord.workers.filter((w) => w.created >= t0).map((w) => ({ at: w.created - t0, ms: w.loaded - w.created })),
     };
   }, SEEDS.steps);
+  // The summary follows the drawing, an animation frame after the runs.
+  await page.waitForFunction(() => document.querySelector('a2c-playground').debugState.seeds.done);
+  r.summary = await page.evaluate(() => document.querySelector('a2c-playground').debugState.seeds.summary);
   const traced = longMainTasks(await stopTrace());
   const busy = traced.filter((t) => t.cpu > 50);
   const total = r.steps.reduce((a, b) => a + b, 0);
@@ -187,6 +202,7 @@ async function seedsRun() {
   console.log(`  wall time, call to every seed trained: ${(r.wall / 1000).toFixed(2)} s (${thousands(Math.round(total / (r.wall / 1000)))} env steps per s over all seeds)   target <= ${SEEDS.targetS} s`);
   console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms)` : ''}   target 0`);
   console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time; load average ${loadAtStart.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
+  console.log(`  workers started: ${r.startups.length}, each loaded (wasm fetched, compiled, instantiated) after ${r.startups.map((w) => `${w.ms.toFixed(0)} ms`).join(', ')}`);
   console.log(`  each seed's trainer steps per s: ${r.trainerSps.map((v) => thousands(Math.round(v))).join(', ')}`);
   console.log(`  ${r.summary}`);
   if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);

@@ -35,13 +35,21 @@ export class SeedRuns {
   }
 
   // Resolves once every seed has trained its budget; rejects with the first
-  // failure (a refused config, a crashed worker) or stop()'s reason.
+  // failure (a refused config, a crashed worker) or stop()'s reason. Each
+  // lane keeps one worker for all the runs it trains, which saves the rest
+  // a worker's start-up (loading and compiling the wasm).
   async start(parallel) {
     // Seed by seed, each setting in turn, so the settings' bands grow alike.
     const queue = this.runs.flatMap((_, i) => this.sets.map((set) => set.runs[i]));
     let next = 0;
     const lane = async () => {
-      while (next < queue.length && this.stopped === null) await this.train(queue[next++]);
+      const worker = this.worker();
+      try {
+        while (next < queue.length && this.stopped === null) await this.train(worker, queue[next++]);
+      } finally {
+        worker.client.stop('its runs of seeds have trained');
+        this.clients.delete(worker.client);
+      }
     };
     try {
       await Promise.all(Array.from({ length: Math.min(parallel, queue.length) }, lane));
@@ -60,13 +68,19 @@ export class SeedRuns {
     this.clients.clear();
   }
 
-  async train(run) {
-    let failure = null;
-    const client = new WorkerClient((message) => {
-      if (message.type === 'error') failure ??= message.message;
+  // A started worker, and what it said if it failed: {client, failure}.
+  worker() {
+    const worker = { client: null, failure: null };
+    worker.client = new WorkerClient((message) => {
+      if (message.type === 'error') worker.failure ??= message.message;
     });
-    this.clients.add(client);
-    client.start();
+    this.clients.add(worker.client);
+    worker.client.start();
+    return worker;
+  }
+
+  async train(worker, run) {
+    const { client } = worker;
     try {
       const { names } = await client.request('reset', { config: { ...run.settings, seed: run.seed }, compare: null });
       const stepAt = names.indexOf('global_step');
@@ -79,10 +93,7 @@ export class SeedRuns {
         this.onChange();
       }
     } catch (error) {
-      throw new Error(`${run.name}: ${failure ?? error.message}`);
-    } finally {
-      client.stop(`${run.name} has trained its ${this.budget} env steps`);
-      this.clients.delete(client);
+      throw new Error(`${run.name}: ${worker.failure ?? error.message}`);
     }
   }
 }

@@ -79,10 +79,11 @@ test('compare="remedy": two band sets and two summary lines; each setting\'s see
   await mkdir(RESULTS, { recursive: true });
   await shadow(page, '[data-panel="seeds"]').screenshot({ path: `${RESULTS}compare-seeds-desktop.png` });
 
-  for (const set of sets) {
-    const first = set.runs[0];
-    const alone = await aloneTo(page, { ...set.settings, seed: first.seed }, first.metrics.updates);
-    assert.deepEqual(exact(alone), exact(first.metrics), `${set.label}: the seed alone gives the same metrics, bit for bit`);
+  // The first setting's first seed, and the second's last, which (with fewer
+  // cores than runs) trained in a worker that had trained another run before.
+  for (const [set, run] of [[sets[0], sets[0].runs[0]], [sets[1], sets[1].runs[1]]]) {
+    const alone = await aloneTo(page, { ...set.settings, seed: run.seed }, run.metrics.updates);
+    assert.deepEqual(exact(alone), exact(run.metrics), `${set.label} seed ${run.seed}: the seed alone gives the same metrics, bit for bit`);
   }
   assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
   assert.deepEqual(problems, []);
