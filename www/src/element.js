@@ -527,6 +527,7 @@ export class A2cPlayground extends HTMLElement {
     const ui = this.ui;
     const chosen = this.own.compare;
     const lines = [];
+    let compared = null;
     for (const option of ui.compareChoice.options) {
       if (option.value === 'none') continue;
       // The rule for A3C is about A3C at all, so the number typed (or any) will do.
@@ -536,9 +537,11 @@ export class A2cPlayground extends HTMLElement {
       const isChosen = option.value === chosen?.name;
       option.disabled = reason !== null && !isChosen;
       if (reason !== null) lines.push(`${isChosen ? 'The next run goes without the comparison' : 'Not for these settings'} "${option.textContent}": ${reason}.`);
-      else if (isChosen && choice.name !== 'a3c' && found) lines.push(`"Run N seeds" in the Seeds panel trains ${found.sides.map((s) => s.label).join(' and ')} on the same seeds.`);
+      else if (isChosen && found) compared = found.sides.map((s) => s.label);
+      if (isChosen && compared && choice.name !== 'a3c') lines.push(`"Run N seeds" in the Seeds panel trains ${compared.join(' and ')} on the same seeds.`);
     }
     ui.compareBlocked.textContent = lines.join(' ');
+    this.seeds.setCompared(compared);
   }
 
   // --- attributes, links and layout -----------------------------------------

@@ -21,6 +21,8 @@ export class SeedsPanel {
     this.ui = ui;
     this.host = host;
     this.count = 1;
+    // The labels of the settings the Compare menu's choice trains, or null.
+    this.compared = null;
     this.runs = null;
     this.drawn = { bandPoints: 0, seedLines: 0, sets: [], done: false };
     this.frame = 0;
@@ -52,7 +54,16 @@ export class SeedsPanel {
 
   showCount() {
     this.ui.seedsCount.value = String(this.count);
-    setText(this.ui.seedsRun, this.running ? 'Stop seeds' : `Run ${this.count} seed${this.count === 1 ? '' : 's'}`);
+    const each = this.compared ? ' of each' : '';
+    setText(this.ui.seedsRun, this.running ? 'Stop seeds' : `Run ${this.count} seed${this.count === 1 ? '' : 's'}${each}`);
+  }
+
+  // labels: the settings the next run of seeds compares, or null for the current ones alone.
+  setCompared(labels) {
+    this.compared = labels;
+    this.ui.seedsCompared.hidden = labels === null;
+    setText(this.ui.seedsCompared, labels ? `Each seed trains ${labels.join(' and ')} (the Compare menu's choice), to the same env steps.` : '');
+    this.showCount();
   }
 
   // Trains the seeds of the current settings to `steps` env steps each (the

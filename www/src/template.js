@@ -160,6 +160,7 @@ export const TEMPLATE = `
         <button type="button" data-ref="seedsRun"></button>
         <span class="err" id="seeds-err" data-ref="seedsErr" aria-live="polite"></span>
       </div>
+      <p class="hint" data-ref="seedsCompared" aria-live="polite" hidden></p>
       <canvas class="bands" data-ref="seedsCanvas" role="img" aria-label="The median, interquartile and min–max bands of the seeds' mean reward against env steps, each seed a thin line"></canvas>
       <p class="hint seeds-summary" data-ref="seedsSummary" aria-live="polite"></p>
       ${explainHtml('seeds')}

@@ -57,6 +57,9 @@ test('compare="remedy": two band sets and two summary lines; each setting\'s see
   assert.equal(await shadow(page, 'select[data-ref="compareChoice"]').inputValue(), 'remedy');
   assert.equal(state.compare, null, 'nothing trains beside the run');
   assert.match(await shadow(page, '[data-ref="compareBlocked"]').textContent(), /trains entropy-collapse and entropy-collapse-fixed on the same seeds/);
+  // The Seeds panel says what its button trains.
+  assert.equal(await shadow(page, 'button[data-ref="seedsRun"]').textContent(), 'Run 2 seeds of each');
+  assert.match(await shadow(page, '[data-ref="seedsCompared"]').textContent(), /^Each seed trains entropy-collapse and entropy-collapse-fixed/);
 
   const runs = await page.evaluate((steps) => document.querySelector('a2c-playground').runSeeds({ steps }), BUDGET);
   const sets = await page.evaluate(() => document.querySelector('a2c-playground').compareSeedRuns);
