@@ -70,17 +70,30 @@ function longMainTasks(events) {
   const busyness = (m) => events.filter((e) => e.pid === m.pid && e.tid === m.tid).length;
   const main = mains.sort((a, b) => busyness(b) - busyness(a))[0];
   if (!main) return [];
-  const long = events
-    .filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X' && e.dur > 50_000)
-    .sort((a, b) => a.ts - b.ts || b.dur - a.dur);
-  // Outermost events only: a task's nested events are part of it.
+  const long = outermost(events.filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X' && e.dur > 50_000));
+  return long.map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
+}
+
+// The CPU time, in ms, the page's workers' threads used in a Chrome trace:
+// beside the wall time it tells the page's cost from the wait for a core.
+function workerCpuMs(events) {
+  const workers = events.filter((e) => e.name === 'thread_name' && e.args.name === 'DedicatedWorker thread');
+  let cpu = 0;
+  for (const w of workers) {
+    for (const e of outermost(events.filter((x) => x.pid === w.pid && x.tid === w.tid && x.ph === 'X'))) cpu += (e.tdur ?? e.dur) / 1000;
+  }
+  return cpu;
+}
+
+// Outermost events only, in time order: a task's nested events are part of it.
+function outermost(events) {
   const tasks = [];
-  for (const e of long) {
+  for (const e of [...events].sort((a, b) => a.ts - b.ts || b.dur - a.dur)) {
     const outer = tasks.at(-1);
     if (outer && e.ts + e.dur <= outer.ts + outer.dur) continue;
     tasks.push(e);
   }
-  return tasks.map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
+  return tasks;
 }
 
 async function startTrace(context, page) {
@@ -195,13 +208,16 @@ async function seedsRun() {
   // The summary follows the drawing, an animation frame after the runs.
   await page.waitForFunction(() => document.querySelector('a2c-playground').debugState.seeds.done);
   r.summary = await page.evaluate(() => document.querySelector('a2c-playground').debugState.seeds.summary);
-  const traced = longMainTasks(await stopTrace());
+  const events = await stopTrace();
+  const traced = longMainTasks(events);
+  const workerCpu = workerCpuMs(events);
   const busy = traced.filter((t) => t.cpu > 50);
   const total = r.steps.reduce((a, b) => a + b, 0);
   console.log(`seeds benchmark: "Run ${SEEDS.count} seeds" of fast to ${thousands(SEEDS.steps)} env steps each, ${r.cores} at a time (navigator.hardwareConcurrency)`);
   console.log(`  wall time, call to every seed trained: ${(r.wall / 1000).toFixed(2)} s (${thousands(Math.round(total / (r.wall / 1000)))} env steps per s over all seeds)   target <= ${SEEDS.targetS} s`);
   console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms)` : ''}   target 0`);
   console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time; load average ${loadAtStart.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
+  console.log(`  the workers' CPU time: ${(workerCpu / 1000).toFixed(2)} s in all (${thousands(Math.round(total / (workerCpu / 1000)))} env steps per CPU-second), ${(workerCpu / r.wall / cpus().length * 100).toFixed(0)}% of the ${cpus().length} cores over the wall time`);
   console.log(`  workers started: ${r.startups.length}, each loaded (wasm fetched, compiled, instantiated) after ${r.startups.map((w) => `${w.ms.toFixed(0)} ms`).join(', ')}`);
   console.log(`  each seed's trainer steps per s: ${r.trainerSps.map((v) => thousands(Math.round(v))).join(', ')}`);
   console.log(`  ${r.summary}`);
