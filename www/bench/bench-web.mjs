@@ -65,24 +65,31 @@ function instrument() {
 // each actually used: on a shared machine a task can take 50 ms of wall time
 // while the thread waits for a core, which is the machine's doing, not the page's.
 function longMainTasks(events) {
-  // The page's renderer is the busiest one (a browser also keeps idle ones).
+  return outermost(mainThreadTasks(events).filter((e) => e.dur > 50_000)).map((e) => ({ wall: e.dur / 1000, cpu: cpuMs(e) }));
+}
+
+// The page's main thread's events: its renderer is the busiest one (a browser also keeps idle ones).
+function mainThreadTasks(events) {
   const mains = events.filter((e) => e.name === 'thread_name' && e.args.name === 'CrRendererMain');
   const busyness = (m) => events.filter((e) => e.pid === m.pid && e.tid === m.tid).length;
   const main = mains.sort((a, b) => busyness(b) - busyness(a))[0];
-  if (!main) return [];
-  const long = outermost(events.filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X' && e.dur > 50_000));
-  return long.map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
+  return main ? events.filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X') : [];
 }
 
-// The CPU time, in ms, the page's workers' threads used in a Chrome trace:
-// beside the wall time it tells the page's cost from the wait for a core.
-function workerCpuMs(events) {
+// The CPU time, in ms, the page's workers' threads and its main thread used
+// in a Chrome trace: beside the wall time it tells the page's cost from the
+// wait for a core.
+function threadsCpuMs(events) {
   const workers = events.filter((e) => e.name === 'thread_name' && e.args.name === 'DedicatedWorker thread');
-  let cpu = 0;
-  for (const w of workers) {
-    for (const e of outermost(events.filter((x) => x.pid === w.pid && x.tid === w.tid && x.ph === 'X'))) cpu += (e.tdur ?? e.dur) / 1000;
-  }
-  return cpu;
+  const sum = (tasks) => outermost(tasks).reduce((ms, e) => ms + cpuMs(e), 0);
+  return {
+    workers: workers.reduce((ms, w) => ms + sum(events.filter((x) => x.pid === w.pid && x.tid === w.tid && x.ph === 'X')), 0),
+    main: sum(mainThreadTasks(events)),
+  };
+}
+
+function cpuMs(e) {
+  return (e.tdur ?? e.dur) / 1000;
 }
 
 // Outermost events only, in time order: a task's nested events are part of it.
@@ -210,14 +217,14 @@ async function seedsRun() {
   r.summary = await page.evaluate(() => document.querySelector('a2c-playground').debugState.seeds.summary);
   const events = await stopTrace();
   const traced = longMainTasks(events);
-  const workerCpu = workerCpuMs(events);
+  const cpu = threadsCpuMs(events);
   const busy = traced.filter((t) => t.cpu > 50);
   const total = r.steps.reduce((a, b) => a + b, 0);
   console.log(`seeds benchmark: "Run ${SEEDS.count} seeds" of fast to ${thousands(SEEDS.steps)} env steps each, ${r.cores} at a time (navigator.hardwareConcurrency)`);
   console.log(`  wall time, call to every seed trained: ${(r.wall / 1000).toFixed(2)} s (${thousands(Math.round(total / (r.wall / 1000)))} env steps per s over all seeds)   target <= ${SEEDS.targetS} s`);
   console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms)` : ''}   target 0`);
   console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time; load average ${loadAtStart.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
-  console.log(`  the workers' CPU time: ${(workerCpu / 1000).toFixed(2)} s in all (${thousands(Math.round(total / (workerCpu / 1000)))} env steps per CPU-second), ${(workerCpu / r.wall / cpus().length * 100).toFixed(0)}% of the ${cpus().length} cores over the wall time`);
+  console.log(`  CPU time: the workers ${(cpu.workers / 1000).toFixed(2)} s in all (${thousands(Math.round(total / (cpu.workers / 1000)))} env steps per CPU-second), ${(cpu.workers / r.wall / cpus().length * 100).toFixed(0)}% of the ${cpus().length} cores over the wall time; the main thread ${(cpu.main / 1000).toFixed(2)} s`);
   console.log(`  workers started: ${r.startups.length}, each loaded (wasm fetched, compiled, instantiated) after ${r.startups.map((w) => `${w.ms.toFixed(0)} ms`).join(', ')}`);
   console.log(`  each seed's trainer steps per s: ${r.trainerSps.map((v) => thousands(Math.round(v))).join(', ')}`);
   console.log(`  ${r.summary}`);

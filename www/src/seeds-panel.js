@@ -10,6 +10,8 @@ import { bands, solveSummary } from './lib/seed-stats.js';
 import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './lib/attributes.js';
 import { thousands } from './lib/format.js';
 
+const REDRAW_MS = 200;
+
 export class SeedsPanel {
   // host: {settings(): Promise of valid settings or null, sides(settings):
   // Promise of {sides: [{label, settings}] (the comparison's, or the
@@ -25,7 +27,9 @@ export class SeedsPanel {
     this.compared = null;
     this.runs = null;
     this.drawn = { bandPoints: 0, seedLines: 0, sets: [], done: false };
-    this.frame = 0;
+    // Whether a drawing is due, and when the last one was.
+    this.pending = false;
+    this.drawnAt = -Infinity;
     ui.seedsBudget.value = String(SEED_BUDGET.initial);
     ui.seedsCount.addEventListener('change', () => this.setCount(ui.seedsCount.value));
     ui.seedsRun.addEventListener('click', () => (this.running ? this.stop('stopped') : this.run().catch(() => {})));
@@ -123,13 +127,16 @@ export class SeedsPanel {
     return sets.map(({ label, settings, runs }) => ({ label, settings: { ...settings }, runs: seedsOf(runs) }));
   }
 
-  // At most one drawing per animation frame, however many seeds report.
+  // At most one drawing per REDRAW_MS, in an animation frame, however many
+  // seeds report: drawing on every frame took a tenth of a core from the seeds.
   redraw() {
-    if (this.frame) return;
-    this.frame = requestAnimationFrame(() => {
-      this.frame = 0;
+    if (this.pending) return;
+    this.pending = true;
+    setTimeout(() => requestAnimationFrame(() => {
+      this.pending = false;
+      this.drawnAt = performance.now();
       this.draw();
-    });
+    }), Math.max(0, this.drawnAt + REDRAW_MS - performance.now()));
   }
 
   draw() {
