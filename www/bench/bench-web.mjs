@@ -3,7 +3,9 @@
 // update" open (both fetch from the worker while training). Prints numbers;
 // asserts nothing (timing depends on the machine). The targets: 100-episode mean ≥ 475 within 3 s of
 // pressing Train, no main-thread task over 50 ms during a 20 s run, ≥ 55
-// frames per second while training, the built site ≤ 300 KB gzipped.
+// frames per second while training, the built site ≤ 300 KB gzipped; and
+// "Run 5 seeds" of fast to 50,000 env steps each within 4 s, with no
+// main-thread task over 50 ms. BENCH_PARTS=run or BENCH_PARTS=seeds runs one part.
 
 import { readdir, readFile } from 'node:fs/promises';
 import { join } from 'node:path';
@@ -13,6 +15,8 @@ import { serve, DIST } from '../test/browser/serve.mjs';
 import { launch, openPage } from '../test/browser/browser.mjs';
 
 const RUN_MS = Number(process.env.BENCH_RUN_MS ?? 20_000);
+const PARTS = (process.env.BENCH_PARTS ?? 'run,seeds').split(',');
+const SEEDS = { count: 5, steps: 50_000, targetS: 4 };
 
 // The single file (a2c-playground.html) repeats the whole site in one page,
 // so it is counted on its own line, not in the site's total.
@@ -33,9 +37,21 @@ async function siteSize(dir) {
   return { raw, gzipped, files };
 }
 
-// Runs in the page before it loads: records long tasks, frames and updates.
+// Runs in the page before it loads: records long tasks, frames, updates and
+// each worker's start-up (created to its 'loaded' push).
 function instrument() {
-  const rec = { longTasks: [], frames: [], updates: [], t0: null };
+  const rec = { longTasks: [], frames: [], updates: [], workers: [], t0: null };
+  const NativeWorker = window.Worker;
+  window.Worker = class extends NativeWorker {
+    constructor(...args) {
+      super(...args);
+      const times = { created: performance.now(), loaded: null };
+      rec.workers.push(times);
+      this.addEventListener('message', (e) => {
+        if (e.data?.type === 'loaded') times.loaded ??= performance.now();
+      });
+    }
+  };
   window.benchRecord = rec;
   new PerformanceObserver((list) => {
     for (const e of list.getEntries()) rec.longTasks.push({ start: e.startTime, duration: e.duration });
@@ -49,22 +65,42 @@ function instrument() {
 // each actually used: on a shared machine a task can take 50 ms of wall time
 // while the thread waits for a core, which is the machine's doing, not the page's.
 function longMainTasks(events) {
-  // The page's renderer is the busiest one (a browser also keeps idle ones).
+  return outermost(mainThreadTasks(events).filter((e) => e.dur > 50_000)).map((e) => ({ wall: e.dur / 1000, cpu: cpuMs(e) }));
+}
+
+// The page's main thread's events: its renderer is the busiest one (a browser also keeps idle ones).
+function mainThreadTasks(events) {
   const mains = events.filter((e) => e.name === 'thread_name' && e.args.name === 'CrRendererMain');
   const busyness = (m) => events.filter((e) => e.pid === m.pid && e.tid === m.tid).length;
   const main = mains.sort((a, b) => busyness(b) - busyness(a))[0];
-  if (!main) return [];
-  const long = events
-    .filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X' && e.dur > 50_000)
-    .sort((a, b) => a.ts - b.ts || b.dur - a.dur);
-  // Outermost events only: a task's nested events are part of it.
+  return main ? events.filter((e) => e.pid === main.pid && e.tid === main.tid && e.ph === 'X') : [];
+}
+
+// The CPU time, in ms, the page's workers' threads and its main thread used
+// in a Chrome trace: beside the wall time it tells the page's cost from the
+// wait for a core.
+function threadsCpuMs(events) {
+  const workers = events.filter((e) => e.name === 'thread_name' && e.args.name === 'DedicatedWorker thread');
+  const sum = (tasks) => outermost(tasks).reduce((ms, e) => ms + cpuMs(e), 0);
+  return {
+    workers: workers.reduce((ms, w) => ms + sum(events.filter((x) => x.pid === w.pid && x.tid === w.tid && x.ph === 'X')), 0),
+    main: sum(mainThreadTasks(events)),
+  };
+}
+
+function cpuMs(e) {
+  return (e.tdur ?? e.dur) / 1000;
+}
+
+// Outermost events only, in time order: a task's nested events are part of it.
+function outermost(events) {
   const tasks = [];
-  for (const e of long) {
+  for (const e of [...events].sort((a, b) => a.ts - b.ts || b.dur - a.dur)) {
     const outer = tasks.at(-1);
     if (outer && e.ts + e.dur <= outer.ts + outer.dur) continue;
     tasks.push(e);
   }
-  return tasks.map((e) => ({ wall: e.dur / 1000, cpu: (e.tdur ?? e.dur) / 1000 }));
+  return tasks;
 }
 
 async function startTrace(context, page) {
@@ -84,6 +120,14 @@ const loadBefore = loadavg()[0];
 const server = await serve();
 const browser = await launch({ width: 1280, height: 800 });
 try {
+  if (PARTS.includes('run')) await trainingRun();
+  if (PARTS.includes('seeds')) await seedsRun();
+} finally {
+  await browser.close();
+  await server.close();
+}
+
+async function trainingRun() {
   const { page, problems } = await openPage(browser.context, server.url, { init: instrument });
   await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.loaded, null, { timeout: 30_000 });
   await page.waitForTimeout(500);
@@ -138,7 +182,56 @@ try {
   const single = await readFile(join(DIST, SINGLE_FILE));
   console.log(`  the single file (${SINGLE_FILE})  : ${kb(gzipSync(single, { level: 9 }).length)} gzipped, ${kb(single.length)} raw`);
   if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);
-} finally {
-  await browser.close();
-  await server.close();
+  await page.close();
+}
+
+// "Run 5 seeds" of fast on a fresh page: wall time from the call to every
+// seed's budget trained, the main thread's long tasks meanwhile, and where
+// the time went (the first seed's first reply is its worker's start-up).
+async function seedsRun() {
+  const loadAtStart = loadavg()[0];
+  const { page, problems } = await openPage(browser.context, server.url, { init: instrument });
+  await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.metrics, null, { timeout: 30_000 });
+  await page.evaluate((count) => document.querySelector('a2c-playground').setAttribute('seeds', String(count)), SEEDS.count);
+  await page.waitForFunction((count) => document.querySelector('a2c-playground').debugState.seeds.count === count, SEEDS.count);
+  await page.waitForTimeout(500);
+  const stopTrace = await startTrace(browser.context, page);
+  const r = await page.evaluate(async (steps) => {
+    const el = document.querySelector('a2c-playground');
+    const t0 = performance.now();
+    const runs = await el.runSeeds({ steps });
+    const wall = performance.now() - t0;
+    const long = window.benchRecord.longTasks.filter((e) => e.start >= t0 && e.start <= t0 + wall);
+    return {
+      wall,
+      cores: navigator.hardwareConcurrency,
+      steps: runs.map((run) => run.metrics.global_step),
+      trainerSps: runs.map((run) => run.metrics.fps),
+      longTasks: long.length,
+      longestTask: long.reduce((m, e) => Math.max(m, e.duration), 0),
+      startups: window.benchRecord.workers.filter((w) => w.created >= t0).map((w) => ({ at: w.created - t0, ms: w.loaded - w.created })),
+    };
+  }, SEEDS.steps);
+  // The summary follows the drawing, an animation frame after the runs.
+  await page.waitForFunction(() => document.querySelector('a2c-playground').debugState.seeds.done);
+  r.summary = await page.evaluate(() => document.querySelector('a2c-playground').debugState.seeds.summary);
+  const events = await stopTrace();
+  const traced = longMainTasks(events);
+  const cpu = threadsCpuMs(events);
+  const busy = traced.filter((t) => t.cpu > 50);
+  const total = r.steps.reduce((a, b) => a + b, 0);
+  console.log(`seeds benchmark: "Run ${SEEDS.count} seeds" of fast to ${thousands(SEEDS.steps)} env steps each, ${r.cores} at a time (navigator.hardwareConcurrency)`);
+  console.log(`  wall time, call to every seed trained: ${(r.wall / 1000).toFixed(2)} s (${thousands(Math.round(total / (r.wall / 1000)))} env steps per s over all seeds)   target <= ${SEEDS.targetS} s`);
+  console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms)` : ''}   target 0`);
+  console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time; load average ${loadAtStart.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
+  console.log(`  CPU time: the workers ${(cpu.workers / 1000).toFixed(2)} s in all (${thousands(Math.round(total / (cpu.workers / 1000)))} env steps per CPU-second), ${(cpu.workers / r.wall / cpus().length * 100).toFixed(0)}% of the ${cpus().length} cores over the wall time; the main thread ${(cpu.main / 1000).toFixed(2)} s`);
+  console.log(`  workers started: ${r.startups.length}, each loaded (wasm fetched, compiled, instantiated) after ${r.startups.map((w) => `${w.ms.toFixed(0)} ms`).join(', ')}`);
+  console.log(`  each seed's trainer steps per s: ${r.trainerSps.map((v) => thousands(Math.round(v))).join(', ')}`);
+  console.log(`  ${r.summary}`);
+  if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);
+  await page.close();
+}
+
+function thousands(n) {
+  return n.toLocaleString('en-US');
 }

@@ -1,6 +1,7 @@
 // The element's "Seeds" panel: how many seeds and how many env steps each,
-// the "Run N seeds" button, the bands chart (render/bands.js) and the solve
-// summary under it. The runs themselves are seed-runs.js's.
+// the "Run N seeds" button, the bands chart (render/bands.js), one set of
+// bands per setting compared, and the solve summary under it, a line per
+// setting. The runs themselves are seed-runs.js's.
 
 import { SeedRuns } from './seed-runs.js';
 import { drawBands } from './render/bands.js';
@@ -9,8 +10,12 @@ import { bands, solveSummary } from './lib/seed-stats.js';
 import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './lib/attributes.js';
 import { thousands } from './lib/format.js';
 
+const REDRAW_MS = 200;
+
 export class SeedsPanel {
-  // host: {settings(): Promise of valid settings or null, solve(): the
+  // host: {settings(): Promise of valid settings or null, sides(settings):
+  // Promise of {sides: [{label, settings}] (the comparison's, or the
+  // settings alone), alone: why the comparison was left out, or null}, solve(): the
   // trainer's solveTest() or null before it has loaded, colors(), parallel(),
   // beforeRun() (the element's own run pauses), emitError(message),
   // onCount() (the count changed: the link keeps it)}.
@@ -18,9 +23,13 @@ export class SeedsPanel {
     this.ui = ui;
     this.host = host;
     this.count = 1;
+    // The labels of the settings the Compare menu's choice trains, or null.
+    this.compared = null;
     this.runs = null;
-    this.drawn = { bandPoints: 0, seedLines: 0, done: false };
-    this.frame = 0;
+    this.drawn = { bandPoints: 0, seedLines: 0, sets: [], done: false };
+    // Whether a drawing is due, and when the last one was.
+    this.pending = false;
+    this.drawnAt = -Infinity;
     ui.seedsBudget.value = String(SEED_BUDGET.initial);
     ui.seedsCount.addEventListener('change', () => this.setCount(ui.seedsCount.value));
     ui.seedsRun.addEventListener('click', () => (this.running ? this.stop('stopped') : this.run().catch(() => {})));
@@ -49,7 +58,16 @@ export class SeedsPanel {
 
   showCount() {
     this.ui.seedsCount.value = String(this.count);
-    setText(this.ui.seedsRun, this.running ? 'Stop seeds' : `Run ${this.count} seed${this.count === 1 ? '' : 's'}`);
+    const each = this.compared ? ' of each' : '';
+    setText(this.ui.seedsRun, this.running ? 'Stop seeds' : `Run ${this.count} seed${this.count === 1 ? '' : 's'}${each}`);
+  }
+
+  // labels: the settings the next run of seeds compares, or null for the current ones alone.
+  setCompared(labels) {
+    this.compared = labels;
+    this.ui.seedsCompared.hidden = labels === null;
+    setText(this.ui.seedsCompared, labels ? `Each seed trains ${labels.join(' and ')} (the Compare menu's choice), to the same env steps.` : '');
+    this.showCount();
   }
 
   // Trains the seeds of the current settings to `steps` env steps each (the
@@ -67,11 +85,12 @@ export class SeedsPanel {
       this.host.emitError(why);
       throw new Error(why);
     }
-    setText(this.ui.seedsErr, '');
+    const { sides, alone } = await this.host.sides(settings);
+    setText(this.ui.seedsErr, alone ?? '');
     this.ui.seedsBudget.value = String(budget.value);
     this.stop('a new run of seeds started');
     this.host.beforeRun();
-    const runs = new SeedRuns({ config: settings, count: this.count, budget: budget.value, solve, onChange: () => this.redraw() });
+    const runs = new SeedRuns({ sides, count: this.count, budget: budget.value, solve, onChange: () => this.redraw() });
     this.runs = runs;
     this.showCount();
     try {
@@ -94,35 +113,55 @@ export class SeedsPanel {
     this.showCount();
   }
 
-  // [{seed, metrics}], in seed order, or null before any run of seeds.
+  // [{seed, metrics}] of the first setting (the current one), in seed
+  // order, or null before any run of seeds.
   get seedRuns() {
-    return this.runs && this.runs.runs.map(({ seed, metrics }) => ({ seed, metrics }));
+    return this.runs && seedsOf(this.runs.runs);
   }
 
-  // At most one drawing per animation frame, however many seeds report.
+  // [{label, settings, runs: [{seed, metrics}]}], a setting each, when the
+  // last run of seeds compared settings; else null.
+  get compareSeedRuns() {
+    const sets = this.runs?.sets;
+    if (!sets || sets.length < 2) return null;
+    return sets.map(({ label, settings, runs }) => ({ label, settings: { ...settings }, runs: seedsOf(runs) }));
+  }
+
+  // At most one drawing per REDRAW_MS, in an animation frame, however many
+  // seeds report: drawing on every frame took a tenth of a core from the seeds.
   redraw() {
-    if (this.frame) return;
-    this.frame = requestAnimationFrame(() => {
-      this.frame = 0;
+    if (this.pending) return;
+    this.pending = true;
+    setTimeout(() => requestAnimationFrame(() => {
+      this.pending = false;
+      this.drawnAt = performance.now();
       this.draw();
-    });
+    }), Math.max(0, this.drawnAt + REDRAW_MS - performance.now()));
   }
 
   draw() {
     const { runs, ui } = this;
     if (!runs) return;
-    const curves = runs.runs.map((r) => r.curve);
-    const rows = bands(curves, runs.budget);
-    setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds`);
+    const sets = runs.sets.map(({ label, runs: seeds }) => {
+      const curves = seeds.map((r) => r.curve);
+      return { label, curves, rows: bands(curves, runs.budget) };
+    });
+    const labels = sets.map((set) => set.label);
+    setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds${sets.length > 1 ? `: ${labels.join(' against ')}` : ''}`);
     // What was drawn, and whether from finished runs: the drawing trails
     // the runs by an animation frame.
-    this.drawn = { ...drawBands(ui.seedsCanvas, { rows, curves, budget: runs.budget, reward: runs.solve.reward }, this.host.colors()), done: runs.done };
-    setText(ui.seedsSummary, summaryText(solveSummary(curves, runs.solve.reward), runs, curves));
+    this.drawn = { ...drawBands(ui.seedsCanvas, { sets, budget: runs.budget, reward: runs.solve.reward }, this.host.colors()), sets: labels, done: runs.done };
+    const lines = sets.map(({ label, curves }) => summaryText(solveSummary(curves, runs.solve.reward), runs, curves));
+    setText(ui.seedsSummary, sets.length === 1 ? lines[0] : lines.map((line, i) => `${labels[i]}: ${line}`).join('\n'));
   }
 
   get debugState() {
     return { count: this.count, running: this.running, ...this.drawn, summary: this.ui.seedsSummary.textContent };
   }
+}
+
+function seedsOf(runs) {
+  return runs.map(({ seed, metrics }) => ({ seed, metrics }));
 }
 
 function summaryText({ seeds, solved, median, min, max }, { budget, solve, done }, curves) {
