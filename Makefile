@@ -139,6 +139,7 @@ bench:
 	cargo run --release --bin bench -- --out bench/results.md $(BENCH_ARGS)
 	cargo run --release --bin failure_modes
 	cargo run --release --bin scatter_ev
+	cargo run --release --bin reinforce -- --out bench/reinforce.md
 
 bench-web: dist browser-tools
 	$(HEADER) "Playground benchmarks in headless Chromium: npm --prefix www run bench"

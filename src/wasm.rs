@@ -472,7 +472,9 @@ impl Trainer {
     }
 
     /// The last update's batch and losses, each per-sample column a
-    /// Float32Array step-major (index t·n_envs + e): `{n_envs, n_steps, gamma,
+    /// Float32Array step-major (index t·n_envs + e), or in the mc modes
+    /// episode after episode, with `episode_lengths` (a Uint32Array, one per
+    /// env) and `n_steps` null: `{n_envs, n_steps, gamma,
     /// gae_lambda, obs, actions, rewards, terminated, truncated, values,
     /// next_values, deltas, advantages, normalized_advantages, returns,
     /// log_probs, entropies, losses: {policy_loss, value_loss, entropy,
@@ -485,8 +487,13 @@ impl Trainer {
             return JsValue::NULL;
         };
         let obj = Object::new();
-        for (key, n) in [("n_envs", u.n_envs() as f64), ("n_steps", u.n_steps() as f64), ("gamma", u.gamma), ("gae_lambda", u.gae_lambda)] {
+        for (key, n) in [("n_envs", u.n_envs() as f64), ("gamma", u.gamma), ("gae_lambda", u.gae_lambda)] {
             set(&obj, key, &JsValue::from(n));
+        }
+        set(&obj, "n_steps", &u.n_steps().map_or(JsValue::NULL, |n| JsValue::from(n as f64)));
+        if let Some(lengths) = u.episode_lengths() {
+            let lengths: Vec<u32> = lengths.iter().map(|&l| l as u32).collect();
+            set(&obj, "episode_lengths", &Uint32Array::from(&lengths[..]).into());
         }
         let columns: [(&str, &[f32]); 13] = [
             ("obs", u.obs()),

@@ -94,3 +94,23 @@ fn trainer_fingerprints_are_the_same_on_every_target() {
     let got = ["seed", "sb3", "fast"].map(trainer_fingerprint);
     assert_eq!(got, [0x279d85812f4dee7c, 0xf8d2b46fcbbf7fee, 0xca33d3892f1412a0], "trainer fingerprints: {got:#x?}");
 }
+
+/// The whole-episode presets: [`trainer_fingerprint`] and every
+/// `pg_variance` of its 50 updates (the A2C presets' constants above predate it).
+fn whole_episode_fingerprint(preset: &str) -> u64 {
+    let mut h = Fnv(trainer_fingerprint(preset));
+    let mut config = Config::preset(preset).unwrap();
+    config.network.seed = 7;
+    let mut trainer = Trainer::new(config).unwrap();
+    for _ in 0..50 {
+        let m = trainer.update().unwrap();
+        h.word(m.pg_variance.map_or(u64::MAX, f64::to_bits));
+    }
+    h.0
+}
+
+#[test]
+fn whole_episode_fingerprints_are_the_same_on_every_target() {
+    let got = ["reinforce", "reinforce-baseline"].map(whole_episode_fingerprint);
+    assert_eq!(got, [0xb8b98078f56997aa, 0x9f7400f627dc4af8], "whole-episode fingerprints: {got:#x?}");
+}

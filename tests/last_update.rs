@@ -17,7 +17,7 @@ fn close(got: f64, want: f64, what: &str) {
 /// δ_t, GAE per env, the returns, the normalisation and the three losses,
 /// in f64 from the reported columns, against the reported numbers.
 fn recompute(u: &LastUpdate, c: &Config, entropy_coef: f64) {
-    let (n_envs, n) = (u.n_envs(), u.n_envs() * u.n_steps());
+    let (n_envs, n) = (u.n_envs(), u.n_envs() * u.n_steps().unwrap());
     let (r, v, nv) = (u.rewards(), u.values(), u.next_values());
     let (term, trunc) = (u.terminated(), u.truncated());
     let mut adv = vec![0.0; n];

@@ -36,6 +36,11 @@ pub struct Metrics {
     /// of the loss on the shared parameters, from the latest measurement;
     /// none for separate networks.
     pub grad_cosine: Option<f64>,
+    /// The spread of the policy gradient over 4 parts of the batch split by
+    /// env, every `diagnostics_every` updates (see `Trainer` diagnostics);
+    /// none on the other updates and when n_envs is not a multiple of 4. It
+    /// belongs to the update that measured it, so a checkpoint leaves it out.
+    pub pg_variance: Option<f64>,
     /// The gradient norm of each layer (weight and bias) before clipping, in
     /// the order of [`layer_names`].
     pub layer_grad_norms: Vec<(String, f32)>,
@@ -65,7 +70,7 @@ impl Number {
 
 impl Metrics {
     /// The names, in CSV column order.
-    pub const NAMES: [&'static str; 14] = [
+    pub const NAMES: [&'static str; 15] = [
         "global_step",
         "updates",
         "episodes",
@@ -80,10 +85,11 @@ impl Metrics {
         "entropy_coef",
         "explained_variance",
         "grad_cosine",
+        "pg_variance",
     ];
 
     /// The values of [`Metrics::NAMES`], name for name.
-    pub fn numbers(&self) -> [Number; 14] {
+    pub fn numbers(&self) -> [Number; 15] {
         let opt = |v: Option<f64>| v.map_or(Number::Missing, Number::F64);
         [
             Number::Int(self.global_step),
@@ -100,6 +106,7 @@ impl Metrics {
             Number::F64(self.entropy_coef),
             opt(self.explained_variance),
             opt(self.grad_cosine),
+            opt(self.pg_variance),
         ]
     }
 

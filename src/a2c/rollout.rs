@@ -4,8 +4,9 @@ use super::gae::{compute_gae, Estimates, Rollout};
 use crate::autodiff::Tape;
 use crate::categorical;
 use crate::env::VecEnv;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::math;
+use crate::env::MAX_EPISODE_STEPS;
 use crate::nn::{ActorCritic, N_ACTIONS, OBS_DIM};
 use crate::rng::{streams, Rng};
 use std::collections::VecDeque;
@@ -30,6 +31,10 @@ pub struct RolloutBuffer {
     pub deltas: Vec<f32>,
     pub advantages: Vec<f32>,
     pub returns: Vec<f32>,
+    /// Empty for a rollout of `n_steps`. For whole episodes (the mc modes),
+    /// each env's episode length: the buffers hold env 0's episode, then env
+    /// 1's, and so on, each step after step.
+    pub episode_lengths: Vec<usize>,
 }
 
 impl RolloutBuffer {
@@ -49,6 +54,85 @@ impl RolloutBuffer {
             deltas: vec![0.0; n],
             advantages: vec![0.0; n],
             returns: vec![0.0; n],
+            episode_lengths: Vec::new(),
+        }
+    }
+
+    /// Every column at `n` samples.
+    fn resize(&mut self, n: usize) {
+        self.obs.resize(n * OBS_DIM, 0.0);
+        self.actions.resize(n, 0);
+        for col in [&mut self.rewards, &mut self.values, &mut self.next_values, &mut self.deltas, &mut self.advantages, &mut self.returns] {
+            col.resize(n, 0.0);
+        }
+        for col in [&mut self.terminated, &mut self.no_bootstrap, &mut self.done] {
+            col.resize(n, false);
+        }
+    }
+
+    /// Moves the episodes staged `stride` apart (env e's at `e·stride`) to
+    /// follow one another, and sets V(s_{t+1}): V of the next step in the
+    /// episode, 0 at its end.
+    fn close_up(&mut self, stride: usize, lengths: &[usize]) {
+        let mut to = 0;
+        for (e, &len) in lengths.iter().enumerate() {
+            let from = e * stride;
+            self.obs.copy_within(from * OBS_DIM..(from + len) * OBS_DIM, to * OBS_DIM);
+            self.actions.copy_within(from..from + len, to);
+            for col in [&mut self.rewards, &mut self.values] {
+                col.copy_within(from..from + len, to);
+            }
+            for col in [&mut self.terminated, &mut self.no_bootstrap, &mut self.done] {
+                col.copy_within(from..from + len, to);
+            }
+            for i in to..to + len {
+                self.next_values[i] = if i + 1 < to + len { self.values[i + 1] } else { 0.0 };
+            }
+            to += len;
+        }
+        self.resize(to);
+        self.episode_lengths.clear();
+        self.episode_lengths.extend_from_slice(lengths);
+    }
+
+    /// The transitions the buffer holds.
+    pub fn len(&self) -> usize {
+        self.actions.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.actions.is_empty()
+    }
+
+    /// The buffer's range of env `e`'s samples: its episode for whole
+    /// episodes, else its column, as indices.
+    pub fn env_samples(&self, e: usize) -> Vec<usize> {
+        if self.episode_lengths.is_empty() {
+            (0..self.n_steps).map(|t| t * self.n_envs + e).collect()
+        } else {
+            let start: usize = self.episode_lengths[..e].iter().sum();
+            (start..start + self.episode_lengths[e]).collect()
+        }
+    }
+
+    /// Fills `deltas`, `advantages` and `returns` of whole episodes:
+    /// R_t = G_t = r_t + γ·G_{t+1}, the episode's discounted return, never
+    /// bootstrapped (a time-out's return stops at the time limit); Â_t = G_t,
+    /// or G_t − V(s_t) with a `baseline`. δ_t, which these advantages do not
+    /// use, is the TD error r_t + γ·V(s_{t+1}) − V(s_t), V(s_{t+1}) = 0 at an
+    /// episode's end, for the page to set beside them.
+    pub fn compute_mc(&mut self, gamma: f32, baseline: bool) {
+        let mut end = 0;
+        for &len in &self.episode_lengths {
+            let start = end;
+            end += len;
+            let mut g = 0.0f32;
+            for i in (start..end).rev() {
+                g = self.rewards[i] + gamma * g;
+                self.returns[i] = g;
+                self.advantages[i] = if baseline { g - self.values[i] } else { g };
+                self.deltas[i] = self.rewards[i] + gamma * self.next_values[i] - self.values[i];
+            }
         }
     }
 
@@ -105,6 +189,26 @@ impl Observers {
             running: vec![FinishedEpisode::default(); n_envs],
             finished: VecDeque::new(),
         }
+    }
+
+    /// Row `t` of env 0's trace: its state, π from log π, and V.
+    fn trace_step(&mut self, t: usize, state: [f64; OBS_DIM], logp: &[f32], value: f32) {
+        let row = &mut self.env0_trace[t * TRACE_WIDTH..(t + 1) * TRACE_WIDTH];
+        for (r, s) in row.iter_mut().zip(state) {
+            *r = s as f32;
+        }
+        row[4] = math::exp_f32(logp[0]);
+        row[5] = math::exp_f32(logp[1]);
+        row[6] = value;
+    }
+
+    /// The flag of row `t` of env 0's trace (see [`TRACE_FLAG`]).
+    fn trace_end(&mut self, t: usize, done: bool, terminated: bool) {
+        self.env0_trace[t * TRACE_WIDTH + TRACE_FLAG] = match (done, terminated) {
+            (false, _) => 0.0,
+            (true, true) => 1.0,
+            (true, false) => 2.0,
+        };
     }
 
     /// One step of env `env`; `truncated` carries the state a time-out ended in.
@@ -188,13 +292,7 @@ impl Collector {
                     buf.actions[t * n + e] = a;
                     self.actions[e] = a as u32;
                 }
-                let row = &mut self.observers.env0_trace[t * TRACE_WIDTH..(t + 1) * TRACE_WIDTH];
-                for (r, s) in row.iter_mut().zip(state0) {
-                    *r = s as f32;
-                }
-                row[4] = math::exp_f32(logp[0]);
-                row[5] = math::exp_f32(logp[1]);
-                row[6] = buf.values[t * n];
+                self.observers.trace_step(t, state0, logp, buf.values[t * n]);
             }
             self.envs.step(&self.actions)?;
             let mut any_truncated = false;
@@ -216,11 +314,7 @@ impl Collector {
                     });
                 }
             }
-            self.observers.env0_trace[t * TRACE_WIDTH + TRACE_FLAG] = match (buf.done[t * n], self.envs.terminated()[0]) {
-                (false, _) => 0.0,
-                (true, true) => 1.0,
-                (true, false) => 2.0,
-            };
+            self.observers.trace_end(t, buf.done[t * n], self.envs.terminated()[0]);
             // A time-out bootstraps from V of the episode's final observation,
             // never of the reset one the env now shows.
             if let Some(target) = target {
@@ -252,6 +346,82 @@ impl Collector {
                 buf.next_values[last + e] = self.scratch_values[e];
             }
         }
+        Ok(())
+    }
+
+    /// Runs π in every env until each has finished one whole episode, an env
+    /// whose episode has ended waiting (not stepped) for the others, so every
+    /// env starts the next update at the start of a fresh episode. Fills the
+    /// buffer's columns episode after episode (see
+    /// [`RolloutBuffer::episode_lengths`]), V(s_{t+1}) 0 at each episode's
+    /// end, and calls `on_episode` for each as it ends.
+    pub fn collect_episodes(
+        &mut self,
+        net: &ActorCritic,
+        buf: &mut RolloutBuffer,
+        mut on_episode: impl FnMut(EpisodeEnd),
+    ) -> Result<()> {
+        let n = buf.n_envs;
+        // Env e's step t is staged at e·MAX + t, then the episodes are closed up.
+        let max = MAX_EPISODE_STEPS as usize;
+        buf.resize(max * n);
+        self.observers.env0_trace.resize(max * TRACE_WIDTH, 0.0);
+        let mut active = vec![true; n];
+        let mut lengths = vec![0; n];
+        for t in 0..max {
+            if !active.contains(&true) {
+                break;
+            }
+            let state0 = self.envs.state(0)?;
+            {
+                let obs = self.envs.observations();
+                let mut g = self.tape.graph(&net.params);
+                let x = g.input(OBS_DIM, n, obs);
+                let (logits, values) = net.record(&mut g, x);
+                let logp = g.log_softmax(logits);
+                let logp = g.value(logp).as_slice();
+                let values = g.value(values).as_slice();
+                for e in (0..n).filter(|&e| active[e]) {
+                    let i = e * max + t;
+                    buf.obs[i * OBS_DIM..(i + 1) * OBS_DIM].copy_from_slice(&obs[e * OBS_DIM..(e + 1) * OBS_DIM]);
+                    buf.values[i] = values[e];
+                    let a = categorical::sample(&logp[e * N_ACTIONS..(e + 1) * N_ACTIONS], &mut self.rng);
+                    buf.actions[i] = a;
+                    self.actions[e] = a as u32;
+                }
+                if active[0] {
+                    self.observers.trace_step(t, state0, logp, values[0]);
+                }
+            }
+            self.envs.step_active(&self.actions, Some(&active))?;
+            for e in 0..n {
+                if !active[e] {
+                    continue;
+                }
+                let i = e * max + t;
+                let (terminated, truncated) = (self.envs.terminated()[e], self.envs.truncated()[e]);
+                let done = terminated || truncated;
+                buf.rewards[i] = self.envs.rewards()[e];
+                buf.done[i] = done;
+                buf.terminated[i] = terminated;
+                buf.no_bootstrap[i] = done;
+                let timed_out = (truncated && !terminated).then(|| self.envs.final_state(e));
+                self.observers.record(e, buf.values[i], buf.rewards[i], done, timed_out);
+                if e == 0 {
+                    self.observers.trace_end(t, done, terminated);
+                }
+                if done {
+                    active[e] = false;
+                    lengths[e] = t + 1;
+                    on_episode(EpisodeEnd {
+                        reward: self.envs.episode_returns()[e],
+                        length: self.envs.episode_lengths()[e],
+                    });
+                }
+            }
+        }
+        self.observers.env0_trace.truncate(lengths[0] * TRACE_WIDTH);
+        buf.close_up(max, &lengths);
         Ok(())
     }
 
@@ -304,7 +474,13 @@ impl Snapshot for Collector {
     fn load(&mut self, r: &mut Reader) -> Result<()> {
         self.envs.load(r)?;
         self.rng.load(r)?;
-        r.f32s_into(&mut self.observers.env0_trace)?;
+        // Whole episodes leave a trace as long as env 0's last episode, at
+        // most the rows the collector was made with.
+        let trace = r.f32s()?;
+        if trace.len() > self.observers.env0_trace.len() || !trace.len().is_multiple_of(TRACE_WIDTH) {
+            return Err(Error::new(format!("checkpoint: env 0's trace holds {} numbers, not whole rows of {TRACE_WIDTH}", trace.len())));
+        }
+        self.observers.env0_trace = trace;
         for e in &mut self.observers.running {
             e.load(r)?;
         }

@@ -70,6 +70,15 @@ impl VecEnv {
     /// Steps env i with `actions[i]` (0 or 1); an env whose episode ends is
     /// reset at once. All actions are checked first, so an error changes nothing.
     pub fn step(&mut self, actions: &[u32]) -> Result<()> {
+        self.step_active(actions, None)
+    }
+
+    /// [`VecEnv::step`] of only the envs `active` marks (all when none); the
+    /// others stay where they are, with no reward and no episode end.
+    pub fn step_active(&mut self, actions: &[u32], active: Option<&[bool]>) -> Result<()> {
+        if active.is_some_and(|a| a.len() != self.envs.len()) {
+            return Err(Error::new(format!("active: expected {} flags (one per env)", self.envs.len())));
+        }
         if !self.started {
             return Err(Error::new(
                 "step: the envs have not been reset; call reset() first",
@@ -89,6 +98,14 @@ impl VecEnv {
             )));
         }
         for (i, (env, &action)) in self.envs.iter_mut().zip(actions).enumerate() {
+            if active.is_some_and(|a| !a[i]) {
+                self.rewards[i] = 0.0;
+                self.terminated[i] = false;
+                self.truncated[i] = false;
+                self.episode_returns[i] = 0.0;
+                self.episode_lengths[i] = 0;
+                continue;
+            }
             let step = env.step(action)?;
             let slot = i * OBS_DIM..(i + 1) * OBS_DIM;
             self.final_observations[slot.clone()].copy_from_slice(&step.obs);

@@ -20,7 +20,7 @@ export const VIEWS = [...CHART_IDS, 'scatter'];
 // (and on a small machine, the worker's core) to training.
 export const VIEW_REDRAW_MS = 250;
 // The panel each view sits in, for the charts and hide attributes.
-export const PANEL_OF = { ev_cosine: 'diagnostics', entropy_coef: 'diagnostics' };
+export const PANEL_OF = { ev_cosine: 'diagnostics', entropy_coef: 'diagnostics', pg_variance: 'diagnostics' };
 // How long the "pole fell" / "time limit" marker stays up.
 const MARKER_MS = 1200;
 

@@ -142,6 +142,8 @@ export const TEMPLATE = `
       <p class="hint" data-ref="cosineHint">grad_cosine compares the policy part's gradient with the value part's on the parameters they share: near 1 they pull the same way, near −1 against each other.</p>
       <div class="chart"><h3>Entropy coefficient</h3><div data-chart="entropy_coef"></div></div>
       <p class="hint" data-ref="schedule"></p>
+      <div class="chart"><h3>Policy gradient variance (log scale)</h3><div data-chart="pg_variance"></div></div>
+      <p class="hint">pg_variance: the batch split by env into 4 equal parts, the policy-loss gradient g_k of each, (1/3)·Σ‖g_k − ḡ‖², every diagnostics_every updates (none when n_envs is not a multiple of 4). The spread of the gradient estimate: REINFORCE's raw returns make it large, a critic's baseline shrinks it.</p>
       <h3>Gradient norm of each layer (last update, log scale)</h3>
       <div class="layers" data-ref="layers"></div>
       ${explainHtml('diagnostics')}

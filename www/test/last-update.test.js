@@ -103,6 +103,47 @@ for (const c of CASES) {
   });
 }
 
+// Whole episodes (the mc modes): each env's episode in turn, G_t summed back
+// from its end in float32, Â_t = G_t − V(s_t), the critic's target G_t.
+function recomputeEpisodes(u, config) {
+  const f = Math.fround;
+  assert.equal(u.n_steps, null);
+  assert.ok(u.episode_lengths instanceof Uint32Array);
+  assert.equal(u.episode_lengths.length, u.n_envs);
+  const n = u.episode_lengths.reduce((s, len) => s + len, 0);
+  assert.equal(u.rewards.length, n);
+  assert.equal(u.obs.length, 4 * n);
+  const gamma = f(u.gamma);
+  let end = 0;
+  for (const len of u.episode_lengths) {
+    const start = end;
+    end += len;
+    // Every episode ends at its last step, and only there.
+    for (let i = start; i < end; i++) assert.equal(u.terminated[i] + u.truncated[i] > 0, i === end - 1, `episode end at ${i}`);
+    let g = 0;
+    for (let i = end - 1; i >= start; i--) {
+      g = f(u.rewards[i] + f(gamma * g));
+      close(u.returns[i], g, `returns[${i}]`);
+      close(u.advantages[i], config.advantage === 'mc' ? g : f(g - u.values[i]), `advantages[${i}]`);
+    }
+  }
+  const meanOf = (fn) => { let s = 0; for (let i = 0; i < n; i++) s += fn(i); return s / n; };
+  close(u.losses.policy_loss, -meanOf((i) => u.normalized_advantages[i] * u.log_probs[i]), 'policy_loss');
+  close(u.losses.value_loss, meanOf((i) => (u.values[i] - u.returns[i]) ** 2), 'value_loss');
+}
+
+for (const advantage of ['mc_baseline', 'mc']) {
+  test(`lastUpdate() recomputes in JavaScript: whole episodes, advantage ${advantage}`, () => {
+    const trainer = new Trainer({ preset: 'reinforce', advantage, seed: 4 });
+    const config = trainer.config();
+    for (let k = 0; k < 3; k++) {
+      trainer.update();
+      recomputeEpisodes(trainer.lastUpdate(), config);
+    }
+    assert.equal(trainer.lastUpdate().value_step_losses.length, advantage === 'mc' ? 0 : config.critic_updates);
+  });
+}
+
 test('lastUpdate() is null after updateFromBatch and reset, and lists each critic step', () => {
   const trainer = new Trainer({ preset: 'critic-too-slow-fixed', seed: 3 });
   trainer.update();

@@ -5,7 +5,7 @@
 use serde_json::{Map, Value};
 
 use super::kind::{Kind, Setting, F32_LIMIT};
-use super::names::{Named, OptimizerKind};
+use super::names::{AdvantageKind, Named, OptimizerKind};
 use crate::nn::{Activation, Architecture, NetworkShape};
 
 /// One key of the configuration, as the page and the error messages show it.
@@ -153,6 +153,8 @@ settings! {
             "Discount factor γ: how much a reward one step later is worth.";
         gae_lambda: f64 = 0.95, unit(false),
             "GAE λ: 0 gives the one-step TD advantage, 1 the discounted return minus V.";
+        advantage: AdvantageKind = AdvantageKind::Gae, Kind::Choice(AdvantageKind::NAMES),
+            "gae (A2C), mc (REINFORCE: the episode's discounted return G_t, the critic not trained) or mc_baseline (G_t − V(s_t), the critic learning G_t); the mc modes learn from one whole episode per env, so n_steps and gae_lambda do not apply.";
         value_coef: f64 = 0.5, non_negative(false),
             "c1, the weight of the value loss MSE(V, R) in the total loss.";
         entropy_coef: f64 = 0.01, non_negative(false),
@@ -208,6 +210,18 @@ settings! {
             "Hidden-layer nonlinearity: relu (the tutorial's) or tanh (Stable-Baselines3's).";
         seed: u64 = 42, Kind::Int { min: 0, max: MAX_SAFE_INTEGER },
             "Seeds the weights, the environments and the action sampling: same seed, same run, on every platform.";
+    }
+}
+
+impl Config {
+    /// The most steps one env takes in an update: `n_steps`, or a whole
+    /// episode's time limit in the mc modes.
+    pub fn rollout_steps(&self) -> usize {
+        if self.advantage.whole_episodes() {
+            crate::env::MAX_EPISODE_STEPS as usize
+        } else {
+            self.n_steps
+        }
     }
 }
 

@@ -20,6 +20,6 @@ mod suggest;
 pub use fields::{fields, fields_json, Config, Field, NetworkConfig, MAX_SAFE_INTEGER};
 pub use flags::flag_value;
 pub use kind::Kind;
-pub use names::{Named, OptimizerKind};
-pub use parse::MAX_BATCH;
+pub use names::{AdvantageKind, Named, OptimizerKind};
+pub use parse::{MAX_BATCH, MAX_EPISODE_BATCH};
 pub use presets::{preset_names, preset_notes, presets_json, Lesson, PresetNote, PRESETS_VERSION, PRESET_KEY};

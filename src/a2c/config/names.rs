@@ -34,6 +34,29 @@ impl Named for OptimizerKind {
     const NAMES: &'static [&'static str] = &["adam", "rmsprop"];
 }
 
+/// Where the advantage Â_t of the policy loss comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AdvantageKind {
+    /// GAE over rollouts of `n_steps`: A2C.
+    Gae,
+    /// The Monte Carlo return G_t of the whole episode, no baseline: REINFORCE.
+    Mc,
+    /// G_t − V(s_t), the critic learning G_t: REINFORCE with baseline.
+    McBaseline,
+}
+
+impl AdvantageKind {
+    /// An update learns from whole episodes rather than a rollout of `n_steps`.
+    pub fn whole_episodes(self) -> bool {
+        self != AdvantageKind::Gae
+    }
+}
+
+impl Named for AdvantageKind {
+    const VARIANTS: &'static [Self] = &[AdvantageKind::Gae, AdvantageKind::Mc, AdvantageKind::McBaseline];
+    const NAMES: &'static [&'static str] = &["gae", "mc", "mc_baseline"];
+}
+
 impl Named for Architecture {
     const VARIANTS: &'static [Self] = &[
         Architecture::Shared,

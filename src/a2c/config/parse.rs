@@ -7,13 +7,19 @@
 use serde_json::{Map, Value};
 
 use super::fields::{Config, NetworkConfig, Table};
+use super::names::Named;
 use super::presets::{unknown_preset, PRESET_KEY};
 use super::suggest::suggestion;
+use crate::env::MAX_EPISODE_STEPS;
 use crate::error::{Error, Result};
 
 /// n_envs × n_steps transitions are one batch; beyond this the activations of
 /// a 1024-wide network would not fit in wasm's memory.
 pub const MAX_BATCH: usize = 16_384;
+
+/// In the mc modes an update learns from one whole episode per env, up to
+/// the time limit each: n_envs × 500 transitions must fit in [`MAX_BATCH`].
+pub const MAX_EPISODE_BATCH: usize = MAX_EPISODE_STEPS as usize;
 
 /// What parsing a struct of settings needs beyond its fields.
 trait Settings: Table {
@@ -55,6 +61,18 @@ impl Settings for Config {
                 "critic_updates must be 1 when a3c_workers > 0 (each simulated worker sends one gradient), got {}",
                 self.critic_updates
             )));
+        }
+        if self.advantage.whole_episodes() {
+            let batch = self.n_envs.saturating_mul(MAX_EPISODE_BATCH);
+            if batch > MAX_BATCH {
+                return Err(Error::new(format!(
+                    "n_envs must be at most {} when advantage is \"{}\": an update learns from one whole episode per env, up to {MAX_EPISODE_BATCH} steps each, and n_envs × {MAX_EPISODE_BATCH} must be at most {MAX_BATCH}, got {} × {MAX_EPISODE_BATCH} = {batch}",
+                    MAX_BATCH / MAX_EPISODE_BATCH,
+                    self.advantage.name(),
+                    self.n_envs
+                )));
+            }
+            return Ok(());
         }
         let batch = self.n_envs.saturating_mul(self.n_steps);
         if batch > MAX_BATCH {

@@ -16,7 +16,7 @@ pub(super) fn collectors(config: &Config) -> Result<Vec<Collector>> {
     (0..config.a3c_workers.max(1))
         .map(|i| {
             let env_seed = config.network.seed.wrapping_add((i * config.n_envs) as u64);
-            Collector::new(config.n_envs, config.n_steps, env_seed, config.bootstrap_truncated)
+            Collector::new(config.n_envs, config.rollout_steps(), env_seed, config.bootstrap_truncated)
         })
         .collect()
 }

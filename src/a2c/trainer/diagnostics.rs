@@ -1,9 +1,15 @@
 //! What an update measures beside its losses, to tell the failure modes
 //! apart: how much of the returns the critic explains, whether the actor and
 //! critic pull the shared layers the same way, and each layer's gradient.
+use super::update::Batch;
+use crate::a2c::loss;
 use crate::a2c::metrics::layer_of;
+use crate::a2c::rollout::RolloutBuffer;
 use crate::autodiff::{ParamId, Params, Tape, Var};
-use crate::nn::{ActorCritic, Role};
+use crate::nn::{ActorCritic, Role, OBS_DIM};
+
+/// How many parts `pg_variance` splits a batch into.
+pub const PG_PARTS: usize = 4;
 
 /// 1 − Var(R − V)/Var(R), in f64; none when Var(R) is 0.
 pub(super) fn explained_variance(returns: &[f32], values: &[f32]) -> Option<f64> {
@@ -49,4 +55,52 @@ pub(super) fn layer_grad_norms(params: &Params) -> Vec<(String, f32)> {
         }
     }
     layers.into_iter().map(|(l, s)| (l, s.sqrt() as f32)).collect()
+}
+
+/// The samples of each of [`PG_PARTS`] equal parts of the buffer's batch,
+/// split by env: part k holds envs k·n_envs/4 to (k+1)·n_envs/4 − 1, all their
+/// steps (in the mc modes, their whole episodes). None unless n_envs is a
+/// multiple of 4: the parts would not be equal.
+pub(super) fn pg_parts(buf: &RolloutBuffer) -> Option<Vec<Vec<usize>>> {
+    let per_part = buf.n_envs / PG_PARTS;
+    if per_part == 0 || !buf.n_envs.is_multiple_of(PG_PARTS) {
+        return None;
+    }
+    let part = |k: usize| (k * per_part..(k + 1) * per_part).flat_map(|e| buf.env_samples(e)).collect();
+    Some((0..PG_PARTS).map(part).collect())
+}
+
+/// The spread of the policy gradient estimate: g_k, the gradient of
+/// L_π = −mean(log π(a|s)·Â) over part k's samples alone (Â as the update
+/// uses them), over every parameter; then (1/(K − 1))·Σ_k ‖g_k − ḡ‖², the
+/// unbiased variance of the K estimates summed over the parameters. K backward
+/// passes on the parts, which together are one batch.
+pub(super) fn pg_variance(tape: &mut Tape, net: &mut ActorCritic, batch: &Batch, advantages: &[f32], parts: &[Vec<usize>]) -> f64 {
+    let mut grads: Vec<Vec<f64>> = Vec::with_capacity(parts.len());
+    for samples in parts {
+        let obs: Vec<f32> = samples.iter().flat_map(|&i| batch.obs[i * OBS_DIM..(i + 1) * OBS_DIM].iter().copied()).collect();
+        let actions: Vec<usize> = samples.iter().map(|&i| batch.actions[i]).collect();
+        let adv: Vec<f32> = samples.iter().map(|&i| advantages[i]).collect();
+        let mut g = tape.graph(&net.params);
+        let x = g.input(OBS_DIM, samples.len(), &obs);
+        let (logits, _) = net.record(&mut g, x);
+        let log_probs = g.log_softmax(logits);
+        let log_pi = g.gather(log_probs, &actions);
+        let adv = g.input(1, samples.len(), &adv);
+        let policy_loss = loss::policy_loss(&mut g, log_pi, adv);
+        net.params.zero_grad();
+        tape.backward(&mut net.params, policy_loss);
+        let ids: Vec<ParamId> = net.params.ids().collect();
+        grads.push(ids.iter().flat_map(|&id| net.params.grad(id).as_slice().iter().map(|&x| x as f64)).collect());
+    }
+    spread(&grads)
+}
+
+/// (1/(K − 1))·Σ_k ‖g_k − ḡ‖² of K ≥ 2 vectors of one length.
+pub fn spread(grads: &[Vec<f64>]) -> f64 {
+    let k = grads.len() as f64;
+    let dim = grads[0].len();
+    let mean: Vec<f64> = (0..dim).map(|j| grads.iter().map(|g| g[j]).sum::<f64>() / k).collect();
+    let sq: f64 = grads.iter().map(|g| g.iter().zip(&mean).map(|(x, m)| (x - m) * (x - m)).sum::<f64>()).sum();
+    sq / (k - 1.0)
 }

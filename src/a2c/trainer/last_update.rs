@@ -30,7 +30,8 @@ pub(super) struct Record {
 pub const LOSS_TERMS: [&str; 8] =
     ["policy_loss", "value_loss", "entropy", "total_loss", "value_term", "entropy_term", "grad_norm", "clip_coef"];
 
-/// The last update: each per-sample column step-major (`t·n_envs + e`).
+/// The last update: each per-sample column step-major (`t·n_envs + e`), or
+/// episode after episode in the mc modes.
 pub struct LastUpdate<'a> {
     buf: &'a RolloutBuffer,
     record: &'a Record,
@@ -45,8 +46,16 @@ impl LastUpdate<'_> {
         self.buf.n_envs
     }
 
-    pub fn n_steps(&self) -> usize {
-        self.buf.n_steps
+    /// The rollout's length; none for whole episodes (see [`Self::episode_lengths`]).
+    pub fn n_steps(&self) -> Option<usize> {
+        self.episode_lengths().is_none().then_some(self.buf.n_steps)
+    }
+
+    /// In the mc modes, each env's episode length: every per-sample column
+    /// holds env 0's episode, then env 1's, and so on. None for a rollout.
+    pub fn episode_lengths(&self) -> Option<&[usize]> {
+        let lengths = &self.buf.episode_lengths;
+        (!lengths.is_empty()).then_some(lengths.as_slice())
     }
 
     /// 4 floats per sample: x, ẋ, θ, θ̇.

@@ -8,12 +8,13 @@ mod diagnostics;
 mod last_update;
 mod update;
 
+pub use diagnostics::{spread, PG_PARTS};
 pub use last_update::{LastUpdate, LOSS_TERMS};
 pub use update::{Batch, Losses};
 
-use super::config::{Config, OptimizerKind};
+use super::config::{AdvantageKind, Config, OptimizerKind};
 use super::metrics::{Metrics, RecentEpisodes};
-use super::rollout::{Collector, FinishedEpisode, RolloutBuffer};
+use super::rollout::{Collector, EpisodeEnd, FinishedEpisode, RolloutBuffer};
 use crate::autodiff::Tape;
 use crate::error::{Error, Result};
 use crate::nn::{ActorCritic, OBS_DIM};
@@ -53,7 +54,7 @@ impl Trainer {
         Ok(Trainer {
             collectors: a3c::collectors(&config)?,
             snapshots: a3c::snapshots(&config, &net),
-            buf: RolloutBuffer::new(config.n_steps, config.n_envs),
+            buf: RolloutBuffer::new(config.rollout_steps(), config.n_envs),
             record: Default::default(),
             target: config.target_tau.map(|_| net.clone()),
             metrics: Metrics { entropy_coef: config.entropy_coef, ..Metrics::default() },
@@ -129,7 +130,8 @@ impl Trainer {
         }
     }
 
-    /// One rollout of n_steps × n_envs and one update (for A3C: the rollout
+    /// One rollout of n_steps × n_envs, or in the mc modes one whole episode
+    /// per env, and one update (for A3C: the rollout
     /// and gradient of the next worker in round-robin order).
     pub fn update(&mut self) -> Result<&Metrics> {
         self.check_running()?;
@@ -138,17 +140,29 @@ impl Trainer {
         let worker = self.a3c_turn();
         let Trainer { collectors, snapshots, net, target, buf, recent, episode_rewards, metrics, .. } = self;
         let acting = worker.map_or(&*net, |w| &snapshots[w]);
-        collectors[worker.unwrap_or(0)].collect(acting, target.as_ref(), buf, |end| {
+        let collector = &mut collectors[worker.unwrap_or(0)];
+        let on_episode = |end: EpisodeEnd| {
             recent.push(end.reward, end.length);
             episode_rewards.push(end.reward);
             metrics.episodes += 1;
-        })?;
-        self.buf.compute_gae(self.config.gamma as f32, self.config.gae_lambda as f32)?;
-        let steps = (self.buf.n_steps * self.buf.n_envs) as u64;
+        };
+        let gamma = self.config.gamma as f32;
+        match self.config.advantage {
+            AdvantageKind::Gae => {
+                collector.collect(acting, target.as_ref(), buf, on_episode)?;
+                self.buf.compute_gae(gamma, self.config.gae_lambda as f32)?;
+            }
+            mc => {
+                collector.collect_episodes(acting, buf, on_episode)?;
+                self.buf.compute_mc(gamma, mc == AdvantageKind::McBaseline);
+            }
+        }
+        let steps = self.buf.len() as u64;
         // The buffers move out for the update and back, so `learn` can borrow `self`.
         let buf = std::mem::replace(&mut self.buf, RolloutBuffer::new(0, 0));
         let batch = Batch { obs: &buf.obs, actions: &buf.actions, advantages: &buf.advantages, returns: &buf.returns };
-        let result = self.learn(&batch, worker);
+        let parts = diagnostics::pg_parts(&buf);
+        let result = self.learn(&batch, worker, parts.as_deref());
         self.buf = buf;
         self.metrics.global_step += steps;
         self.seconds_training += clock::now() - start;
@@ -176,7 +190,7 @@ impl Trainer {
         // lastUpdate() describes rollouts only: a caller's batch has none behind it.
         self.record.valid = false;
         let metrics = self.metrics.clone();
-        match self.learn(batch, None) {
+        match self.learn(batch, None, None) {
             Ok(losses) => self.finish_update(Ok(losses)),
             Err(_) => {
                 self.metrics = metrics;

@@ -1,8 +1,9 @@
 //! The A2C update: the loss L = L_π + c1·L_V − c2·H on a batch, and its
 //! gradient steps, with the remedies the tutorial names: per-part learning
 //! rates, several critic steps before the actor's, an entropy schedule.
-use super::diagnostics::{explained_variance, grad_cosine, layer_grad_norms};
+use super::diagnostics::{explained_variance, grad_cosine, layer_grad_norms, pg_variance};
 use super::{a3c, Trainer};
+use crate::a2c::config::{AdvantageKind, Config};
 use crate::a2c::gae::normalize_advantages;
 use crate::a2c::loss;
 use crate::autodiff::{Params, Tape, Var};
@@ -54,10 +55,12 @@ enum Part {
 impl Part {
     /// The steps of one update: one step on the whole loss, or for
     /// `critic_updates` k > 1, k value steps and then one policy step.
-    fn schedule(critic_updates: usize) -> Vec<Part> {
-        match critic_updates {
-            1 => vec![Part::All],
-            k => [vec![Part::Value; k], vec![Part::Policy]].concat(),
+    /// REINFORCE without a baseline has no critic to train: one policy step.
+    fn schedule(config: &Config) -> Vec<Part> {
+        match (config.advantage, config.critic_updates) {
+            (AdvantageKind::Mc, _) => vec![Part::Policy],
+            (_, 1) => vec![Part::All],
+            (_, k) => [vec![Part::Value; k], vec![Part::Policy]].concat(),
         }
     }
 
@@ -122,7 +125,8 @@ impl Trainer {
     /// `worker`'s copy of the parameters, or on the network itself; steps
     /// always move the network. On a non-finite loss or gradient the network
     /// and optimiser are left as they were before this update.
-    pub(super) fn learn(&mut self, batch: &Batch, worker: Option<usize>) -> Result<Losses> {
+    /// `parts` split the batch by env for `pg_variance`; none leaves it unmeasured.
+    pub(super) fn learn(&mut self, batch: &Batch, worker: Option<usize>, parts: Option<&[Vec<usize>]>) -> Result<Losses> {
         // The record's buffer is lent out for the update, so `self` stays free to borrow.
         let mut advantages = std::mem::take(&mut self.record.normalized_advantages);
         advantages.clear();
@@ -130,20 +134,25 @@ impl Trainer {
         if self.config.normalize_advantage {
             normalize_advantages(&mut advantages);
         }
-        let result = self.learn_with(batch, &advantages, worker);
+        let result = self.learn_with(batch, &advantages, worker, parts);
         self.record.normalized_advantages = advantages;
         result
     }
 
-    fn learn_with(&mut self, batch: &Batch, advantages: &[f32], worker: Option<usize>) -> Result<Losses> {
+    fn learn_with(&mut self, batch: &Batch, advantages: &[f32], worker: Option<usize>, parts: Option<&[Vec<usize>]>) -> Result<Losses> {
         let c1 = self.config.value_coef as f32;
         let c2 = self.entropy_coef_now();
         self.metrics.entropy_coef = c2;
         let c2 = c2 as f32;
         let update = self.metrics.updates + 1;
         let has_shared = self.net.params.ids().any(|id| self.net.role(id) == Role::Shared);
+        let measure = (update - 1) % self.config.diagnostics_every == 0;
 
         let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
+        // Before the loss is recorded: these passes reuse the tape.
+        self.metrics.pg_variance = parts
+            .filter(|_| measure)
+            .map(|parts| pg_variance(&mut self.tape, source, batch, advantages, parts));
         let mut recorded = record_loss(&mut self.tape, source, batch, advantages, c1, c2);
         let mut losses = recorded.losses;
         let values = self.tape.value(&source.params, recorded.values).as_slice();
@@ -156,12 +165,12 @@ impl Trainer {
         check_finite(&losses, update)?;
         if !has_shared {
             self.metrics.grad_cosine = None;
-        } else if (update - 1) % self.config.diagnostics_every == 0 {
+        } else if measure {
             let loss = &recorded.loss;
             self.metrics.grad_cosine = grad_cosine(&mut self.tape, source, loss.policy_part, loss.value_part);
         }
 
-        let schedule = Part::schedule(self.config.critic_updates);
+        let schedule = Part::schedule(&self.config);
         // One step fails before it moves anything; of several, a later one may
         // fail after earlier ones moved the network.
         let backup = (schedule.len() > 1).then(|| (self.net.params.clone(), self.optimizer.clone()));

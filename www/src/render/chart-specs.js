@@ -56,6 +56,12 @@ export const CHARTS = [
     series: [{ col: 'entropy_coef', label: 'entropy_coef', color: 'accent' }],
     range: (u, min, max) => [0, max > 0 ? max * 1.1 : 0.01],
   },
+  // Measured every diagnostics_every updates; it falls by orders of
+  // magnitude as a critic takes over from the raw returns, hence the log axis.
+  {
+    id: 'pg_variance', source: 'metrics', yLabel: 'pg_variance', log: true,
+    series: [{ col: 'pg_variance', label: 'pg_variance', color: 'accent', spanGaps: true }],
+  },
   // The A2C run and the A3C run trained beside it, at equal env steps.
   {
     id: 'compare', source: 'compare', yLabel: 'mean reward',

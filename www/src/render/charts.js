@@ -120,6 +120,8 @@ function options(spec, colors, width) {
   });
   const axes = [axis('env steps', { size: 36 }), axis(spec.yLabel)];
   const scales = { x: { time: false }, y: spec.range ? { range: spec.range } : {} };
+  // uPlot's log scale (distr 3).
+  if (spec.log) scales.y.distr = 3;
   if (spec.y2Label) {
     axes.push(axis(spec.y2Label, { scale: 'v', side: 1, grid: { show: false } }));
     scales.v = {};

@@ -40,7 +40,7 @@ export class UpdateTable {
       return;
     }
     this.last = { batch, config };
-    const { n_envs: envs, n_steps: steps } = batch;
+    const envs = batch.n_envs;
     this.chooseEnvs(envs);
     const choice = this.ui.updateEnv.value;
     const shown = choice === 'all' ? [...Array(envs).keys()] : [Number(choice)];
@@ -49,14 +49,15 @@ export class UpdateTable {
     const body = this.ui.updateBody;
     let n = 0;
     for (const e of shown) {
-      for (let t = 0; t < steps; t++) {
+      const samples = envSamples(batch, e);
+      for (let t = 0; t < samples.steps; t++) {
         const tr = body.rows[n] ?? body.appendChild(row('td', COLUMNS.map(() => '')));
-        fillRow(tr, batch, e, t);
+        fillRow(tr, batch, e, t, samples.index(t));
         n += 1;
       }
     }
     while (body.rows.length > n) body.lastChild.remove();
-    setText(this.ui.updateSummary, `${envs} envs × ${steps} steps = ${envs * steps} samples, γ = ${batch.gamma}, λ = ${batch.gae_lambda}` +
+    setText(this.ui.updateSummary, batchText(batch, config) +
       (config.normalize_advantage ? '; advantages normalised over the batch (mean 0, std 1)' : '; advantages not normalised (normalised Â_t = Â_t)'));
     setText(this.ui.updateLoss, lossText(batch, config));
   }
@@ -74,6 +75,23 @@ export class UpdateTable {
   }
 }
 
+// Where env e's samples are: step-major (t·n_envs + e) in a rollout; in the
+// mc modes its whole episode, after the episodes of the envs before it.
+export function envSamples(b, e) {
+  if (!b.episode_lengths) return { steps: b.n_steps, index: (t) => t * b.n_envs + e };
+  const start = b.episode_lengths.subarray(0, e).reduce((sum, len) => sum + len, 0);
+  return { steps: b.episode_lengths[e], index: (t) => start + t };
+}
+
+// What the batch is: n_envs × n_steps, or one whole episode per env.
+function batchText(b, config) {
+  if (!b.episode_lengths) return `${b.n_envs} envs × ${b.n_steps} steps = ${b.n_envs * b.n_steps} samples, γ = ${b.gamma}, λ = ${b.gae_lambda}`;
+  const lengths = Array.from(b.episode_lengths);
+  const advantage = config.advantage === 'mc' ? 'Â_t = G_t (REINFORCE, no baseline)' : 'Â_t = G_t − V(s_t) (REINFORCE with baseline)';
+  return `${b.n_envs} envs × one whole episode each (${Math.min(...lengths)} to ${Math.max(...lengths)} steps) = ` +
+    `${b.obs.length / 4} samples, γ = ${b.gamma}; R_t = G_t, the episode's discounted return, and ${advantage}`;
+}
+
 function row(tag, cells) {
   const tr = document.createElement('tr');
   for (const text of cells) {
@@ -84,9 +102,8 @@ function row(tag, cells) {
   return tr;
 }
 
-// Row tr shows step t of env e.
-function fillRow(tr, b, e, t) {
-  const i = t * b.n_envs + e;
+// Row tr shows step t of env e, sample i of the batch.
+function fillRow(tr, b, e, t, i) {
   const f = (v) => fixed(v, DIGITS);
   const s = Array.from(b.obs.subarray(i * 4, i * 4 + 4), (v) => fixed(v, 2)).join(', ');
   const texts = [String(e), String(t), `(${s})`, ACTIONS[b.actions[i]], f(b.rewards[i]), f(b.values[i]), f(b.deltas[i]),
@@ -100,7 +117,12 @@ function fillRow(tr, b, e, t) {
 
 // How step i's advantage ends: at a fall nothing is bootstrapped; at the
 // time limit, or where the rollout stops, V of the next observation is.
+// Whole episodes are never bootstrapped.
 function endText(b, i, t) {
+  if (b.episode_lengths) {
+    if (b.terminated[i]) return 'pole fell: the episode ends, G_t = r_t';
+    return b.truncated[i] ? 'time limit: the episode ends, G_t = r_t (no bootstrap)' : '';
+  }
   if (b.terminated[i]) return 'pole fell: no bootstrap (V(s_{t+1}) taken as 0)';
   if (b.truncated[i]) return `time limit: bootstrapped from V(final obs) = ${fixed(b.next_values[i], DIGITS)}`;
   if (t === b.n_steps - 1) return `rollout ends: bootstrapped from V(s_{t+1}) = ${fixed(b.next_values[i], DIGITS)}`;
@@ -123,7 +145,9 @@ export function lossText({ losses: l, value_step_losses: valueSteps }, config) {
     `‖∇L‖ = ${f(l.grad_norm)} before clipping at max_grad_norm = ${formatNumber(config.max_grad_norm)}` +
       (l.clip_coef < 1 ? `: the step was scaled by ${f(l.clip_coef)}.` : ': no clipping needed.'),
   ];
-  if (valueSteps.length > 0) {
+  if (config.advantage === 'mc') {
+    lines.push('advantage mc (REINFORCE): the critic is not trained; the step descends L_π − c2·H alone, and c1·L_V is shown, not stepped on.');
+  } else if (valueSteps.length > 0) {
     lines.push(`critic_updates = ${valueSteps.length}: ${valueSteps.length} steps on c1·L_V first (their L_V: ${valueSteps.map(f).join(', ')}), then one step on L_π − c2·H.`);
   }
   return lines.join('\n');

@@ -1,6 +1,6 @@
 //! Every preset: its values beside the page's title, summary and lesson.
 use super::{Lesson, Preset, PresetNote};
-use crate::a2c::config::{Config, NetworkConfig, OptimizerKind};
+use crate::a2c::config::{AdvantageKind, Config, NetworkConfig, OptimizerKind};
 use crate::nn::{Activation, Architecture};
 
 /// The version of the presets' values. A run link made from a preset stores
@@ -44,6 +44,8 @@ pub(super) const PRESETS: &[Preset] = &[
     CRITIC_TOO_SLOW_FIXED,
     COUPLING_INSTABILITY,
     COUPLING_INSTABILITY_FIXED,
+    REINFORCE,
+    REINFORCE_BASELINE,
 ];
 
 /// The tutorial's settings, [`Config::default`].
@@ -259,6 +261,59 @@ const COUPLING_INSTABILITY_FIXED: Preset = preset(
             },
             ..aggressive
         }
+    },
+);
+
+const REINFORCE_LESSON: Lesson = Lesson {
+    symptom: "The reward climbs, but unevenly: the 100-episode mean stalls and dips between gains, and pg_variance, the \
+        spread of the policy gradient between four quarters of the envs, is the largest of the three ways to estimate the \
+        advantage on these settings (REINFORCE, with baseline, A2C).",
+    cause: "Every action is weighted by G_t, the discounted return of the rest of its episode. In CartPole every reward is \
+        +1, so every G_t is positive and grows with the time left: each action is pushed up, the good and the bad ones alike, \
+        and only the difference in size between returns tells them apart. Which episodes an env happened to play changes \
+        that size a lot, so two quarters of the same batch point the gradient in quite different directions.",
+    remedy: "Subtract a baseline: the critic V(s_t), trained on the same returns G_t (five steps per update at 1e-3), and \
+        each action weighted by G_t − V(s_t), how much better the episode went from s_t than the critic expected. A baseline \
+        that depends only on the state leaves the expected gradient unchanged, and it removes the part of G_t that every \
+        action from s_t would have got anyway.",
+    remedy_shows: "pg_variance falls to about a quarter of REINFORCE's at the same env steps, and the 100-episode mean \
+        after 100,000 steps is higher (medians over five seeds). A2C on the same settings (advantage gae, rollouts of 32 steps) goes further: its advantages \
+        bootstrap from V after a few steps instead of summing a whole episode's rewards, and its pg_variance is smaller again.",
+    failure_preset: "reinforce",
+    remedy_preset: "reinforce-baseline",
+};
+
+/// The tutorial's opening argument, REINFORCE, on settings where only
+/// `advantage` differs from `reinforce-baseline` and from A2C (the same with
+/// "gae"), so the three compare at equal env steps. Advantages are not
+/// normalised: normalising subtracts the batch mean, a baseline of its own.
+const REINFORCE: Preset = preset(
+    "reinforce",
+    "REINFORCE",
+    "The Monte Carlo policy gradient: each env plays a whole episode, and every action is weighted by the \
+     discounted return G_t that followed it, with no baseline and no critic trained.",
+    Some(&REINFORCE_LESSON),
+    || Config {
+        advantage: AdvantageKind::Mc,
+        n_envs: 8,
+        n_steps: 32,
+        lr: 1e-3,
+        critic_lr: Some(1e-3),
+        critic_updates: 5,
+        normalize_advantage: false,
+        network: network(Architecture::Separate, 64, Activation::Tanh),
+        ..Config::default()
+    },
+);
+
+const REINFORCE_BASELINE: Preset = preset(
+    "reinforce-baseline",
+    "REINFORCE with baseline",
+    "REINFORCE with the critic as a baseline: each action is weighted by G_t − V(s_t), and V learns G_t.",
+    Some(&REINFORCE_LESSON),
+    || Config {
+        advantage: AdvantageKind::McBaseline,
+        ..REINFORCE.config()
     },
 );
 
