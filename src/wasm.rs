@@ -474,7 +474,7 @@ impl Trainer {
     /// The last update's batch and losses, each per-sample column a
     /// Float32Array step-major (index t·n_envs + e), or in the mc modes
     /// episode after episode, with `episode_lengths` (a Uint32Array, one per
-    /// env) and `n_steps` null: `{n_envs, n_steps, gamma,
+    /// env; null for a rollout) and `n_steps` null: `{n_envs, n_steps, episode_lengths, gamma,
     /// gae_lambda, obs, actions, rewards, terminated, truncated, values,
     /// next_values, deltas, advantages, normalized_advantages, returns,
     /// log_probs, entropies, losses: {policy_loss, value_loss, entropy,
@@ -491,10 +491,8 @@ impl Trainer {
             set(&obj, key, &JsValue::from(n));
         }
         set(&obj, "n_steps", &u.n_steps().map_or(JsValue::NULL, |n| JsValue::from(n as f64)));
-        if let Some(lengths) = u.episode_lengths() {
-            let lengths: Vec<u32> = lengths.iter().map(|&l| l as u32).collect();
-            set(&obj, "episode_lengths", &Uint32Array::from(&lengths[..]).into());
-        }
+        let lengths = u.episode_lengths().map(|ls| ls.iter().map(|&l| l as u32).collect::<Vec<u32>>());
+        set(&obj, "episode_lengths", &lengths.map_or(JsValue::NULL, |ls| Uint32Array::from(&ls[..]).into()));
         let columns: [(&str, &[f32]); 13] = [
             ("obs", u.obs()),
             ("actions", &u.actions()),

@@ -82,7 +82,12 @@ fn main() -> ExitCode {
              (A2C): nothing else differs. Each runs {} env steps on seeds {}.\n\n\
              - `pg_variance`: the median over the run of its measurements (every `diagnostics_every` updates): the \
              batch split by env into 4 equal parts, the policy-loss gradient g_k of each, (1/3)·Σ_k ‖g_k − ḡ‖².\n\
-             - mean: the 100-episode mean reward after the last update.\n\n",
+             - mean: the 100-episode mean reward after the last update.\n\n\
+             The parts are not of one size across the settings: in the mc modes a part is two whole episodes (tens to \
+             a thousand steps, longer as the policy improves), in A2C two envs × n_steps. A mean over fewer steps is \
+             noisier, so A2C's parts, the smallest, would spread the most if the advantages were alike. Advantages are \
+             not normalised, so the spread also grows with their size: G_t, up to 1/(1 − γ), against G_t − V(s_t) and \
+             GAE's, near 0 once the critic has learned.\n\n",
             thousands(steps as f64),
             seeds_text(&runs.seeds)
         );

@@ -3,7 +3,7 @@
 // here and checked by types.mjs against a live sample, and the parameter and
 // return types that replace wasm-bindgen's `any`.
 
-const PER_SAMPLE = 'per sample, step-major (index t*n_envs + e)';
+const PER_SAMPLE = 'per sample, step-major (index t*n_envs + e), or episode after episode when episode_lengths is set';
 
 export const SHAPES = [
   {
@@ -28,7 +28,8 @@ export const SHAPES = [
     sample: (trainer) => trainer.lastUpdate?.() ?? undefined,
     fields: {
       n_envs: ['number', 'Envs in the rollout.'],
-      n_steps: ['number', 'Steps in each env.'],
+      n_steps: ['number | null', 'Steps in each env; null when the update learned from whole episodes (advantage "mc" or "mc_baseline").'],
+      episode_lengths: ['Uint32Array | null', 'With advantage "mc" or "mc_baseline": each env\'s episode length, the per-sample arrays holding env 0\'s episode, then env 1\'s, …; null for a rollout of n_steps.'],
       gamma: ['number', 'The discount used.'],
       gae_lambda: ['number', 'GAE\'s λ used.'],
       obs: ['Float32Array', `s_t, 4 numbers ${PER_SAMPLE}.`],
@@ -39,9 +40,9 @@ export const SHAPES = [
       values: ['Float32Array', `V(s_t) as recorded in the rollout, ${PER_SAMPLE}.`],
       next_values: ['Float32Array', `V(s_{t+1}) the bootstrap used, ${PER_SAMPLE}.`],
       deltas: ['Float32Array', `δ_t = r_t + γ V(s_{t+1}) − V(s_t) (masked), ${PER_SAMPLE}.`],
-      advantages: ['Float32Array', `GAE Â_t before normalisation, ${PER_SAMPLE}.`],
+      advantages: ['Float32Array', `Â_t before normalisation (GAE's, or G_t, or G_t − V(s_t)), ${PER_SAMPLE}.`],
       normalized_advantages: ['Float32Array', `What the policy loss used (= advantages when the config does not normalise), ${PER_SAMPLE}.`],
-      returns: ['Float32Array', `Â_t + V(s_t), the critic's targets, ${PER_SAMPLE}.`],
+      returns: ['Float32Array', `The critic's targets: Â_t + V(s_t), or G_t for whole episodes, ${PER_SAMPLE}.`],
       log_probs: ['Float32Array', `log π(a_t|s_t), ${PER_SAMPLE}.`],
       entropies: ['Float32Array', `The policy's entropy at s_t, ${PER_SAMPLE}.`],
       losses: ['UpdateLosses', 'The loss terms.'],

@@ -7,6 +7,7 @@ import { SettingsPanel } from './render/settings.js';
 import { FormState } from './lib/form.js';
 import { parseFieldValue } from './lib/fields.js';
 import { configFromPairs } from './lib/attributes.js';
+import { mootFields } from './lib/moot.js';
 
 // The preset a figure starts from when its settings name none.
 const DEFAULT_PRESET = 'fast';
@@ -40,6 +41,7 @@ export class SettingsForm {
   // check it; the verdict is shown when it comes.
   async changed() {
     const { values, errors } = this.panel.read();
+    this.panel.setMoot(mootFields(values));
     const seed = parseFieldValue(this.seedField, this.ui.seed.value);
     if ('error' in seed) errors.seed = seed.error;
     const edit = this.state.edit({ preset: this.preset, ...values, seed: seed.value }, errors);

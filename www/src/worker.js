@@ -251,10 +251,10 @@ function schedule() {
 function tick() {
   if (!running || suspended) return;
   const start = performance.now();
-  let due = pacer.due(start, main.config.n_steps);
+  let due = pacer.due(start, env0StepsPerUpdate());
   while (due > 0 && running && performance.now() - start < SLICE_MS) {
     if (!guarded(runUpdate)) return;
-    pacer.consume(main.config.n_steps);
+    pacer.consume(env0StepsPerUpdate());
     due -= 1;
   }
   flush();
@@ -299,9 +299,17 @@ function guarded(fn) {
 
 // One update of the main run, and of the compared run until it has caught up
 // in env steps, so both curves stand at equal env steps.
+// Env 0's steps per update: n_steps; in the mc modes a whole episode, whose
+// length the last update's trace gives (n_steps before the first).
+function env0StepsPerUpdate() {
+  return main.config.advantage === 'gae' ? main.config.n_steps : main.env0Steps ?? main.config.n_steps;
+}
+
 function runUpdate() {
   const latest = update(main);
-  batcher.addTrace(main.trainer.pageTrace());
+  const trace = main.trainer.pageTrace();
+  main.env0Steps = trace.length / TRACE_COLUMNS.length;
+  batcher.addTrace(trace);
   batcher.addEpisodes(main.trainer.takeFinished());
   const sps = measureSps(main);
   batcher.addMetrics(main.globalStep, chartRow(main, latest, sps), latest, sps);

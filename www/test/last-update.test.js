@@ -80,6 +80,7 @@ function checkShapes(u) {
     assert.equal(u[key].length, n, key);
   }
   assert.equal(u.obs.length, 4 * n);
+  assert.equal(u.episode_lengths, null);
   assert.ok(u.log_probs.every((x) => x <= 0));
   assert.ok(u.entropies.every((h) => h >= 0 && h <= Math.LN2 + 1e-6));
   // Within an episode, V(s_{t+1}) is the next step's V(s_t).

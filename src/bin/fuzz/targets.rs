@@ -40,6 +40,7 @@ impl Fixtures {
                    "a3c_workers": 2, "target_tau": 0.1, "optimizer": "rmsprop"}),
             json!({"preset": "critic-too-slow-fixed", "hidden_dim": 8, "separate_dim": 4, "shared_dim": 4, "n_envs": 2,
                    "entropy_coef_final": 0.0, "entropy_decay_steps": 100}),
+            json!({"preset": "reinforce-baseline", "hidden_dim": 8, "n_envs": 2}),
         ];
         let runs: Vec<Run> = small
             .iter()

@@ -66,6 +66,18 @@ export class SettingsPanel {
     }
   }
 
+  // Greys out the fields `moot` names (name → why), the reason in their doc.
+  setMoot(moot) {
+    for (const [name, row] of this.rows) {
+      const why = moot.get(name);
+      row.el.classList.toggle('moot', why !== undefined);
+      row.input.disabled = why !== undefined;
+      const text = row.docText + (why === undefined ? '' : ` Greyed out: ${why}.`);
+      row.doc.textContent = text;
+      row.el.title = text;
+    }
+  }
+
   markChanged(names) {
     const changed = new Set(names);
     for (const [name, row] of this.rows) row.el.classList.toggle('changed', changed.has(name));
@@ -120,9 +132,10 @@ function fieldRow(field, id) {
   err.id = `${id}-err`;
   err.setAttribute('aria-live', 'polite');
   input.setAttribute('aria-describedby', `${doc.id} ${err.id}`);
-  el.title = field.doc + rangeText(field);
+  const docText = field.doc + rangeText(field);
+  el.title = docText;
   el.append(head, input, doc, err);
-  return { el, input, err, field };
+  return { el, input, err, field, doc, docText };
 }
 
 function rangeText(field) {

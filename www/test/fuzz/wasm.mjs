@@ -36,6 +36,7 @@ const SMALL = [
   { preset: 'sb3', hidden_dim: 8, n_envs: 2, n_steps: 4 },
   { architecture: 'shared', hidden_dim: 8, n_envs: 3, n_steps: 3, seed: 5 },
   { architecture: 'hybrid', shared_dim: 6, separate_dim: 5, n_envs: 2, n_steps: 4, a3c_workers: 2, target_tau: 0.1, optimizer: 'rmsprop' },
+  { preset: 'reinforce-baseline', hidden_dim: 8, n_envs: 2 },
 ];
 const networkPart = (config) => Object.fromEntries(NETWORK_NAMES.map((k) => [k, config[k]]));
 const RUNS = SMALL.map((c) => {
