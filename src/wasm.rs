@@ -312,7 +312,8 @@ impl Trainer {
         metrics_object(self.run.trainer().metrics())
     }
 
-    /// `metricNames()`, then `layer_grad_norms.<layer>` for each layer of this trainer's network.
+    /// `metricNames()`, then `layer_grad_norms.<layer>` for each layer of this
+    /// trainer's network, then `value_layer_grad_norms.<layer>` for each.
     #[wasm_bindgen(js_name = metricNames)]
     pub fn metric_names(&self) -> JsValue {
         strings(self.run.metric_names().iter().map(String::as_str))

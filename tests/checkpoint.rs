@@ -43,7 +43,7 @@ fn bad_checkpoints_are_refused() {
     let cases = [
         ("{".to_string(), "not valid JSON"),
         (edit(&|v| v["format"] = "weights".into()), "\"format\""),
-        (edit(&|v| v["version"] = 7.into()), "\"version\" must be 2"),
+        (edit(&|v| v["version"] = 7.into()), "\"version\" must be 3"),
         (edit(&|v| v["config"]["n_envs"] = 4.into()), "another config"),
         (edit(&|v| v["config"]["gamma"] = 2.into()), "checkpoint: config: gamma"),
         (edit(&|v| v["state"] = state[..state.len() - 8].into()), "checkpoint"),

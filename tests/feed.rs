@@ -195,7 +195,12 @@ fn the_metrics_row_is_metrics_in_metric_names_order() {
     let mut r = run(json!({"architecture": "hybrid", "seed": 6}));
     let names = r.metric_names();
     assert_eq!(&names[..Metrics::NAMES.len()], &Metrics::NAMES.map(String::from)[..]);
-    let layers: Vec<&str> = names[Metrics::NAMES.len()..].iter().map(|n| n.strip_prefix("layer_grad_norms.").unwrap()).collect();
+    // Each layer's column, then each layer's of the last value step, in the same order.
+    let per_layer = &names[Metrics::NAMES.len()..];
+    let (own, value) = per_layer.split_at(per_layer.len() / 2);
+    let layers: Vec<&str> = own.iter().map(|n| n.strip_prefix("layer_grad_norms.").unwrap()).collect();
+    let value_layers: Vec<&str> = value.iter().map(|n| n.strip_prefix("value_layer_grad_norms.").unwrap()).collect();
+    assert_eq!(layers, value_layers);
     assert!(layers.len() >= 3, "{layers:?}");
     // Before the first update the layers have no norm yet, nor the means a value.
     let before = r.metrics_row();
@@ -205,8 +210,8 @@ fn the_metrics_row_is_metrics_in_metric_names_order() {
     let row = r.metrics_row();
     let json = r.trainer().metrics().to_json();
     for (name, &x) in names.iter().zip(&row) {
-        let want = match name.strip_prefix("layer_grad_norms.") {
-            Some(layer) => &json["layer_grad_norms"][layer],
+        let want = match name.split_once('.') {
+            Some((key, layer)) => &json[key][layer],
             None => &json[name.as_str()],
         };
         match want.as_f64() {
@@ -216,6 +221,8 @@ fn the_metrics_row_is_metrics_in_metric_names_order() {
     }
     assert!(row[3].is_nan(), "no episode has ended yet: mean_reward is missing");
     assert_eq!(json["layer_grad_norms"].as_object().unwrap().len(), layers.len());
+    assert!(json["value_layer_grad_norms"].as_object().unwrap().is_empty(), "one step per update: no value step");
+    assert!(row[names.len() - 1].is_nan());
 }
 
 fn metrics_of_update(i: u64) -> Metrics {
@@ -224,7 +231,9 @@ fn metrics_of_update(i: u64) -> Metrics {
         global_step: 5 * i,
         policy_loss: 0.1,
         mean_reward: (i > 2).then_some(i as f64 / 3.0),
+        grad_clip_fraction: Some(0.5),
         layer_grad_norms: vec![("actor.0".into(), 0.25), ("critic.0".into(), 1e-8)],
+        value_layer_grad_norms: vec![("actor.0".into(), 0.0), ("critic.0".into(), 2.0)],
         ..Metrics::default()
     }
 }
@@ -238,11 +247,17 @@ fn the_csv_log_keeps_every_update_then_thins_evenly() {
     }
     let csv_text = log.to_csv();
     let lines: Vec<&str> = csv_text.lines().collect();
-    assert_eq!(lines[0], format!("{},layer_grad_norms.actor.0,layer_grad_norms.critic.0", Metrics::NAMES.join(",")));
+    assert_eq!(
+        lines[0],
+        format!(
+            "{},layer_grad_norms.actor.0,layer_grad_norms.critic.0,value_layer_grad_norms.actor.0,value_layer_grad_norms.critic.0",
+            Metrics::NAMES.join(",")
+        )
+    );
     assert_eq!(lines[0], csv::header(&layers));
     // The shortest decimal of each value as an f64 (an f32 loss as the f64 the
     // JS API reports for it); a missing mean is empty.
-    assert_eq!(lines[1], "5,1,0,,,0.10000000149011612,0,0,0,0,0,0,,,0.25,0.00000000999999993922529");
+    assert_eq!(lines[1], "5,1,0,,,0.10000000149011612,0,0,0,0,0,0,,,0.5,0.25,0.00000000999999993922529,0,2");
     assert_eq!(lines[5].split(',').nth(3), Some("1.6666666666666667"));
     assert!(csv_text.ends_with('\n'));
     // Past the capacity every 2nd row goes, then every 4th update is recorded…
@@ -260,8 +275,8 @@ fn the_csv_log_keeps_every_update_then_thins_evenly() {
 fn the_command_line_rows_are_the_logs_without_layers() {
     let m = metrics_of_update(7);
     assert_eq!(csv::header(&[]), Metrics::NAMES.join(","));
-    assert_eq!(csv::row(&m, 0), "35,7,0,2.3333333333333335,,0.10000000149011612,0,0,0,0,0,0,,");
-    assert_eq!(csv::row(&m, 2), format!("{},0.25,0.00000000999999993922529", csv::row(&m, 0)));
+    assert_eq!(csv::row(&m, 0), "35,7,0,2.3333333333333335,,0.10000000149011612,0,0,0,0,0,0,,,0.5");
+    assert_eq!(csv::row(&m, 2), format!("{},0.25,0.00000000999999993922529,0,2", csv::row(&m, 0)));
 }
 
 #[test]

@@ -227,16 +227,19 @@ fn names(v: JsValue) -> Vec<String> {
 fn metrics_as_a_fixed_order_array() {
     let scalars = names(metric_names());
     assert_eq!(scalars[..3], ["global_step", "updates", "episodes"]);
-    let mut t = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2}"#)).unwrap();
+    // Two critic steps, so the last value step's layer norms are there too.
+    let mut t = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2, "critic_updates": 2}"#)).unwrap();
     let all = names(t.metric_names());
     assert_eq!(all[..scalars.len()], scalars[..]);
-    assert!(all[scalars.len()..].iter().all(|n| n.starts_with("layer_grad_norms.")) && all.len() > scalars.len());
+    let (own, value) = all[scalars.len()..].split_at((all.len() - scalars.len()) / 2);
+    assert!(!own.is_empty() && own.iter().all(|n| n.starts_with("layer_grad_norms.")));
+    assert!(own.iter().zip(value).all(|(o, v)| *v == format!("value_{o}")), "{value:?}");
     let m = t.update().unwrap();
     let row = t.metrics_array().to_vec();
     assert_eq!(row.len(), all.len());
     for (name, x) in all.iter().zip(row) {
-        let want = match name.strip_prefix("layer_grad_norms.") {
-            Some(layer) => get(&get(&m, "layer_grad_norms"), layer),
+        let want = match name.split_once('.') {
+            Some((key, layer)) => get(&get(&m, key), layer),
             None => get(&m, name),
         };
         match want.as_f64() {
@@ -247,7 +250,7 @@ fn metrics_as_a_fixed_order_array() {
     assert_eq!(max_episode_steps(), 500);
     // updateArray() is update() answered as metricsArray(): a twin trainer
     // gives the same numbers, all but fps (the machine's speed).
-    let mut twin = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2}"#)).unwrap();
+    let mut twin = Trainer::new(obj(r#"{"preset": "sb3", "seed": 2, "critic_updates": 2}"#)).unwrap();
     let fps = all.iter().position(|n| n == "fps").unwrap();
     for update in 1..=3 {
         if update > 1 {

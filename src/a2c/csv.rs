@@ -1,17 +1,20 @@
 //! The metrics as CSV: one writer for the command line and the page.
 //!
 //! Columns are [`Metrics::NAMES`], then `layer_grad_norms.<layer>` for each
-//! layer asked for (the command line asks for none). Each cell is the
+//! layer asked for (the command line asks for none), then
+//! `value_layer_grad_norms.<layer>` for each. Each cell is the
 //! shortest decimal that reads back as the same f64 (an f32 loss as the f64
 //! of the same value, which is also what the JS API reports, so any reader
 //! gets the exact number); a missing value is an empty cell.
-use super::metrics::{Metrics, Number, LAYER_GRAD_NORMS};
+use super::metrics::{Metrics, Number, LAYER_GRAD_NORMS, VALUE_LAYER_GRAD_NORMS};
 
 /// The column names: [`Metrics::NAMES`], then `layer_grad_norms.<layer>`
-/// for each of `layers` (also the order of [`Metrics::row`]).
+/// for each of `layers`, then `value_layer_grad_norms.<layer>` for each
+/// (also the order of [`Metrics::row`]).
 pub fn columns(layers: &[String]) -> Vec<String> {
     let names = Metrics::NAMES.iter().map(|n| n.to_string());
-    names.chain(layers.iter().map(|l| format!("{LAYER_GRAD_NORMS}.{l}"))).collect()
+    let per_layer = |key| layers.iter().map(move |l| format!("{key}.{l}"));
+    names.chain(per_layer(LAYER_GRAD_NORMS)).chain(per_layer(VALUE_LAYER_GRAD_NORMS)).collect()
 }
 
 /// The header line, without its newline.
@@ -47,7 +50,7 @@ pub const LOG_CAPACITY: usize = 20_000;
 #[derive(Clone, Debug)]
 pub struct MetricsLog {
     layers: Vec<String>,
-    /// The kept rows, one after the other, each `Metrics::NAMES.len() + layers.len()` numbers.
+    /// The kept rows, one after the other, each `Metrics::NAMES.len() + 2 · layers.len()` numbers.
     cells: Vec<Number>,
     /// Every `stride`-th update is recorded.
     stride: u64,
@@ -70,7 +73,7 @@ impl MetricsLog {
     }
 
     fn width(&self) -> usize {
-        Metrics::NAMES.len() + self.layers.len()
+        Metrics::NAMES.len() + 2 * self.layers.len()
     }
 
     /// How many rows are kept.

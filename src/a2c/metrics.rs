@@ -8,9 +8,14 @@ use crate::snapshot::{Reader, Snapshot, Writer};
 /// How many finished episodes `mean_reward` and `mean_length` average over.
 pub const RECENT_EPISODES: usize = 100;
 
-/// The key of the per-layer gradient norms in the JSON object, and the
-/// prefix of their columns (`layer_grad_norms.<layer>`) in flat tables.
+/// How many of the latest optimiser steps `grad_clip_fraction` counts.
+pub const CLIP_WINDOW: usize = 100;
+
+/// The keys of the per-layer gradient norms in the JSON object, and the
+/// prefixes of their columns (`layer_grad_norms.<layer>`,
+/// `value_layer_grad_norms.<layer>`) in flat tables, in that order.
 pub const LAYER_GRAD_NORMS: &str = "layer_grad_norms";
+pub const VALUE_LAYER_GRAD_NORMS: &str = "value_layer_grad_norms";
 
 /// One update's metrics. Losses are the f32 values the update computed.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -36,9 +41,20 @@ pub struct Metrics {
     /// of the loss on the shared parameters, from the latest measurement;
     /// none for separate networks.
     pub grad_cosine: Option<f64>,
+    /// The fraction of the last [`CLIP_WINDOW`] optimiser steps (of all of
+    /// them while there are fewer) whose gradient norm exceeded
+    /// `max_grad_norm`, so that clipping scaled the gradient down; each of an
+    /// update's k + 1 steps counts when `critic_updates` is k > 1. None before
+    /// the first step.
+    pub grad_clip_fraction: Option<f64>,
     /// The gradient norm of each layer (weight and bias) before clipping, in
-    /// the order of [`layer_names`].
+    /// the order of [`layer_names`], of the update's last step: the step on
+    /// the whole loss, or with `critic_updates` > 1 the policy step, whose
+    /// loss L_π − c2·H leaves the critic's own layers at 0.
     pub layer_grad_norms: Vec<(String, f32)>,
+    /// With `critic_updates` > 1, the same for the last value step, whose
+    /// loss c1·L_V leaves the actor's own layers at 0; else empty.
+    pub value_layer_grad_norms: Vec<(String, f32)>,
 }
 
 /// A metric's value as the update computed it (an f32 loss stays f32), for
@@ -65,7 +81,7 @@ impl Number {
 
 impl Metrics {
     /// The names, in CSV column order.
-    pub const NAMES: [&'static str; 14] = [
+    pub const NAMES: [&'static str; 15] = [
         "global_step",
         "updates",
         "episodes",
@@ -80,10 +96,11 @@ impl Metrics {
         "entropy_coef",
         "explained_variance",
         "grad_cosine",
+        "grad_clip_fraction",
     ];
 
     /// The values of [`Metrics::NAMES`], name for name.
-    pub fn numbers(&self) -> [Number; 14] {
+    pub fn numbers(&self) -> [Number; 15] {
         let opt = |v: Option<f64>| v.map_or(Number::Missing, Number::F64);
         [
             Number::Int(self.global_step),
@@ -100,14 +117,16 @@ impl Metrics {
             Number::F64(self.entropy_coef),
             opt(self.explained_variance),
             opt(self.grad_cosine),
+            opt(self.grad_clip_fraction),
         ]
     }
 
     /// [`Metrics::numbers`], then the gradient norm of each of the network's
-    /// `layers` layers (missing before the first update measured them).
+    /// `layers` layers, then each layer's of the last value step (each missing
+    /// where the update did not measure it).
     pub fn row(&self, layers: usize) -> impl Iterator<Item = Number> + '_ {
-        let norms = self.layer_grad_norms.iter().map(|&(_, g)| Number::F32(g));
-        self.numbers().into_iter().chain(norms.chain(std::iter::repeat(Number::Missing)).take(layers))
+        let numbers = self.numbers().into_iter();
+        numbers.chain(padded(&self.layer_grad_norms, layers)).chain(padded(&self.value_layer_grad_norms, layers))
     }
 
     /// A JSON object; a missing mean is `null`, and an f32 becomes the f64 of the same value.
@@ -122,8 +141,10 @@ impl Metrics {
             };
             map.insert(name.to_string(), v);
         }
-        let layers = self.layer_grad_norms.iter().map(|(n, g)| (n.clone(), Value::from(*g as f64)));
-        map.insert(LAYER_GRAD_NORMS.to_string(), Value::Object(layers.collect()));
+        for (key, norms) in [(LAYER_GRAD_NORMS, &self.layer_grad_norms), (VALUE_LAYER_GRAD_NORMS, &self.value_layer_grad_norms)] {
+            let layers = norms.iter().map(|(n, g)| (n.clone(), Value::from(*g as f64)));
+            map.insert(key.to_string(), Value::Object(layers.collect()));
+        }
         Value::Object(map)
     }
 
@@ -131,6 +152,11 @@ impl Metrics {
     pub fn deterministic_part(&self) -> Metrics {
         Metrics { fps: 0.0, ..self.clone() }
     }
+}
+
+/// `layers` norms: those given, then missing ones.
+fn padded(norms: &[(String, f32)], layers: usize) -> impl Iterator<Item = Number> + '_ {
+    norms.iter().map(|&(_, g)| Number::F32(g)).chain(std::iter::repeat(Number::Missing)).take(layers)
 }
 
 /// The returns and lengths of the most recent finished episodes.
@@ -151,6 +177,27 @@ impl RecentEpisodes {
     pub fn means(&self) -> (Option<f64>, Option<f64>) {
         let n = self.episodes.len();
         (mean(self.episodes.iter().map(|e| e.0 as f64), n), mean(self.episodes.iter().map(|e| e.1 as f64), n))
+    }
+}
+
+/// Whether each of the last [`CLIP_WINDOW`] optimiser steps clipped its gradient.
+#[derive(Clone, Debug, Default)]
+pub struct ClipWindow {
+    clipped: VecDeque<bool>,
+}
+
+impl ClipWindow {
+    pub fn push(&mut self, clipped: bool) {
+        if self.clipped.len() == CLIP_WINDOW {
+            self.clipped.pop_front();
+        }
+        self.clipped.push_back(clipped);
+    }
+
+    /// The fraction of the steps held that clipped; none before the first.
+    pub fn fraction(&self) -> Option<f64> {
+        let n = self.clipped.len();
+        mean(self.clipped.iter().map(|&c| if c { 1.0 } else { 0.0 }), n)
     }
 }
 
@@ -197,15 +244,17 @@ impl Snapshot for Metrics {
         for n in [self.global_step, self.updates, self.episodes] {
             w.u64(n);
         }
-        for x in [self.mean_reward, self.mean_length, self.explained_variance, self.grad_cosine] {
+        for x in [self.mean_reward, self.mean_length, self.explained_variance, self.grad_cosine, self.grad_clip_fraction] {
             w.opt_f64(x);
         }
         w.f64(self.fps);
         w.f64(self.entropy_coef);
-        w.u64(self.layer_grad_norms.len() as u64);
-        for (name, norm) in &self.layer_grad_norms {
-            w.str(name);
-            w.f32(*norm);
+        for norms in [&self.layer_grad_norms, &self.value_layer_grad_norms] {
+            w.u64(norms.len() as u64);
+            for (name, norm) in norms {
+                w.str(name);
+                w.f32(*norm);
+            }
         }
     }
     fn load(&mut self, r: &mut Reader) -> Result<()> {
@@ -215,13 +264,35 @@ impl Snapshot for Metrics {
         for n in [&mut self.global_step, &mut self.updates, &mut self.episodes] {
             *n = r.u64()?;
         }
-        for x in [&mut self.mean_reward, &mut self.mean_length, &mut self.explained_variance, &mut self.grad_cosine] {
+        for x in [
+            &mut self.mean_reward,
+            &mut self.mean_length,
+            &mut self.explained_variance,
+            &mut self.grad_cosine,
+            &mut self.grad_clip_fraction,
+        ] {
             *x = r.opt_f64()?;
         }
         self.fps = r.f64()?;
         self.entropy_coef = r.f64()?;
-        let n = r.len(None, 1 << 16)?;
-        self.layer_grad_norms = (0..n).map(|_| Ok((r.str()?, r.f32()?))).collect::<Result<_>>()?;
+        for norms in [&mut self.layer_grad_norms, &mut self.value_layer_grad_norms] {
+            let n = r.len(None, 1 << 16)?;
+            *norms = (0..n).map(|_| Ok((r.str()?, r.f32()?))).collect::<Result<_>>()?;
+        }
+        Ok(())
+    }
+}
+
+impl Snapshot for ClipWindow {
+    fn save(&self, w: &mut Writer) {
+        w.u64(self.clipped.len() as u64);
+        for &c in &self.clipped {
+            w.bool(c);
+        }
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        let n = r.len(None, CLIP_WINDOW)?;
+        self.clipped = (0..n).map(|_| r.bool()).collect::<Result<_>>()?;
         Ok(())
     }
 }

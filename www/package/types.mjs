@@ -68,7 +68,8 @@ function configTypes() {
 
 // Docs of the metrics object's per-layer entries (objects by layer name).
 const LAYER_DOCS = {
-  layer_grad_norms: 'The gradient norm of each layer in the last update, by layer name ({} before the first update).',
+  layer_grad_norms: 'The gradient norm of each layer in the last update\'s last gradient step (with critic_updates > 1 the policy step,\nwhere the critic\'s own layers are 0), by layer name ({} before the first update).',
+  value_layer_grad_norms: 'With critic_updates > 1, the gradient norm of each layer in the last update\'s last value step (the actor\'s\nown layers are 0), by layer name, in the order of layer_grad_norms; {} with one gradient step per update.',
 };
 
 function metricsTypes() {

@@ -9,7 +9,9 @@ use serde_json::{json, Value};
 /// What a checkpoint's JSON says it is, so another file is refused by name.
 const CHECKPOINT_FORMAT: &str = "a2c-playground checkpoint";
 /// 2: a finished episode cut by the time limit keeps the state it ended in.
-const CHECKPOINT_VERSION: u64 = 2;
+/// 3: the clipping of the latest optimiser steps (`grad_clip_fraction`) and
+/// the last value step's layer norms are kept.
+const CHECKPOINT_VERSION: u64 = 3;
 
 impl Trainer {
     /// The whole run as JSON: `format`, `version`, the full `config` (seed
@@ -69,6 +71,7 @@ impl Snapshot for Trainer {
         self.collectors.iter().for_each(|c| c.save(w));
         self.metrics.save(w);
         self.recent.save(w);
+        self.clips.save(w);
         w.f32s(&self.episode_rewards);
         w.f64(self.seconds_training);
         w.bool(self.diverged.is_some());
@@ -85,6 +88,7 @@ impl Snapshot for Trainer {
         }
         self.metrics.load(r)?;
         self.recent.load(r)?;
+        self.clips.load(r)?;
         self.episode_rewards = r.f32s()?;
         self.seconds_training = r.f64()?;
         let diverged = r.bool()?;

@@ -12,7 +12,7 @@ pub use last_update::{LastUpdate, LOSS_TERMS};
 pub use update::{Batch, Losses};
 
 use super::config::{Config, OptimizerKind};
-use super::metrics::{Metrics, RecentEpisodes};
+use super::metrics::{ClipWindow, Metrics, RecentEpisodes};
 use super::rollout::{Collector, FinishedEpisode, RolloutBuffer};
 use crate::autodiff::Tape;
 use crate::error::{Error, Result};
@@ -36,6 +36,8 @@ pub struct Trainer {
     tape: Tape,
     metrics: Metrics,
     recent: RecentEpisodes,
+    /// Which of the latest optimiser steps clipped, for `grad_clip_fraction`.
+    clips: ClipWindow,
     episode_rewards: Vec<f32>,
     seconds_training: f64,
     /// Set when an update met a non-finite loss or gradient: training stops until `reset`.
@@ -62,6 +64,7 @@ impl Trainer {
             optimizer,
             tape: Tape::new(),
             recent: RecentEpisodes::default(),
+            clips: ClipWindow::default(),
             episode_rewards: Vec::new(),
             seconds_training: 0.0,
             diverged: None,

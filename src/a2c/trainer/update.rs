@@ -165,6 +165,9 @@ impl Trainer {
         // One step fails before it moves anything; of several, a later one may
         // fail after earlier ones moved the network.
         let backup = (schedule.len() > 1).then(|| (self.net.params.clone(), self.optimizer.clone()));
+        // Whether each step clipped, kept until all steps succeed, so a refused update counts none.
+        let mut clipped = Vec::with_capacity(schedule.len());
+        let mut value_layer_grad_norms = Vec::new();
         for (i, &part) in schedule.iter().enumerate() {
             let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
             // A step after the first descends the loss at the parameters the step before left.
@@ -177,9 +180,16 @@ impl Trainer {
             source.params.zero_grad();
             self.tape.backward(&mut source.params, part.loss(&recorded.loss));
             self.send_gradient(worker);
-            self.metrics.layer_grad_norms = layer_grad_norms(&self.net.params);
+            let norms = layer_grad_norms(&self.net.params);
+            match part {
+                Part::Value => value_layer_grad_norms = norms,
+                _ => self.metrics.layer_grad_norms = norms,
+            }
             match self.step(part, update) {
-                Ok(grad_norm) => losses.grad_norm = grad_norm,
+                Ok(grad_norm) => {
+                    losses.grad_norm = grad_norm;
+                    clipped.push(clip_coef(grad_norm, self.config.max_grad_norm) < 1.0);
+                }
                 Err(e) => {
                     if let Some(backup) = backup {
                         (self.net.params, self.optimizer) = backup;
@@ -189,6 +199,9 @@ impl Trainer {
             }
         }
         self.receive_parameters(worker);
+        self.metrics.value_layer_grad_norms = value_layer_grad_norms;
+        clipped.into_iter().for_each(|c| self.clips.push(c));
+        self.metrics.grad_clip_fraction = self.clips.fraction();
         self.record.clip_coef = clip_coef(losses.grad_norm, self.config.max_grad_norm);
         self.record.losses = losses;
         Ok(losses)
