@@ -57,6 +57,7 @@ import { isConfigName, layoutFrom } from './lib/attributes.js';
 import { encodeRun, decodePairs, staleLink } from './lib/share.js';
 import { metricsObject } from './lib/metrics.js';
 import { speedRate } from './lib/protocol.js';
+import { andList } from './lib/format.js';
 import { CompareGate, parseCompare, compareText } from './lib/compare.js';
 import { SeedsPanel } from './seeds-panel.js';
 
@@ -538,7 +539,7 @@ export class A2cPlayground extends HTMLElement {
       option.disabled = reason !== null && !isChosen;
       if (reason !== null) lines.push(`${isChosen ? 'The next run goes without the comparison' : 'Not for these settings'} "${option.textContent}": ${reason}.`);
       else if (isChosen && found) compared = found.sides.map((s) => s.label);
-      if (isChosen && compared && choice.name !== 'a3c') lines.push(`"Run N seeds" in the Seeds panel trains ${compared.join(' and ')} on the same seeds.`);
+      if (isChosen && compared && choice.name !== 'a3c') lines.push(`"Run N seeds" in the Seeds panel trains ${andList(compared)} on the same seeds.`);
     }
     ui.compareBlocked.textContent = lines.join(' ');
     this.seeds.setCompared(compared);

@@ -8,7 +8,7 @@ import { drawBands } from './render/bands.js';
 import { setText } from './render/text.js';
 import { bands, solveSummary } from './lib/seed-stats.js';
 import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './lib/attributes.js';
-import { thousands } from './lib/format.js';
+import { thousands, andList } from './lib/format.js';
 
 const REDRAW_MS = 200;
 
@@ -66,7 +66,7 @@ export class SeedsPanel {
   setCompared(labels) {
     this.compared = labels;
     this.ui.seedsCompared.hidden = labels === null;
-    setText(this.ui.seedsCompared, labels ? `Each seed trains ${labels.join(' and ')} (the Compare menu's choice), to the same env steps.` : '');
+    setText(this.ui.seedsCompared, labels ? `Each seed trains ${andList(labels)} (the Compare menu's choice), to the same env steps.` : '');
     this.showCount();
   }
 

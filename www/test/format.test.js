@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { formatNumber, fixed } from '../src/lib/format.js';
+import { formatNumber, fixed, andList } from '../src/lib/format.js';
 
 test('numbers are short enough for an axis', () => {
   assert.equal(formatNumber(0), '0');
@@ -18,4 +18,11 @@ test('fixed decimals never print a signed zero', () => {
   assert.equal(fixed(0.938, 2), '0.94');
   assert.equal(fixed(null, 2), '—');
   assert.equal(fixed(NaN, 2), '—');
+});
+
+test('andList says names as a sentence does', () => {
+  assert.equal(andList([]), '');
+  assert.equal(andList(['A2C']), 'A2C');
+  assert.equal(andList(['A2C', 'A3C']), 'A2C and A3C');
+  assert.equal(andList(['REINFORCE', 'REINFORCE with baseline', 'A2C']), 'REINFORCE, REINFORCE with baseline and A2C');
 });

@@ -1,7 +1,7 @@
 // The comparisons the page offers: each choice turns the current settings
 // into the labelled settings trained side by side, on the same seeds and to
-// the same env steps. The first side is always the current settings (the
-// element's own run, whose seeds seedRuns keeps). A choice is {name} or, for
+// the same env steps. The first side is the current settings (the element's
+// own run, whose seeds seedRuns keeps), so an entry lists it first. A choice is {name} or, for
 // A3C, {name: 'a3c', workers}; the `compare` attribute and the link's hash
 // key write it as text (compareText) and read it back (parseCompare).
 // DOM-free, so Node tests it.
@@ -79,13 +79,12 @@ export class CompareGate {
     this.answers = new Map();
   }
 
-  // Resolves to {sides} when every side is valid, else to {reason}. The
-  // first side is the current settings, valid already. Answers are kept
-  // for the latest settings, so asking again costs nothing.
+  // Resolves to {sides} when every side is valid, else to {reason}.
+  // Answers are kept for the latest settings, so asking again costs nothing.
   async sides(choice, current, context) {
     const found = comparisonSides(choice, current, context);
     if (found.reason) return found;
-    const reasons = await Promise.all(found.sides.slice(1).map(({ settings }) => this.reason(settings)));
+    const reasons = await Promise.all(found.sides.map(({ settings }) => this.reason(settings)));
     const wrong = reasons.filter((r) => r !== null);
     return wrong.length === 0 ? found : { reason: [...new Set(wrong)].join('; ') };
   }

@@ -21,3 +21,8 @@ export function fixed(v, digits) {
 export function thousands(v) {
   return Math.round(v).toLocaleString('en-US');
 }
+
+// Names as a sentence says them: "a", "a and b", "a, b and c".
+export function andList(names) {
+  return names.length < 2 ? names.join('') : `${names.slice(0, -1).join(', ')} and ${names.at(-1)}`;
+}

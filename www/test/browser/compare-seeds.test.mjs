@@ -56,6 +56,9 @@ test('compare="remedy": two band sets and two summary lines; each setting\'s see
   assert.equal(state.compareChoice, 'remedy', 'the hash brings the comparison');
   assert.equal(await shadow(page, 'select[data-ref="compareChoice"]').inputValue(), 'remedy');
   assert.equal(state.compare, null, 'nothing trains beside the run');
+  // The page's address, rewritten from the run, and the element's link keep it.
+  assert.match(await page.evaluate(() => location.hash), /(^#|&)compare=remedy(&|$)/);
+  assert.match(await page.evaluate(() => document.querySelector('a2c-playground').shareLink), /#.*&compare=remedy(&|$)/);
   assert.match(await shadow(page, '[data-ref="compareBlocked"]').textContent(), /trains entropy-collapse and entropy-collapse-fixed on the same seeds/);
   // The Seeds panel says what its button trains.
   assert.equal(await shadow(page, 'button[data-ref="seedsRun"]').textContent(), 'Run 2 seeds of each');
