@@ -5,7 +5,8 @@
 // pressing Train, no main-thread task over 50 ms during a 20 s run, ≥ 55
 // frames per second while training, the built site ≤ 300 KB gzipped; and
 // "Run 5 seeds" of fast to 50,000 env steps each within 4 s, with no
-// main-thread task over 50 ms. BENCH_PARTS=run or BENCH_PARTS=seeds runs one part.
+// main-thread task over 50 ms (BENCH_SEEDS_REPEATS times, 3 by default).
+// BENCH_PARTS=run or BENCH_PARTS=seeds runs one part.
 
 import { readdir, readFile } from 'node:fs/promises';
 import { join } from 'node:path';
@@ -16,7 +17,7 @@ import { launch, openPage } from '../test/browser/browser.mjs';
 
 const RUN_MS = Number(process.env.BENCH_RUN_MS ?? 20_000);
 const PARTS = (process.env.BENCH_PARTS ?? 'run,seeds').split(',');
-const SEEDS = { count: 5, steps: 50_000, targetS: 4 };
+const SEEDS = { count: 5, steps: 50_000, targetS: 4, repeats: Number(process.env.BENCH_SEEDS_REPEATS ?? 3) };
 
 // The single file (a2c-playground.html) repeats the whole site in one page,
 // so it is counted on its own line, not in the site's total.
@@ -185,11 +186,31 @@ async function trainingRun() {
   await page.close();
 }
 
-// "Run 5 seeds" of fast on a fresh page: wall time from the call to every
-// seed's budget trained, the main thread's long tasks meanwhile, and where
-// the time went (the first seed's first reply is its worker's start-up).
+// "Run 5 seeds" of fast, SEEDS.repeats times, each on a fresh page: wall
+// time from the call to every seed's budget trained, the main thread's long
+// tasks meanwhile, and where the time went (CPU time by thread from a Chrome
+// trace, each worker's start-up).
 async function seedsRun() {
-  const loadAtStart = loadavg()[0];
+  const results = [];
+  for (let i = 0; i < SEEDS.repeats; i++) results.push(await oneSeedsRun());
+  const { cores, summary } = results.at(-1);
+  console.log(`seeds benchmark: "Run ${SEEDS.count} seeds" of fast to ${thousands(SEEDS.steps)} env steps each, ${cores} at a time (navigator.hardwareConcurrency), ${SEEDS.repeats} times on a fresh page`);
+  results.forEach((r, i) => {
+    const perCore = (r.cpu.workers / r.wall / cpus().length) * 100;
+    console.log(`  run ${i + 1}: ${(r.wall / 1000).toFixed(2)} s wall (${thousands(Math.round(r.total / (r.wall / 1000)))} env steps/s); long tasks ${r.longTasks}`
+      + ` (trace: ${r.traced.length} over 50 ms of wall time, ${r.traced.filter((t) => t.cpu > 50).length} over 50 ms of CPU); CPU: workers ${(r.cpu.workers / 1000).toFixed(2)} s`
+      + ` (${thousands(Math.round(r.total / (r.cpu.workers / 1000)))} env steps per CPU-second, ${perCore.toFixed(0)}% of the ${cpus().length} cores), main thread ${(r.cpu.main / 1000).toFixed(2)} s;`
+      + ` worker start-ups ${r.startups.map((ms) => `${ms.toFixed(0)} ms`).join(', ')}; load average ${r.load[0].toFixed(1)} before, ${r.load[1].toFixed(1)} after`);
+  });
+  const walls = results.map((r) => r.wall / 1000).sort((a, b) => a - b);
+  console.log(`  wall time, call to every seed trained: median ${walls[Math.floor(walls.length / 2)].toFixed(2)} s, best ${walls[0].toFixed(2)} s   target <= ${SEEDS.targetS} s`);
+  console.log(`  main-thread long tasks (> 50 ms): ${results.map((r) => r.longTasks).join(', ')}   target 0`);
+  console.log(`  ${summary}`);
+  for (const r of results) if (r.problems.length) console.log(`  page problems: ${r.problems.join('; ')}`);
+}
+
+async function oneSeedsRun() {
+  const loadBefore = loadavg()[0];
   const { page, problems } = await openPage(browser.context, server.url, { init: instrument });
   await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.metrics, null, { timeout: 30_000 });
   await page.evaluate((count) => document.querySelector('a2c-playground').setAttribute('seeds', String(count)), SEEDS.count);
@@ -201,35 +222,20 @@ async function seedsRun() {
     const t0 = performance.now();
     const runs = await el.runSeeds({ steps });
     const wall = performance.now() - t0;
-    const long = window.benchRecord.longTasks.filter((e) => e.start >= t0 && e.start <= t0 + wall);
     return {
       wall,
       cores: navigator.hardwareConcurrency,
-      steps: runs.map((run) => run.metrics.global_step),
-      trainerSps: runs.map((run) => run.metrics.fps),
-      longTasks: long.length,
-      longestTask: long.reduce((m, e) => Math.max(m, e.duration), 0),
-      startups: window.benchRecord.workers.filter((w) => w.created >= t0).map((w) => ({ at: w.created - t0, ms: w.loaded - w.created })),
+      total: runs.reduce((sum, run) => sum + run.metrics.global_step, 0),
+      longTasks: window.benchRecord.longTasks.filter((e) => e.start >= t0 && e.start <= t0 + wall).length,
+      startups: window.benchRecord.workers.filter((w) => w.created >= t0).map((w) => w.loaded - w.created),
     };
   }, SEEDS.steps);
-  // The summary follows the drawing, an animation frame after the runs.
+  // The summary follows the drawing, which trails the runs.
   await page.waitForFunction(() => document.querySelector('a2c-playground').debugState.seeds.done);
   r.summary = await page.evaluate(() => document.querySelector('a2c-playground').debugState.seeds.summary);
   const events = await stopTrace();
-  const traced = longMainTasks(events);
-  const cpu = threadsCpuMs(events);
-  const busy = traced.filter((t) => t.cpu > 50);
-  const total = r.steps.reduce((a, b) => a + b, 0);
-  console.log(`seeds benchmark: "Run ${SEEDS.count} seeds" of fast to ${thousands(SEEDS.steps)} env steps each, ${r.cores} at a time (navigator.hardwareConcurrency)`);
-  console.log(`  wall time, call to every seed trained: ${(r.wall / 1000).toFixed(2)} s (${thousands(Math.round(total / (r.wall / 1000)))} env steps per s over all seeds)   target <= ${SEEDS.targetS} s`);
-  console.log(`  main-thread long tasks (> 50 ms): ${r.longTasks}${r.longTasks ? ` (longest ${r.longestTask.toFixed(0)} ms)` : ''}   target 0`);
-  console.log(`      in the trace: ${traced.length} main-thread tasks over 50 ms of wall time, ${busy.length} of them over 50 ms of CPU time; load average ${loadAtStart.toFixed(1)} before, ${loadavg()[0].toFixed(1)} after, on ${cpus().length} cores`);
-  console.log(`  CPU time: the workers ${(cpu.workers / 1000).toFixed(2)} s in all (${thousands(Math.round(total / (cpu.workers / 1000)))} env steps per CPU-second), ${(cpu.workers / r.wall / cpus().length * 100).toFixed(0)}% of the ${cpus().length} cores over the wall time; the main thread ${(cpu.main / 1000).toFixed(2)} s`);
-  console.log(`  workers started: ${r.startups.length}, each loaded (wasm fetched, compiled, instantiated) after ${r.startups.map((w) => `${w.ms.toFixed(0)} ms`).join(', ')}`);
-  console.log(`  each seed's trainer steps per s: ${r.trainerSps.map((v) => thousands(Math.round(v))).join(', ')}`);
-  console.log(`  ${r.summary}`);
-  if (problems.length) console.log(`  page problems: ${problems.join('; ')}`);
   await page.close();
+  return { ...r, traced: longMainTasks(events), cpu: threadsCpuMs(events), load: [loadBefore, loadavg()[0]], problems };
 }
 
 function thousands(n) {
