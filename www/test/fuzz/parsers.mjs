@@ -1,6 +1,7 @@
 // Fuzzes the page's pure parsers in Node: URL hashes and share links
 // (share.js), element attributes (attributes.js), the form's field text
-// (fields.js) and its state machine (form.js), on the real configFields()
+// (fields.js) and its state machine (form.js), the compare attribute
+// (compare.js), on the real configFields()
 // and checked by the real validator. None may throw on any text; what they
 // reject is named; what they accept comes back exactly; nothing touches
 // Object.prototype. Run: node www/test/fuzz/parsers.mjs [--cases 100000] [--seed 0]
@@ -10,6 +11,7 @@ import { configFromPairs, isConfigName, layoutFrom, parseList, CHARTS, PANELS, C
 import { encodeRun, decodePairs, staleLink } from '../../src/lib/share.js';
 import { normalizeField, parseFieldValue, formatFieldValue } from '../../src/lib/fields.js';
 import { FormState } from '../../src/lib/form.js';
+import { parseCompare, compareText, COMPARISONS } from '../../src/lib/compare.js';
 import { PROTOTYPE_KEYS, setOwn } from './gen.js';
 import { Broken, clip, fuzz, options } from './run.js';
 
@@ -130,6 +132,23 @@ function list(g) {
   return 'accepted';
 }
 
+// The compare attribute's text: a choice it accepts writes back as text that
+// reads as the same choice; what it rejects is named.
+function compare(g) {
+  const words = ['none', '0', '', 'a3c', ...COMPARISONS.map((c) => c.name), String(1 + g.below(64))];
+  const input = g.chance(0.5) ? g.mutateText(g.pick(words)) : g.chance(0.5) ? g.pick(words) : g.string();
+  const r = parseCompare(input, 64);
+  if (r.error !== undefined) {
+    if (!r.error.startsWith('compare: ')) throw new Broken(`parseCompare: the error names no attribute: ${clip(r.error)}`);
+    return 'rejected';
+  }
+  const again = parseCompare(compareText(r.value) ?? '', 64);
+  if (JSON.stringify(again.value) !== JSON.stringify(r.value)) throw new Broken(`compare ${clip(JSON.stringify(input))} read back as ${JSON.stringify(again)}`);
+  if (r.value && !COMPARISONS.some((c) => c.name === r.value.name)) throw new Broken(`compare accepted ${r.value.name}`);
+  unpolluted();
+  return 'accepted';
+}
+
 // A field's text: the formatted valid value reads back exactly; other text
 // reads as a value of the field's type, or an error naming the field.
 function fieldText(g) {
@@ -180,6 +199,7 @@ const TARGETS = [
   ['share link round trip (encodeRun)', 10, shareRoundTrip],
   ['attributes (configFromPairs, layoutFrom)', 25, attributes],
   ['parseList', 10, list],
+  ['compare (parseCompare)', 5, compare],
   ['field text (parseFieldValue)', 20, fieldText],
   ['FormState.edit', 5, form],
 ];
