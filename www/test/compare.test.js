@@ -32,7 +32,7 @@ test('compare text: a number is A3C with that many workers, the names are the ch
   for (const none of ['', '0', 'none', ' ']) assert.deepEqual(parseCompare(none, 64), { value: null });
   for (const wrong of ['nosuch', '65', '-1', '2.5', 'A3C']) {
     const { error } = parseCompare(wrong, 64);
-    assert.match(error, /^compare: expected one of "a3c", "remedy" .*from 1 to 64.*got "/, wrong);
+    assert.match(error, /^compare: expected one of "a3c", "remedy", "reinforce" .*from 1 to 64.*got "/, wrong);
     assert.ok(error.endsWith(`got "${wrong}"`), error);
   }
   // Every choice named in the message is one the parser takes.
@@ -65,6 +65,15 @@ test('the preset against its remedy: the remedy at the same seed; a preset witho
   const edited = comparisonSides({ name: 'remedy' }, { ...current, lr: 0.5 }, CONTEXT).sides;
   assert.equal(edited[0].label, 'entropy-collapse (edited)');
   assert.deepEqual(comparisonSides({ name: 'remedy' }, PRESETS.fast, CONTEXT), { reason: 'fast has no remedy preset (the presets with one: entropy-collapse)' });
+});
+
+test('REINFORCE, with baseline, and A2C: the same settings with each advantage, the current one first', () => {
+  const current = { ...PRESETS.fast, seed: 3 };
+  const { sides } = comparisonSides({ name: 'reinforce' }, current, CONTEXT);
+  assert.deepEqual(sides.map((s) => [s.label, s.settings.advantage]), [['A2C', 'gae'], ['REINFORCE', 'mc'], ['REINFORCE with baseline', 'mc_baseline']]);
+  for (const { settings } of sides) assert.deepEqual({ ...settings, advantage: undefined }, { ...current, advantage: undefined }, 'nothing else differs');
+  const fromMc = comparisonSides({ name: 'reinforce' }, { ...current, advantage: 'mc' }, CONTEXT).sides;
+  assert.deepEqual(fromMc.map((s) => s.label), ['REINFORCE', 'REINFORCE with baseline', 'A2C']);
 });
 
 test("the validator's reason stops a comparison, and only where it applies", async () => {

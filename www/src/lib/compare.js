@@ -35,7 +35,20 @@ export const COMPARISONS = [
       return [side(edited ? `${current.preset} (edited)` : current.preset, current), side(remedy, { ...presets[remedy], preset: remedy, seed: current.seed })];
     },
   },
+  {
+    name: 'reinforce',
+    menu: 'REINFORCE, with baseline, and A2C',
+    // The tutorial's opening argument: the same settings with each advantage,
+    // the current one first.
+    sides: (current) => {
+      const own = current.advantage ?? 'gae';
+      return [own, ...Object.keys(ADVANTAGES).filter((a) => a !== own)].map((a) => side(ADVANTAGES[a], { ...current, advantage: a }));
+    },
+  },
 ];
+
+// The `advantage` config key's values, by the names the tutorial gives them.
+const ADVANTAGES = { mc: 'REINFORCE', mc_baseline: 'REINFORCE with baseline', gae: 'A2C' };
 
 function side(label, settings) {
   return { label, settings };

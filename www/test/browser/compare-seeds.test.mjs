@@ -96,6 +96,25 @@ test('compare="remedy": two band sets and two summary lines; each setting\'s see
   await page.close();
 });
 
+test('compare="reinforce": REINFORCE, REINFORCE with baseline and A2C as three band sets at equal env steps', TIMEOUT, async () => {
+  const { page, problems } = await open(`${site.server.url}#preset=reinforce&seed=2&compare=reinforce`);
+  await page.evaluate((steps) => document.querySelector('a2c-playground').runSeeds({ steps }), BUDGET);
+  const sets = await page.evaluate(() => document.querySelector('a2c-playground').compareSeedRuns);
+  assert.deepEqual(sets.map((s) => [s.label, s.settings.advantage]), [['REINFORCE', 'mc'], ['REINFORCE with baseline', 'mc_baseline'], ['A2C', 'gae']]);
+  for (const set of sets) {
+    assert.deepEqual(set.runs.map((r) => r.seed), [2], `${set.label}: the same seed`);
+    assert.ok(set.runs[0].metrics.global_step >= BUDGET, `${set.label} trained its budget (${set.runs[0].metrics.global_step})`);
+  }
+  const state = await until(page, (s) => s.seeds.done && s.seeds.bandSets === 3, 5_000, 'expected three band sets drawn');
+  assert.deepEqual(state.seeds.sets, ['REINFORCE', 'REINFORCE with baseline', 'A2C']);
+  assert.equal(state.seeds.summary.split('\n').length, 3, state.seeds.summary);
+  await mkdir(RESULTS, { recursive: true });
+  await shadow(page, '[data-panel="seeds"]').screenshot({ path: `${RESULTS}compare-reinforce.png` });
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('compare values: a number and "a3c" train A3C beside, round-trip through the hash; a wrong one is refused and changes nothing', TIMEOUT, async () => {
   const { page, problems } = await open(site.server.url);
   const el = (fn, arg) => page.evaluate(fn, arg);
@@ -123,7 +142,7 @@ test('compare values: a number and "a3c" train A3C beside, round-trip through th
   await el(() => document.querySelector('a2c-playground').setAttribute('compare', 'nosuch'));
   await page.waitForFunction(() => window.a2cErrors.length > 0);
   const [message] = await el(() => window.a2cErrors);
-  assert.match(message, /^compare: expected one of "a3c", "remedy" .*A3C workers from 1 to \d+.*got "nosuch"$/);
+  assert.match(message, /^compare: expected one of "a3c", "remedy", "reinforce" .*A3C workers from 1 to \d+.*got "nosuch"$/);
   assert.match(await shadow(page, '[data-ref="compareErr"]').textContent(), /^compare: expected/);
   state = await stateOf(page);
   assert.equal(state.compare, 4);
