@@ -417,7 +417,8 @@ impl Trainer {
         Ok(metrics_object(self.run.update_from_batch(&batch).map_err(js_error)?))
     }
 
-    /// Env 0 over the last rollout: n_steps rows of
+    /// Env 0 over the last rollout: n_steps rows (in the mc modes, a row per
+    /// step of its episode) of
     /// [x, x_dot, theta, theta_dot, p_left, p_right, value, flag] (see `rollout::TRACE_WIDTH`).
     #[wasm_bindgen(js_name = env0Trace)]
     pub fn env0_trace(&self) -> Float32Array {

@@ -176,7 +176,8 @@ pub const KEPT_EPISODES: usize = 64;
 /// What the page sees of training: env 0's last rollout and recent episodes.
 #[derive(Clone, Debug, Default)]
 pub struct Observers {
-    /// `n_steps` rows of [`TRACE_COLUMNS`] for env 0.
+    /// `n_steps` rows of [`TRACE_COLUMNS`] for env 0; for whole episodes, a
+    /// row per step of env 0's episode.
     pub env0_trace: Vec<f32>,
     running: Vec<FinishedEpisode>,
     pub finished: VecDeque<FinishedEpisode>,

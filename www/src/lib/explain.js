@@ -49,7 +49,8 @@ export const EXPLAIN = {
     'The batch explained variance 1 − Var(R_t − V(s_t))/Var(R_t) over each update\'s batch, and grad_cosine, the cosine between the ' +
     "gradients of L_π − c2·H and of c1·L_V on the parameters the actor and critic share. Healthy: the explained variance climbs towards 1 " +
     'and the cosine hovers around 0. An explained variance near 0 for long is a critic too slow; a cosine near −1 means the two heads pull the shared ' +
-    'trunk against each other, the road to the coupling instability.',
+    'trunk against each other, the road to the coupling instability. pg_variance is the spread of the policy gradient between four ' +
+    'parts of the batch split by env: large for REINFORCE, whose raw returns reinforce every action, smaller with a baseline, smaller again with A2C.',
   maps:
     "What the networks have learned over a slice of the state space: V(s) (left) and π(right|s) (right) for every (θ, θ̇) with x and ẋ held " +
     'at the sliders, or every (x, ẋ) with θ and θ̇ held; the ring is env 0 now. Healthy: V is highest around upright and still, and π(right) ' +
@@ -59,7 +60,9 @@ export const EXPLAIN = {
     "The last update's batch, one row per step t: the state s_t, the action a_t, the reward r_t, V(s_t), the TD error " +
     'δ_t = r_t + γ·V(s_{t+1})·(1 − terminated) − V(s_t), the GAE advantage Â_t = δ_t + γλ·Â_{t+1} (reset at each episode end), its normalised ' +
     'value, the return R_t = Â_t + V(s_t) the critic learns, and log π(a_t|s_t). Healthy: δ_t and Â_t are small and of both signs; a critic too slow ' +
-    'shows R_t far from V(s_t) in every row; with entropy collapse log π(a_t|s_t) is about 0 everywhere (every action certain).',
+    'shows R_t far from V(s_t) in every row; with entropy collapse log π(a_t|s_t) is about 0 everywhere (every action certain). ' +
+    'With advantage mc or mc_baseline the batch is one whole episode per env, each env\'s rows its episode from t = 0: R_t is G_t, ' +
+    'the discounted return to the episode\'s end, and Â_t is G_t (REINFORCE) or G_t − V(s_t) (with baseline); δ_t is shown for comparison.',
 };
 
 // Where this playground departs from the tutorial, and why.

@@ -115,7 +115,8 @@ function options(spec, colors, width) {
     ticks: { stroke: colors.grid, width: 1 },
     labelSize: 18,
     size: 58,
-    values: (u, splits) => splits.map(formatNumber),
+    // A log axis with nothing to show yet has null splits.
+    values: (u, splits) => splits.map((v) => (v == null ? '' : formatNumber(v))),
     ...extra,
   });
   const axes = [axis('env steps', { size: 36 }), axis(spec.yLabel)];

@@ -62,9 +62,12 @@ export class DiagnosticsView {
   }
 }
 
-// What Step does with this config: one rollout, then k critic steps and one
-// actor step when critic_updates = k > 1, else one gradient step on L.
-function stepTitle({ n_steps: steps, n_envs: envs, critic_updates: k }) {
-  const rollout = `Run one update: ${steps} steps in each of the ${envs} envs, then`;
+// What Step does with this config: one rollout (in the mc modes, one whole
+// episode per env), then k critic steps and one actor step when
+// critic_updates = k > 1, else one gradient step on L (on L_π − c2·H alone
+// for REINFORCE, which trains no critic).
+function stepTitle({ n_steps: steps, n_envs: envs, critic_updates: k, advantage }) {
+  const rollout = advantage === 'gae' ? `Run one update: ${steps} steps in each of the ${envs} envs, then` : `Run one update: one whole episode in each of the ${envs} envs, then`;
+  if (advantage === 'mc') return `${rollout} one gradient step on L_π − c2·H (the critic is not trained)`;
   return k > 1 ? `${rollout} ${k + 1} gradient steps (${k} on the critic's c1·L_V, then one on the actor's L_π − c2·H)` : `${rollout} one gradient step on L`;
 }

@@ -126,6 +126,41 @@ test('with several critic steps, the loss line lists each one and Step says how 
   await page.close();
 });
 
+test('with whole episodes the table shows each env\'s episode from t = 0, and the form greys out n_steps', TIMEOUT, async () => {
+  const { page, problems } = await open(`${site.server.url}#preset=reinforce-baseline`);
+  await until(page, (s) => s.config.advantage === 'mc_baseline', 10_000, 'expected reinforce-baseline');
+  await openUpdatePanel(page);
+  await shadow(page, 'button[data-ref="step"]').click();
+  await page.waitForFunction(() => /whole episode/.test(document.querySelector('a2c-playground').shadowRoot.querySelector('[data-ref="updateSummary"]').textContent), null, { timeout: 20_000 });
+  const seen = await page.evaluate(async () => {
+    const el = document.querySelector('a2c-playground');
+    const batch = await el.lastUpdate();
+    const rows = [...el.shadowRoot.querySelectorAll('table.update tbody tr')].map((tr) => ({ index: Number(tr.dataset.index), cells: [...tr.cells].map((td) => td.textContent) }));
+    return { n_steps: batch.n_steps, lengths: Array.from(batch.episode_lengths), returns: Array.from(batch.returns), rows };
+  });
+  assert.equal(seen.n_steps, null);
+  const total = seen.lengths.reduce((s, n) => s + n, 0);
+  assert.equal(seen.rows.length, total, 'one row per step of every episode');
+  let i = 0;
+  seen.lengths.forEach((len, e) => {
+    for (let t = 0; t < len; t++, i++) {
+      const row = seen.rows[i];
+      assert.deepEqual([row.index, row.cells[0], row.cells[1]], [i, String(e), String(t)], `env ${e}, step ${t}`);
+      assert.ok(Math.abs(Number(row.cells[9]) - seen.returns[i]) <= PRINTED, `row ${i}: R_t = G_t`);
+    }
+    assert.match(seen.rows[i - 1].cells[11], /the episode ends, G_t = r_t/);
+  });
+  await shadow(page, 'details[data-panel="settings"] > summary').click();
+  const nSteps = shadow(page, 'input[name="n_steps"]');
+  assert.equal(await nSteps.isDisabled(), true, 'n_steps is greyed out');
+  assert.match(await shadow(page, '#field-n_steps-doc').textContent(), /Greyed out: advantage "mc_baseline" learns from one whole episode per env/);
+  await page.screenshot({ path: `${RESULTS}inside-whole-episodes.png`, fullPage: true });
+  await shadow(page, 'select[name="advantage"]').selectOption('gae');
+  await page.waitForFunction(() => !document.querySelector('a2c-playground').shadowRoot.querySelector('input[name="n_steps"]').disabled, null, { timeout: 5_000 });
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
 test('the value and policy maps redraw while training, with env 0 marked', TIMEOUT, async () => {
   const { page, problems } = await open();
   await shadow(page, 'button[data-ref="train"]').click();
