@@ -276,6 +276,8 @@ impl Collector {
         mut on_episode: impl FnMut(EpisodeEnd),
     ) -> Result<()> {
         let n = buf.n_envs;
+        // A row per step, whatever a loaded checkpoint left.
+        self.observers.env0_trace.resize(buf.n_steps * TRACE_WIDTH, 0.0);
         for t in 0..buf.n_steps {
             let rows = t * n..(t + 1) * n;
             let obs = &mut buf.obs[t * n * OBS_DIM..(t + 1) * n * OBS_DIM];
