@@ -333,3 +333,24 @@ fn check_config_never_throws() {
     assert!(keys.is_empty());
     assert_eq!(js_sys::JSON::stringify(&config).unwrap(), js_sys::JSON::stringify(&validate_config(JsValue::UNDEFINED).unwrap()).unwrap());
 }
+
+#[test]
+fn whole_episodes_through_the_js_api() {
+    let mut t = Trainer::new(obj(r#"{"preset": "reinforce-baseline", "hidden_dim": 8, "seed": 2}"#)).unwrap();
+    assert!(t.last_update().is_null());
+    let m = t.update().unwrap();
+    assert!(get(&m, "pg_variance").as_f64().is_some_and(|v| v > 0.0), "measured on the first update");
+    let u = t.last_update();
+    assert!(get(&u, "n_steps").is_null());
+    let lengths: Vec<u32> = get(&u, "episode_lengths").dyn_into::<js_sys::Uint32Array>().unwrap().to_vec();
+    assert_eq!(lengths.len(), 8);
+    let total: u32 = lengths.iter().sum();
+    assert_eq!(get(&u, "returns").dyn_into::<Float32Array>().unwrap().length(), total);
+    assert_eq!(get(&m, "global_step").as_f64(), Some(total as f64));
+    let mut gae = Trainer::new(obj(r#"{"preset": "sb3", "hidden_dim": 8}"#)).unwrap();
+    gae.update().unwrap();
+    assert!(get(&gae.last_update(), "episode_lengths").is_null());
+    assert_eq!(get(&gae.last_update(), "n_steps").as_f64(), Some(5.0));
+    assert_js_error(Trainer::new(obj(r#"{"advantage": "mc", "n_envs": 33}"#)), "n_envs must be at most 32");
+    assert_js_error(Trainer::new(obj(r#"{"advantage": "mc_basline"}"#)), r#"did you mean "mc_baseline"?"#);
+}

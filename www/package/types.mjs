@@ -203,7 +203,7 @@ export interface A2cPlayground extends HTMLElement {
   pause(): void;
   /** A fresh run with the settings shown. */
   reset(): void;
-  /** One update: n_steps steps in each env, then one gradient step. */
+  /** One update: n_steps steps in each env (a whole episode in each with advantage mc or mc_baseline), then its gradient steps. */
   step(): void;
   /** Run the current policy in real time, without learning (greedy: the likelier action). */
   watch(options?: { greedy?: boolean }): void;

@@ -146,9 +146,9 @@ settings! {
     /// to reproduce the tutorial exactly.
     pub struct Config {
         n_envs: usize = 8, Kind::Int { min: 1, max: 256 },
-            "CartPole copies stepped in lockstep; an update learns from n_envs × n_steps transitions.";
+            "CartPole copies stepped in lockstep; an update learns from n_envs × n_steps transitions (n_envs whole episodes when advantage is mc or mc_baseline).";
         n_steps: usize = 5, Kind::Int { min: 1, max: 2048 },
-            "Steps collected in every environment before each update.";
+            "Steps collected in every environment before each update (unused when advantage is mc or mc_baseline).";
         gamma: f64 = 0.99, unit(false),
             "Discount factor γ: how much a reward one step later is worth.";
         gae_lambda: f64 = 0.95, unit(false),
