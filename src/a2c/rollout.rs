@@ -176,7 +176,8 @@ pub const KEPT_EPISODES: usize = 64;
 /// What the page sees of training: env 0's last rollout and recent episodes.
 #[derive(Clone, Debug, Default)]
 pub struct Observers {
-    /// `n_steps` rows of [`TRACE_COLUMNS`] for env 0.
+    /// `n_steps` rows of [`TRACE_COLUMNS`] for env 0; for whole episodes, a
+    /// row per step of env 0's episode.
     pub env0_trace: Vec<f32>,
     running: Vec<FinishedEpisode>,
     pub finished: VecDeque<FinishedEpisode>,
@@ -275,6 +276,8 @@ impl Collector {
         mut on_episode: impl FnMut(EpisodeEnd),
     ) -> Result<()> {
         let n = buf.n_envs;
+        // A row per step, whatever a loaded checkpoint left.
+        self.observers.env0_trace.resize(buf.n_steps * TRACE_WIDTH, 0.0);
         for t in 0..buf.n_steps {
             let rows = t * n..(t + 1) * n;
             let obs = &mut buf.obs[t * n * OBS_DIM..(t + 1) * n * OBS_DIM];
