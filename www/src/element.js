@@ -283,6 +283,7 @@ export class A2cPlayground extends HTMLElement {
       episodes: run?.metrics ? run.metrics.episodes : 0,
       episodesPlotted: charts ? charts.pointCount('reward') : 0,
       chartPoints: charts ? Object.fromEntries(CHART_IDS.map((id) => [id, charts.pointCount(id)])) : {},
+      chartRefs: charts ? Object.fromEntries(CHART_IDS.map((id) => [id, charts.refLabels(id)])) : {},
       compareEpisodes: this.view.compareEpisodes,
       scatterPoints: this.view.scatterPoints,
       scatterCompleted: this.view.scatterCompleted,
@@ -643,7 +644,8 @@ export class A2cPlayground extends HTMLElement {
     const { notes, presets } = this.catalog;
     const note = notes.get(this.form.preset);
     this.ui.remedyNote.textContent = '';
-    this.view.diagnostics.showNote(note, note?.remedy_preset && presets[note.remedy_preset] ? note.remedy_preset : null);
+    this.view.diagnostics.showNote(note, note?.remedy_preset && presets[note.remedy_preset] ? note.remedy_preset : null, presets[note?.failure_preset]);
+    this.frames.invalidate();
   }
 
   // --- watch and play -------------------------------------------------------

@@ -20,7 +20,7 @@ export const VIEWS = [...CHART_IDS, 'scatter'];
 // (and on a small machine, the worker's core) to training.
 export const VIEW_REDRAW_MS = 250;
 // The panel each view sits in, for the charts and hide attributes.
-export const PANEL_OF = { ev_cosine: 'diagnostics', entropy_coef: 'diagnostics' };
+export const PANEL_OF = { ev_cosine: 'diagnostics', entropy_coef: 'diagnostics', coupling: 'notes' };
 // How long the "pole fell" / "time limit" marker stays up.
 const MARKER_MS = 1200;
 
@@ -67,9 +67,12 @@ export class RunView {
       this.showScatterText();
       return;
     }
+    // The coupling lesson's chart is drawn only while its note shows it.
+    if (id === 'coupling' && this.ui.noteWatch.hidden) return;
     const { metrics, episodes, compare } = this.series;
     const a3cIsMain = run?.compare?.a3cIsMain;
     this.charts.update(id, {
+      config: run?.config ?? null,
       metrics,
       episodes,
       compare: run?.compare ? { a2c: a3cIsMain ? compare : episodes, a3c: a3cIsMain ? episodes : compare } : null,

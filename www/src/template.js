@@ -46,6 +46,10 @@ export const TEMPLATE = `
     <dt>Why it happens</dt><dd data-ref="noteCause"></dd>
     <dt>The remedy</dt><dd data-ref="noteRemedy"></dd>
   </dl>
+  <div class="note-watch" data-ref="noteWatch" hidden>
+    <div class="chart"><h3>Watch grad_cosine around the collapse</h3><div data-chart="coupling"></div></div>
+    <p class="hint" data-ref="noteWatchHint"></p>
+  </div>
   <button type="button" class="controls-only" data-ref="applyRemedy" hidden>Apply the remedy</button>
   <p class="hint notice" data-ref="remedyNote" role="status"></p>
 </section></div>
@@ -142,7 +146,7 @@ export const TEMPLATE = `
       <p class="hint" data-ref="cosineHint">grad_cosine compares the policy part's gradient with the value part's on the parameters they share: near 1 they pull the same way, near −1 against each other.</p>
       <div class="chart"><h3>Entropy coefficient</h3><div data-chart="entropy_coef"></div></div>
       <p class="hint" data-ref="schedule"></p>
-      <h3>Gradient norm of each layer (last update, log scale)</h3>
+      <h3 data-ref="layersTitle">Gradient norm of each layer (last update, log scale)</h3>
       <div class="layers" data-ref="layers"></div>
       ${explainHtml('diagnostics')}
     </section>
@@ -165,7 +169,7 @@ export const TEMPLATE = `
     </div>
     <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div>${explainHtml('losses')}</div>
     <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div>${explainHtml('entropy')}</div>
-    <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div>${explainHtml('grad_norm')}</div>
+    <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div><p class="hint" data-ref="clipHint"></p>${explainHtml('grad_norm')}</div>
     <div class="chart" data-panel="sps"><h3>Env steps per second</h3><div data-chart="sps"></div>${explainHtml('sps')}</div>
     <div class="chart" data-panel="compare">
       <h3>A2C vs A3C at equal env steps</h3>

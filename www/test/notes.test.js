@@ -12,9 +12,11 @@ test("a nested lesson: only the failure preset offers its remedy", () => {
   assert.equal(remedy.remedy_preset, null);
   assert.equal(remedy.cause, 'c');
   assert.equal(remedy.symptom, 'shows', "the remedy's note says what the remedy shows");
+  assert.equal(failure.failure_preset, 'critic-too-slow');
+  assert.equal(remedy.failure_preset, 'critic-too-slow', 'both notes name the preset that shows the failure');
 });
 
 test('a general preset has a title and maybe a summary, no failure text', () => {
   assert.deepEqual(normalizeNote({ name: 'fast', title: 'Fast', summary: '', lesson: null }),
-    { name: 'fast', title: 'Fast', summary: null, symptom: null, cause: null, remedy: null, remedy_preset: null });
+    { name: 'fast', title: 'Fast', summary: null, symptom: null, cause: null, remedy: null, failure_preset: null, remedy_preset: null });
 });

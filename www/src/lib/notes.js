@@ -3,8 +3,9 @@
 // failure mode it shows or cures ({symptom, cause, remedy, remedy_shows,
 // failure_preset, remedy_preset}, shared by the failure preset and its remedy). The page
 // gets one flat shape: {name, title, summary, symptom, cause, remedy,
-// remedy_preset}, where remedy_preset is only set on the preset that shows
-// the failure, since the remedy's own note has nothing further to apply.
+// failure_preset, remedy_preset}, where remedy_preset is only set on the
+// preset that shows the failure, since the remedy's own note has nothing
+// further to apply, and failure_preset on both (null without a lesson).
 
 export function normalizeNote({ name, title, summary, lesson }) {
   const text = (v) => (typeof v === 'string' && v.trim() !== '' ? v : null);
@@ -16,6 +17,7 @@ export function normalizeNote({ name, title, summary, lesson }) {
     symptom: text(lesson?.remedy_preset === name ? lesson.remedy_shows : lesson?.symptom),
     cause: text(lesson?.cause),
     remedy: text(lesson?.remedy),
+    failure_preset: text(lesson?.failure_preset),
     remedy_preset: lesson?.failure_preset === name ? text(lesson.remedy_preset) : null,
   };
 }

@@ -55,7 +55,7 @@ export const PUSHES = [
 // The charts' metric columns after x = global_step, in the learner's names;
 // `sps` is env steps per second measured by the worker over wall-clock
 // training time.
-export const METRIC_COLUMNS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'sps', 'explained_variance', 'grad_cosine', 'entropy_coef'];
+export const METRIC_COLUMNS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'sps', 'explained_variance', 'grad_cosine', 'entropy_coef', 'grad_clip_fraction'];
 
 // Episode columns after x = global_step at the update the episode ended in.
 export const EPISODE_COLUMNS = ['reward', 'mean100'];

@@ -1,11 +1,25 @@
 // What each training chart plots, against env steps: its series (columns
-// of lib/protocol.js), reference lines and y range. No chart library here,
-// so the element knows its charts even where the library fails to load.
+// of lib/protocol.js), reference lines (fixed, or from the run's config) and
+// y ranges. No chart library here, so the element knows its charts even
+// where the library fails to load.
 
 // A policy over two actions has at most ln 2 nats of entropy.
 const MAX_ENTROPY = Math.LN2;
 // CartPole-v1 counts as solved at a 100-episode mean of 475.
 const SOLVED = 475;
+// The max_grad_norm line is drawn, and the y range stretched to it, while it
+// is at most this many times the largest gradient norm plotted; further up
+// it clips nothing here, as with the coupling preset's 1e6 ("no clipping"),
+// and the chart's text says so instead.
+export const CLIP_LINE_REACH = 10;
+
+// The max_grad_norm line, for a config (null before the first run) and the
+// largest gradient norm plotted; none when it is out of reach.
+export function clipRefs(config, maxPlotted) {
+  const limit = config?.max_grad_norm;
+  if (!(limit > 0) || limit > CLIP_LINE_REACH * Math.max(maxPlotted, 0)) return [];
+  return [{ value: limit, label: `max_grad_norm ${limit}` }];
+}
 
 export const CHARTS = [
   {
@@ -30,9 +44,17 @@ export const CHARTS = [
     refs: [{ value: MAX_ENTROPY, label: 'max ln 2' }],
     range: (u, min, max) => [0, Math.max(0.75, max)],
   },
+  // Beside each update's norm, the share of the last 100 optimiser steps
+  // that clipping scaled down, on its own 0–1 axis.
   {
-    id: 'grad_norm', source: 'metrics', yLabel: 'grad_norm',
-    series: [{ col: 'grad_norm', label: 'grad_norm', color: 'accent' }],
+    id: 'grad_norm', source: 'metrics', yLabel: 'grad_norm', y2Label: 'clipped fraction',
+    series: [
+      { col: 'grad_norm', label: 'grad_norm', color: 'accent' },
+      { col: 'grad_clip_fraction', label: 'grad_clip_fraction', color: 'second', scale: 'v' },
+    ],
+    refs: (config, max) => clipRefs(config, max),
+    range: (u, min, max, config) => [0, Math.max(max, ...clipRefs(config, max).map((r) => r.value)) * 1.05 || 1],
+    y2Range: [0, 1],
   },
   {
     id: 'sps', source: 'metrics', yLabel: 'steps / s',
@@ -55,6 +77,19 @@ export const CHARTS = [
     id: 'entropy_coef', source: 'metrics', yLabel: 'entropy_coef',
     series: [{ col: 'entropy_coef', label: 'entropy_coef', color: 'accent' }],
     range: (u, min, max) => [0, max > 0 ? max * 1.1 : 0.01],
+  },
+  // The coupling lesson's own diagnostic beside the reward it explains: the
+  // episodes' rewards and grad_cosine (every diagnostics_every updates) on
+  // one env-step axis, so the collapse and the cosine line up.
+  {
+    id: 'coupling', source: 'coupling', yLabel: 'reward', y2Label: 'grad_cosine',
+    series: [
+      { col: 'reward', label: 'episode', dots: true, color: 'muted' },
+      { col: 'mean100', label: '100-episode mean', color: 'accent', spanGaps: true },
+      { col: 'grad_cosine', label: 'grad_cosine', color: 'second', scale: 'v', spanGaps: true },
+    ],
+    range: (u, min, max) => [0, Math.max(510, max)],
+    y2Range: [-1, 1],
   },
   // The A2C run and the A3C run trained beside it, at equal env steps.
   {

@@ -19,6 +19,8 @@ export class ChartSet {
     this.colors = colors;
     this.data = {};
     this.plots = new Map();
+    // The labels of the reference lines each chart last drew.
+    this.drawnRefs = new Map();
     this.texts = new Map(CHARTS.map((spec) => [spec.id, new ChartText(slots[spec.id], titleOf(slots[spec.id]))]));
     this.build();
     this.resizer = new ResizeObserver(() => this.resize());
@@ -26,9 +28,12 @@ export class ChartSet {
   }
 
   build() {
+    // The config is read at each draw: the reference lines follow the run.
+    const config = () => this.data.config ?? null;
     for (const spec of CHARTS) {
       const slot = this.slots[spec.id];
-      const plot = new uPlot(options(spec, this.colors, widthOf(slot)), this.chartData(spec), slot);
+      const drawn = (refs) => this.drawnRefs.set(spec.id, refs.map((r) => r.label));
+      const plot = new uPlot(options(spec, this.colors, widthOf(slot), config, drawn), this.chartData(spec), slot);
       this.plots.set(spec.id, plot);
     }
   }
@@ -43,7 +48,8 @@ export class ChartSet {
 
   // Redraws chart `id` from data {metrics: [x, ...METRIC_COLUMNS], episodes:
   // [x, ...EPISODE_COLUMNS], compare: {a2c, a3c} episode columns of the two
-  // compared runs}. One chart at a time, so a frame never pays for all.
+  // compared runs, config: the run's, or null}. One chart at a time, so a
+  // frame never pays for all.
   update(id, data) {
     this.data = data;
     const spec = CHARTS.find((c) => c.id === id);
@@ -57,8 +63,14 @@ export class ChartSet {
     return this.plots.get(id).data[0].length;
   }
 
+  // The labels of the reference lines chart `id` last drew (the tests read them).
+  refLabels(id) {
+    return this.drawnRefs.get(id) ?? [];
+  }
+
   chartData(spec) {
     if (spec.source === 'compare') return compareData(this.data.compare);
+    if (spec.source === 'coupling') return couplingData(spec, this.data);
     const cols = this.data[spec.source];
     const names = spec.source === 'metrics' ? METRIC_COLUMNS : EPISODE_COLUMNS;
     if (!cols) return [[], ...spec.series.map(() => [])];
@@ -91,6 +103,17 @@ function compareData(runs) {
   return a2c[0].length > 0 ? [...a2c, none(a2c[0])] : [a3c[0], none(a3c[0]), a3c[1]];
 }
 
+// Episodes and updates end at different env steps: uPlot.join puts the
+// episode columns and then the metric columns of `spec` (which lists them in
+// that order) on one x axis, with nulls where one has no point.
+function couplingData(spec, { metrics, episodes }) {
+  const pick = (cols, names) => {
+    const ys = spec.series.filter((s) => names.includes(s.col)).map((s) => names.indexOf(s.col));
+    return cols ? [Array.from(cols[0]), ...ys.map((i) => Array.from(withGaps(cols[1 + i])))] : [[], ...ys.map(() => [])];
+  };
+  return uPlot.join([pick(episodes, EPISODE_COLUMNS), pick(metrics, METRIC_COLUMNS)]);
+}
+
 // The chart's heading names it in its text alternative.
 function titleOf(slot) {
   return slot.closest('.chart')?.querySelector('h3')?.textContent ?? '';
@@ -107,7 +130,8 @@ function withGaps(col) {
   return Array.from(col, (v) => (Number.isFinite(v) ? v : null));
 }
 
-function options(spec, colors, width) {
+// config(): the run's config at draw time; drawn(refs): told the reference lines of each draw.
+function options(spec, colors, width, config, drawn) {
   const axis = (label, extra = {}) => ({
     label,
     stroke: colors.muted,
@@ -119,10 +143,10 @@ function options(spec, colors, width) {
     ...extra,
   });
   const axes = [axis('env steps', { size: 36 }), axis(spec.yLabel)];
-  const scales = { x: { time: false }, y: spec.range ? { range: spec.range } : {} };
+  const scales = { x: { time: false }, y: spec.range ? { range: (u, min, max) => spec.range(u, min, max, config()) } : {} };
   if (spec.y2Label) {
     axes.push(axis(spec.y2Label, { scale: 'v', side: 1, grid: { show: false } }));
-    scales.v = {};
+    scales.v = spec.y2Range ? { range: () => spec.y2Range } : {};
   }
   return {
     width,
@@ -143,7 +167,12 @@ function options(spec, colors, width) {
         ...(s.dots ? { paths: () => null, points: { show: true, size: 3, stroke: colors[s.color], fill: colors[s.color] } } : { points: { show: false } }),
       })),
     ],
-    hooks: { draw: [(u) => drawRefs(u, spec.refs ?? [], colors)] },
+    hooks: {
+      draw: [(u) => {
+        const refs = refsOf(spec, u, config());
+        drawn(refs.filter((ref) => drawRef(u, ref, colors)));
+      }],
+    },
   };
 }
 
@@ -158,26 +187,35 @@ function legendValue(u, v, series, idx) {
   return shown == null ? '—' : formatNumber(shown);
 }
 
-// Horizontal reference lines (the solved threshold, the entropy maximum).
-function drawRefs(u, refs, colors) {
+// A chart's reference lines: fixed, or from the config and the largest
+// value its first series plots.
+function refsOf(spec, u, config) {
+  if (typeof spec.refs !== 'function') return spec.refs ?? [];
+  let max = 0;
+  for (const v of u.data[1]) if (v > max) max = v;
+  return spec.refs(config, max);
+}
+
+// A horizontal reference line (the solved threshold, the entropy maximum,
+// max_grad_norm); false when it lies outside the plot and is not drawn.
+function drawRef(u, ref, colors) {
   const { ctx, bbox } = u;
   const dpr = globalThis.devicePixelRatio || 1;
-  for (const ref of refs) {
-    const y = Math.round(u.valToPos(ref.value, 'y', true));
-    if (y < bbox.top || y > bbox.top + bbox.height) continue;
-    ctx.save();
-    ctx.strokeStyle = colors.ref;
-    ctx.fillStyle = colors.ref;
-    ctx.lineWidth = dpr;
-    ctx.setLineDash([5 * dpr, 4 * dpr]);
-    ctx.beginPath();
-    ctx.moveTo(bbox.left, y);
-    ctx.lineTo(bbox.left + bbox.width, y);
-    ctx.stroke();
-    ctx.font = `${11 * dpr}px system-ui, sans-serif`;
-    ctx.textAlign = 'right';
-    ctx.textBaseline = 'bottom';
-    ctx.fillText(ref.label, bbox.left + bbox.width - 4 * dpr, y - 2 * dpr);
-    ctx.restore();
-  }
+  const y = Math.round(u.valToPos(ref.value, 'y', true));
+  if (y < bbox.top || y > bbox.top + bbox.height) return false;
+  ctx.save();
+  ctx.strokeStyle = colors.ref;
+  ctx.fillStyle = colors.ref;
+  ctx.lineWidth = dpr;
+  ctx.setLineDash([5 * dpr, 4 * dpr]);
+  ctx.beginPath();
+  ctx.moveTo(bbox.left, y);
+  ctx.lineTo(bbox.left + bbox.width, y);
+  ctx.stroke();
+  ctx.font = `${11 * dpr}px system-ui, sans-serif`;
+  ctx.textAlign = 'right';
+  ctx.textBaseline = 'bottom';
+  ctx.fillText(ref.label, bbox.left + bbox.width - 4 * dpr, y - 2 * dpr);
+  ctx.restore();
+  return true;
 }

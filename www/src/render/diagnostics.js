@@ -1,10 +1,11 @@
 // The text around the tutorial's diagnostics: the readouts of the latest
-// update, what grad_cosine and the entropy schedule mean for this run's
-// config, the A2C vs A3C comparison, and the chosen preset's note.
+// update, what grad_cosine, clipping and the entropy schedule mean for this
+// run's config, the A2C vs A3C comparison, and the chosen preset's note.
 
 import { LayerNorms } from './layers.js';
 import { setText } from './text.js';
 import { formatNumber, fixed } from '../lib/format.js';
+import { CLIP_LINE_REACH } from './chart-specs.js';
 
 const fixed2 = (v) => fixed(v, 2);
 
@@ -21,10 +22,17 @@ export class DiagnosticsView {
     setText(ui.diagEv, fixed2(m.explained_variance));
     setText(ui.diagCosine, m.grad_cosine == null && !shares ? 'none (nothing shared)' : fixed2(m.grad_cosine));
     setText(ui.diagCoef, m.entropy_coef == null ? '—' : formatNumber(m.entropy_coef));
-    this.layers.show(m.layer_grad_norms);
+    this.layers.show(m.layer_grad_norms, m.value_layer_grad_norms);
+    setText(ui.layersTitle, Object.keys(m.value_layer_grad_norms ?? {}).length > 0
+      ? 'Gradient norm of each layer (last update, log scale): the policy step and, below it, the last value step'
+      : 'Gradient norm of each layer (last update, log scale)');
     if (!config) return;
     const title = stepTitle(config);
     if (ui.step.title !== title) ui.step.title = title;
+    setText(ui.clipHint, clipHint(config, m));
+    if (!ui.noteWatch.hidden) setText(ui.noteWatchHint, shares
+      ? `grad_cosine, on the right axis, is measured every ${config.diagnostics_every} updates on the shared trunk: near 1 the policy part's and the value part's gradients pull it the same way, near −1 against each other. Compare it with the rewards before and at a collapse.`
+      : 'This run\'s actor and critic are separate networks: no parameter receives both gradients, so there is no grad_cosine to plot. The rewards stay, to compare with the failure preset\'s.');
     setText(ui.cosineHint, shares
       ? `grad_cosine compares the policy part's gradient with the value part's on the parameters they share (measured every ${config.diagnostics_every} updates): near 1 they pull the same way, near −1 against each other.`
       : 'Separate networks share no parameters, so their gradients cannot interfere and there is no grad_cosine to measure.');
@@ -45,10 +53,15 @@ export class DiagnosticsView {
       : 'A3C\'s workers each compute a gradient on parameters copied when they started, so each gradient is up to workers − 1 updates stale; A2C\'s are always fresh.');
   }
 
-  // note: lib/notes.js's shape, or undefined; remedy: the preset the button applies, or null.
-  showNote(note, remedy) {
+  // note: lib/notes.js's shape, or undefined; remedy: the preset the button
+  // applies, or null; failure: the config of the preset that shows the
+  // note's failure, or undefined. A failure on parameters the actor and critic
+  // share is theirs interfering there, which grad_cosine measures: the note
+  // then plots it beside the rewards.
+  showNote(note, remedy, failure) {
     const ui = this.ui;
     ui.note.hidden = !note;
+    ui.noteWatch.hidden = !failure || failure.architecture === 'separate';
     if (!note) return;
     ui.noteTitle.textContent = note.title;
     ui.noteSummary.textContent = note.summary ?? '';
@@ -60,6 +73,12 @@ export class DiagnosticsView {
     ui.applyRemedy.hidden = remedy === null;
     if (remedy) ui.applyRemedy.textContent = `Apply the remedy (${remedy})`;
   }
+}
+
+// What the gradient-norm chart's max_grad_norm line means for this run.
+function clipHint(config, m) {
+  const clipped = m.grad_clip_fraction == null ? '' : ` grad_clip_fraction (right axis): ${fixed(m.grad_clip_fraction * 100, 0)}% of the last 100 optimiser steps were clipped.`;
+  return `max_grad_norm ${config.max_grad_norm}: a step whose gradient norm is above it is scaled down to it. The dashed line marks it, unless it lies more than ${CLIP_LINE_REACH}× above every norm plotted and so clips none of them.${clipped}`;
 }
 
 // What Step does with this config: one rollout, then k critic steps and one

@@ -1,6 +1,8 @@
 // The last update's gradient norm per layer, as bars on a log scale relative
 // to the largest: a layer whose gradient is 1000× smaller than another's is
-// one that barely learns, which a linear bar would hide.
+// one that barely learns, which a linear bar would hide. With several
+// gradient steps per update (critic_updates > 1) each layer has two bars,
+// the policy step's and the last value step's, on one scale.
 
 import { formatNumber } from '../lib/format.js';
 
@@ -14,14 +16,16 @@ export class LayerNorms {
     this.names = '';
   }
 
-  // norms: {layer name: norm} (the metrics' layer_grad_norms), or null.
-  show(norms) {
-    const entries = Object.entries(norms ?? {});
-    const names = entries.map(([n]) => n).join('\n');
-    if (names !== this.names) this.build(entries.map(([n]) => n));
-    const max = Math.max(...entries.map(([, v]) => v), 0);
-    for (const [name, value] of entries) {
-      const row = this.rows.get(name);
+  // norms: {layer name: norm} (the metrics' layer_grad_norms), or null;
+  // valueNorms: the metrics' value_layer_grad_norms ({} with one step).
+  show(norms, valueNorms) {
+    const steps = Object.keys(valueNorms ?? {}).length > 0 ? [['policy step', norms], ['value step', valueNorms]] : [['', norms]];
+    const entries = Object.keys(norms ?? {}).flatMap((layer) => steps.map(([step, of]) => [layer, step, of[layer] ?? 0]));
+    const names = entries.map(([layer, step]) => `${layer} ${step}`).join('\n');
+    if (names !== this.names) this.build(entries, names);
+    const max = Math.max(...entries.map(([, , v]) => v), 0);
+    for (const [layer, step, value] of entries) {
+      const row = this.rows.get(`${layer} ${step}`);
       const text = formatNumber(value);
       if (row.value.textContent === text) continue;
       const fraction = max > 0 && value > 0 ? Math.min(1, Math.max(0.02, 1 + Math.log10(value / max) / DECADES)) : 0.02;
@@ -30,22 +34,23 @@ export class LayerNorms {
     }
   }
 
-  build(names) {
-    this.names = names.join('\n');
+  // One row per layer and step, each named by both.
+  build(entries, names) {
+    this.names = names;
     this.rows.clear();
     this.container.replaceChildren();
-    for (const name of names) {
+    for (const [layer, step] of entries) {
       const label = document.createElement('span');
       label.className = 'label';
-      label.textContent = name;
+      label.textContent = step ? `${layer} · ${step}` : layer;
       const track = document.createElement('div');
       track.className = 'bar-track';
       const fill = document.createElement('div');
-      fill.className = 'bar-fill';
+      fill.className = step === 'value step' ? 'bar-fill second' : 'bar-fill';
       track.append(fill);
       const value = document.createElement('b');
       this.container.append(label, track, value);
-      this.rows.set(name, { fill, value });
+      this.rows.set(`${layer} ${step}`, { fill, value });
     }
   }
 }

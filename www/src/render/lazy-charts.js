@@ -47,6 +47,10 @@ export class LazyCharts {
     return this.set && !this.failed.has(id) ? this.set.pointCount(id) : 0;
   }
 
+  refLabels(id) {
+    return this.set && !this.failed.has(id) ? this.set.refLabels(id) : [];
+  }
+
   setColors(colors) {
     this.colors = colors;
     this.set?.setColors(colors);
