@@ -46,6 +46,8 @@ test('the gradient-norm chart draws max_grad_norm where it clips, and the clippe
   state = await until(page, (s) => s.chartPoints.grad_norm >= 15 && s.chartRefs.grad_norm.length > 0, 5_000, 'expected the max_grad_norm line');
   assert.deepEqual(state.chartRefs.grad_norm, ['max_grad_norm 0.5']);
   assert.match(await shadowText(page, 'clipHint'), /^max_grad_norm 0\.5: .*grad_clip_fraction \(right axis\): \d+% of the last 100/);
+  await mkdir(RESULTS, { recursive: true });
+  await page.locator('a2c-playground [data-panel="grad_norm"]').screenshot({ path: `${RESULTS}diag-grad-norm-clipped.png` });
   // The coupling preset's 1e6 clips nothing: no line, and a fraction of 0.
   await runPreset(page, 'coupling-instability');
   state = await stepN(page, 10);
