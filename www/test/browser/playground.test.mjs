@@ -56,8 +56,10 @@ test('Train: 50 episodes plotted within 20 s, mean reward rising, scatter filled
     return s.episodesPlotted >= 50 && firstMean !== null && mean > firstMean * 1.5 && mean > firstMean + 10;
   }, 20_000, 'expected ≥ 50 episodes plotted and the 100-episode mean reward rising by half');
   assert.ok(state.scatterPoints > 0, 'the value-vs-return scatter has points');
-  // The charts take turns to redraw: wait until each has drawn before the picture.
-  await until(page, (s) => Object.entries(s.chartPoints).every(([id, n]) => id === 'compare' || n > 0), 10_000, 'expected every chart to have drawn');
+  // The charts take turns to redraw: wait until each has drawn before the
+  // picture (but the comparison, off here, and the coupling lesson's, drawn
+  // only in that lesson's note).
+  await until(page, (s) => Object.entries(s.chartPoints).every(([id, n]) => id === 'compare' || id === 'coupling' || n > 0), 10_000, 'expected every chart to have drawn');
   await mkdir(RESULTS, { recursive: true });
   await page.screenshot({ path: `${RESULTS}playground.png`, fullPage: true });
   assert.deepEqual(problems, []);
