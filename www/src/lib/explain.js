@@ -31,7 +31,9 @@ export const EXPLAIN = {
   grad_norm:
     'The norm ‖∇L‖ of the whole gradient of L, measured before clipping to max_grad_norm. Healthy: it stays within a ' +
     'factor of ten or so of its usual size. Spikes of hundreds or thousands, unclipped, are what rewrites a shared trunk in the coupling ' +
-    'instability; a gradient that shrinks to almost 0 early comes with entropy collapse (nothing left to learn from).',
+    'instability; a gradient that shrinks to almost 0 early comes with entropy collapse (nothing left to learn from). ' +
+    'The dashed line is max_grad_norm, where it is near enough to clip anything; grad_clip_fraction, on the right axis, is the share ' +
+    'of the last 100 optimiser steps it scaled down (each of the critic_updates + 1 steps counts). Near 1 for long, clipping sets every step\'s size.',
   sps:
     'Env steps per second of training, measured in the worker over wall-clock time, at the speed chosen above. ' +
     'At "real time" env 0 moves at 50 steps per second (τ = 0.02 s); at max the trainer runs flat out. ' +
@@ -49,7 +51,8 @@ export const EXPLAIN = {
     'The batch explained variance 1 − Var(R_t − V(s_t))/Var(R_t) over each update\'s batch, and grad_cosine, the cosine between the ' +
     "gradients of L_π − c2·H and of c1·L_V on the parameters the actor and critic share. Healthy: the explained variance climbs towards 1 " +
     'and the cosine hovers around 0. An explained variance near 0 for long is a critic too slow; a cosine near −1 means the two heads pull the shared ' +
-    'trunk against each other, the road to the coupling instability.',
+    'trunk against each other, the road to the coupling instability. With critic_updates > 1 each layer has two bars: the policy step\'s ' +
+    "gradient, which leaves the critic's own layers at 0, and the last value step's, which leaves the actor's at 0.",
   maps:
     "What the networks have learned over a slice of the state space: V(s) (left) and π(right|s) (right) for every (θ, θ̇) with x and ẋ held " +
     'at the sliders, or every (x, ẋ) with θ and θ̇ held; the ring is env 0 now. Healthy: V is highest around upright and still, and π(right) ' +
