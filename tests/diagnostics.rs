@@ -207,3 +207,23 @@ fn grad_cosine_matches_finite_differences_of_the_two_loss_parts() {
     // finite differences of one batch do not match the trainer on the other.
     assert!((measured[0] - fd[1]).abs() > 100.0 * tolerance, "{measured:?} vs {fd:?}");
 }
+
+/// The norm of a step's whole gradient from its per-layer norms.
+fn total_norm(layers: &[(String, f32)]) -> f64 {
+    layers.iter().map(|&(_, g)| g as f64 * g as f64).sum::<f64>().sqrt()
+}
+
+#[test]
+fn each_of_the_k_plus_1_steps_counts() {
+    // Separate networks at the start: the value steps' gradients of c1·L_V
+    // (returns of several, V near 0) are far larger than the policy step's
+    // (here about 18 times). Their geometric mean, a factor of 3 or more
+    // from each, clips the 3 value steps but not the policy step, so the
+    // first update counts 3 clipped steps of 4.
+    let probe = trainer(r#"{"preset": "sb3", "seed": 7, "critic_updates": 3, "max_grad_norm": 1e6}"#).update().unwrap().clone();
+    let (policy, value) = (probe.grad_norm as f64, total_norm(&probe.value_layer_grad_norms));
+    assert!(value > 10.0 * policy, "the value step's norm {value} is not far above the policy step's {policy}");
+    let between = (policy * value).sqrt();
+    let mut t = trainer(&format!(r#"{{"preset": "sb3", "seed": 7, "critic_updates": 3, "max_grad_norm": {between}}}"#));
+    assert_eq!(t.update().unwrap().grad_clip_fraction, Some(0.75));
+}
