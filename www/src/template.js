@@ -47,6 +47,10 @@ export const TEMPLATE = `
     <dt>Why it happens</dt><dd data-ref="noteCause"></dd>
     <dt>The remedy</dt><dd data-ref="noteRemedy"></dd>
   </dl>
+  <div class="note-watch" data-ref="noteWatch" hidden>
+    <div class="chart"><h3>Watch grad_cosine around the collapse</h3><div data-chart="coupling"></div></div>
+    <p class="hint" data-ref="noteWatchHint"></p>
+  </div>
   <button type="button" class="controls-only" data-ref="applyRemedy" hidden>Apply the remedy</button>
   <p class="hint notice" data-ref="remedyNote" role="status"></p>
 </section></div>
@@ -145,7 +149,7 @@ export const TEMPLATE = `
       <p class="hint" data-ref="schedule"></p>
       <div class="chart"><h3>Policy gradient variance (log scale)</h3><div data-chart="pg_variance"></div></div>
       <p class="hint">pg_variance: the batch split by env into 4 equal parts, the policy-loss gradient g_k of each, (1/3)·Σ‖g_k − ḡ‖², every diagnostics_every updates (none when n_envs is not a multiple of 4). The spread of the gradient estimate: REINFORCE's raw returns make it large, a critic's baseline shrinks it.</p>
-      <h3>Gradient norm of each layer (last update, log scale)</h3>
+      <h3 data-ref="layersTitle">Gradient norm of each layer (last update, log scale)</h3>
       <div class="layers" data-ref="layers"></div>
       ${explainHtml('diagnostics')}
     </section>
@@ -169,7 +173,7 @@ export const TEMPLATE = `
     </div>
     <div class="chart" data-panel="losses"><h3>Losses</h3><div data-chart="losses"></div>${explainHtml('losses')}</div>
     <div class="chart" data-panel="entropy"><h3>Policy entropy</h3><div data-chart="entropy"></div>${explainHtml('entropy')}</div>
-    <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div>${explainHtml('grad_norm')}</div>
+    <div class="chart" data-panel="grad_norm"><h3>Gradient norm (before clipping)</h3><div data-chart="grad_norm"></div><p class="hint" data-ref="clipHint"></p>${explainHtml('grad_norm')}</div>
     <div class="chart" data-panel="sps"><h3>Env steps per second</h3><div data-chart="sps"></div>${explainHtml('sps')}</div>
     <div class="chart" data-panel="compare">
       <h3>Compare at equal env steps</h3>
