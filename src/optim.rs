@@ -13,6 +13,8 @@
 //! scalar path, and from ours, by at most an ulp of the first moment.)
 //! `sqrt` is std's: IEEE 754 makes it correctly rounded on every target, and
 //! it compiles to one instruction, where libm's is a software routine in wasm.
+use crate::autodiff::kernels::widest;
+use crate::autodiff::lanes::Lanes;
 use crate::autodiff::{ParamId, Params};
 use crate::error::Result;
 use crate::snapshot::{Reader, Snapshot, Writer};
@@ -65,9 +67,15 @@ pub fn clip_coef(total_norm: f32, max_norm: f64) -> f32 {
     coef.min(1.0)
 }
 
-/// Σ x², in eight interleaved lanes (lane i takes elements i, i+8, ...) that
-/// are then added in lane order.
-fn sum_of_squares(xs: &[f32]) -> f64 {
+widest! {
+    /// Σ x², in eight interleaved lanes (lane i takes elements i, i+8, ...)
+    /// that are then added in lane order; the lanes fix the order, so the
+    /// vector width changes no bit.
+    fn sum_of_squares(xs: &[f32]) -> f64 => sum_of_squares_generic
+}
+
+#[inline(always)]
+fn sum_of_squares_generic<V: Lanes>(xs: &[f32]) -> f64 {
     let mut lanes = [0.0_f64; NORM_LANES];
     let mut chunks = xs.chunks_exact(NORM_LANES);
     for chunk in &mut chunks {
@@ -236,14 +244,8 @@ impl Adam {
         let beta2 = ADAM_BETA2 as f32;
         let w2 = (1.0 - ADAM_BETA2) as f32;
         let eps = self.eps as f32;
-        let moments = s.exp_avg.iter_mut().zip(s.exp_avg_sq.iter_mut());
-        for ((p, &g), (m, v)) in value.iter_mut().zip(grad).zip(moments) {
-            // lerp with a weight below 0.5: self + weight * (end - self).
-            *m = flush_subnormal(*m + w1 * (g - *m));
-            *v = flush_subnormal(*v * beta2 + w2 * g * g);
-            let denom = v.sqrt() / bias_correction2_sqrt + eps;
-            *p += neg_step_size * *m / denom;
-        }
+        let k = AdamCoefs { w1, beta2, w2, bias_correction2_sqrt, eps, neg_step_size };
+        adam_pass(value, grad, &mut s.exp_avg, &mut s.exp_avg_sq, k);
     }
 }
 
@@ -267,12 +269,52 @@ impl RmsProp {
         let w = (1.0 - self.alpha) as f32;
         let eps = self.eps as f32;
         let neg_lr = (-lr) as f32;
-        for ((p, &g), sq) in value.iter_mut().zip(grad).zip(s.square_avg.iter_mut()) {
-            *sq = flush_subnormal(*sq * alpha + w * g * g);
-            let avg = sq.sqrt() + eps;
-            *p += neg_lr * g / avg;
-        }
+        rmsprop_pass(value, grad, &mut s.square_avg, [alpha, w, eps, neg_lr]);
     }
+}
+
+/// Adam's per-element constants, rounded to f32 where PyTorch rounds them.
+#[derive(Clone, Copy)]
+struct AdamCoefs {
+    w1: f32,
+    beta2: f32,
+    w2: f32,
+    bias_correction2_sqrt: f32,
+    eps: f32,
+    neg_step_size: f32,
+}
+
+#[inline(always)]
+fn adam_pass_generic<V: Lanes>(value: &mut [f32], grad: &[f32], exp_avg: &mut [f32], exp_avg_sq: &mut [f32], k: AdamCoefs) {
+    let moments = exp_avg.iter_mut().zip(exp_avg_sq.iter_mut());
+    for ((p, &g), (m, v)) in value.iter_mut().zip(grad).zip(moments) {
+        // lerp with a weight below 0.5: self + weight * (end - self).
+        *m = flush_subnormal(*m + k.w1 * (g - *m));
+        *v = flush_subnormal(*v * k.beta2 + k.w2 * g * g);
+        let denom = v.sqrt() / k.bias_correction2_sqrt + k.eps;
+        *p += k.neg_step_size * *m / denom;
+    }
+}
+
+widest! {
+    /// Adam's element loop over one parameter, in the widest vectors the CPU
+    /// has (`V` only picks them: each element is computed on its own, so the
+    /// width changes no bit).
+    fn adam_pass(value: &mut [f32], grad: &[f32], exp_avg: &mut [f32], exp_avg_sq: &mut [f32], k: AdamCoefs) => adam_pass_generic
+}
+
+#[inline(always)]
+fn rmsprop_pass_generic<V: Lanes>(value: &mut [f32], grad: &[f32], square_avg: &mut [f32], [alpha, w, eps, neg_lr]: [f32; 4]) {
+    for ((p, &g), sq) in value.iter_mut().zip(grad).zip(square_avg.iter_mut()) {
+        *sq = flush_subnormal(*sq * alpha + w * g * g);
+        let avg = sq.sqrt() + eps;
+        *p += neg_lr * g / avg;
+    }
+}
+
+widest! {
+    /// RMSprop's element loop over one parameter, as [`adam_pass`].
+    fn rmsprop_pass(value: &mut [f32], grad: &[f32], square_avg: &mut [f32], coefs: [f32; 4]) => rmsprop_pass_generic
 }
 
 /// A moment that has decayed below f32's smallest normal number becomes 0.

@@ -97,7 +97,9 @@ fn matmul_exact() {
 #[test]
 fn kernels_match_the_textbook_loop_bit_for_bit() {
     let mut rng = Rng::new(2, 0);
-    for (mm, k, n) in [(37, 19, 11), (8, 4, 4), (1, 64, 40), (2, 9, 3)] {
+    // With whole vector blocks of every width: (64, 64, 40) transposes A for
+    // Aᵀ·G, (100, 90, 40) transposes G and the product instead.
+    for (mm, k, n) in [(37, 19, 11), (8, 4, 4), (1, 64, 40), (2, 9, 3), (64, 64, 40), (100, 90, 40)] {
         let a = random(&mut rng, mm, k);
         let b = random(&mut rng, k, n);
         let g = random(&mut rng, mm, n);

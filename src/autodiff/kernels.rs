@@ -8,28 +8,22 @@
 //! - input grad `Wᵀ·G`         [`add_at_b`]
 //!
 //! All three are one register-blocked "axpy" kernel: a strip of rows of one
-//! column of the left matrix is scaled into NR accumulators; every output
+//! column of the left matrix is scaled into NC accumulators, held in vector
+//! registers (lanes.rs); every output
 //! element is still the plain sum over the inner index in ascending order,
 //! exactly what the textbook triple loop computes, on every target. (The
-//! third transposes `W` first, so that its strips are contiguous too.)
+//! third transposes `W` or `G` first, so that its strips are contiguous too.)
 //!
 //! The vector lanes run across output rows, never along a sum, so the width
 //! of the vectors changes only how many outputs are computed at once: on
 //! x86-64 the kernels are compiled three times, for SSE2 (the baseline), AVX2
 //! and AVX-512, and the widest the CPU has runs (chosen at run time). None of
 //! them fuses a multiply and an add, so all give the bits of wasm's simd128.
+use super::lanes::{self, Lanes};
 use crate::math;
 
-/// Rows per register block with 128-bit vectors (SSE2, wasm simd128): two vectors of f32.
-const ROWS_128: usize = 8;
-/// With AVX2: two 256-bit vectors.
-#[cfg(target_arch = "x86_64")]
-const ROWS_256: usize = 16;
-/// With AVX-512: two 512-bit vectors.
-#[cfg(target_arch = "x86_64")]
-const ROWS_512: usize = 32;
 /// Columns per register block.
-const NR: usize = 4;
+const NC: usize = 4;
 
 /// What a layer applies to `W·x + b`, elementwise.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,26 +42,26 @@ pub fn relu(x: f32) -> f32 {
     }
 }
 
-/// Defines `pub fn $name(args)` that runs `$generic::<ROWS>(args)` compiled
-/// for the widest vectors the CPU has, `ROWS` being that width's rows per
-/// register block. The generic body is `#[inline(always)]`, so each
-/// instance is vectorised for its own target features.
+/// Defines `fn $name(args)` that runs `$generic::<V>(args)` compiled
+/// for the widest vectors the CPU has, `V` being that width's [`Lanes`]. The
+/// generic body is `#[inline(always)]`, so each instance is vectorised for
+/// its own target features.
 macro_rules! widest {
-    ($(#[$doc:meta])* pub fn $name:ident($($arg:ident: $ty:ty),* $(,)?) => $generic:ident) => {
+    ($(#[$doc:meta])* $vis:vis fn $name:ident($($arg:ident: $ty:ty),* $(,)?) $(-> $ret:ty)? => $generic:ident) => {
         $(#[$doc])*
         #[allow(clippy::too_many_arguments)]
-        pub fn $name($($arg: $ty),*) {
+        $vis fn $name($($arg: $ty),*) $(-> $ret)? {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx512f")]
                 #[allow(clippy::too_many_arguments)]
-                unsafe fn avx512($($arg: $ty),*) {
-                    $generic::<ROWS_512>($($arg),*)
+                unsafe fn avx512($($arg: $ty),*) $(-> $ret)? {
+                    $generic::<$crate::autodiff::lanes::F32x16>($($arg),*)
                 }
                 #[target_feature(enable = "avx2")]
                 #[allow(clippy::too_many_arguments)]
-                unsafe fn avx2($($arg: $ty),*) {
-                    $generic::<ROWS_256>($($arg),*)
+                unsafe fn avx2($($arg: $ty),*) $(-> $ret)? {
+                    $generic::<$crate::autodiff::lanes::F32x8>($($arg),*)
                 }
                 if std::arch::is_x86_feature_detected!("avx512f") {
                     // SAFETY: the CPU has the features the function is compiled for.
@@ -78,18 +72,20 @@ macro_rules! widest {
                     return unsafe { avx2($($arg),*) };
                 }
             }
-            $generic::<ROWS_128>($($arg),*)
+            $generic::<$crate::autodiff::lanes::F32x4>($($arg),*)
         }
     };
 }
+/// The optimisers' element loops and the gradient norm are compiled the same way.
+pub(crate) use widest;
 
-/// `out[r, c] = finish(out[r, c], Σ_s a[r, s] · b[s·ss + c·sc])` for `a` of
-/// shape `m × s_len` and `out` of shape `m × n_cols`; the strides let `b` be
-/// read as itself or transposed. The sum over `s` runs in ascending order
-/// from zero; `finish` stores it or adds it to what is there.
+/// `out[r, c] (+)= Σ_s a[r, s] · b[s·ss + c·sc]` for `a` of shape
+/// `m × s_len` and `out` of shape `m × n_cols`; the strides let `b` be read as
+/// itself or transposed. The sum over `s` runs in ascending order from zero;
+/// it is then stored, or with `ADD` added to what `out` holds.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn axpy_gemm<const MR: usize>(
+fn axpy_gemm<V: Lanes, const ADD: bool>(
     a: &[f32],
     m: usize,
     s_len: usize,
@@ -98,97 +94,115 @@ fn axpy_gemm<const MR: usize>(
     sc: usize,
     out: &mut [f32],
     n_cols: usize,
-    finish: impl Fn(f32, f32) -> f32 + Copy,
 ) {
     assert_eq!(a.len(), m * s_len);
     assert_eq!(out.len(), m * n_cols);
     if m * s_len * n_cols == 0 {
-        out.iter_mut().for_each(|o| *o = finish(*o, 0.0));
+        out.iter_mut().for_each(|o| *o = if ADD { *o + 0.0 } else { 0.0 });
         return;
     }
     assert!((s_len - 1) * ss + (n_cols - 1) * sc < b.len(), "axpy_gemm: b is too short");
+    let k = Kernel { a, m, s_len, b, ss, sc };
     let mut c0 = 0;
-    while c0 + NR <= n_cols {
-        rows::<MR, NR>(a, m, s_len, b, ss, sc, out, c0, finish);
-        c0 += NR;
+    while c0 + NC <= n_cols {
+        k.rows::<V, NC, ADD>(out, c0);
+        c0 += NC;
     }
     while c0 < n_cols {
-        rows::<MR, 1>(a, m, s_len, b, ss, sc, out, c0, finish);
+        k.rows::<V, 1, ADD>(out, c0);
         c0 += 1;
     }
 }
 
-/// All rows of the `NC` output columns starting at `c0`: blocks of `MR`
-/// rows, then of [`ROWS_128`], then single rows.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn rows<const MR: usize, const NC: usize>(
-    a: &[f32],
+/// The operands of one [`axpy_gemm`], bounds already checked.
+#[derive(Clone, Copy)]
+struct Kernel<'a> {
+    a: &'a [f32],
     m: usize,
     s_len: usize,
-    b: &[f32],
+    b: &'a [f32],
     ss: usize,
     sc: usize,
-    out: &mut [f32],
-    c0: usize,
-    finish: impl Fn(f32, f32) -> f32 + Copy,
-) {
-    let mut r0 = 0;
-    while r0 + MR <= m {
-        block::<MR, NC>(a, m, s_len, b, ss, sc, out, r0, c0, finish);
-        r0 += MR;
-    }
-    while MR > ROWS_128 && r0 + ROWS_128 <= m {
-        block::<ROWS_128, NC>(a, m, s_len, b, ss, sc, out, r0, c0, finish);
-        r0 += ROWS_128;
-    }
-    while r0 < m {
-        block::<1, NC>(a, m, s_len, b, ss, sc, out, r0, c0, finish);
-        r0 += 1;
-    }
 }
 
-/// One `MRB × NC` register block of the output.
-#[allow(clippy::too_many_arguments)]
-#[inline(always)]
-fn block<const MRB: usize, const NC: usize>(
-    a: &[f32],
-    m: usize,
-    s_len: usize,
-    b: &[f32],
-    ss: usize,
-    sc: usize,
-    out: &mut [f32],
-    r0: usize,
-    c0: usize,
-    finish: impl Fn(f32, f32) -> f32 + Copy,
-) {
-    debug_assert!(r0 + MRB <= m && c0 + NC <= out.len() / m);
-    let mut acc = [[0.0f32; MRB]; NC];
-    for s in 0..s_len {
-        // SAFETY: r0 + MRB ≤ m and s < s_len, so the strip lies in `a`
-        // (a.len() = m·s_len); c0 + c < n_cols, so the index is at most
-        // (s_len − 1)·ss + (n_cols − 1)·sc < b.len(), both checked by `axpy_gemm`.
-        let strip: &[f32; MRB] = unsafe { &*a.as_ptr().add(s * m + r0).cast() };
-        for (c, acc_c) in acc.iter_mut().enumerate() {
-            let coef = unsafe { *b.get_unchecked(s * ss + (c0 + c) * sc) };
-            for r in 0..MRB {
-                acc_c[r] += strip[r] * coef;
+impl Kernel<'_> {
+    /// All rows of the `NCB` output columns starting at `c0`: blocks of two
+    /// `V`s of rows, then of two 128-bit vectors, then single rows.
+    #[inline(always)]
+    fn rows<V: Lanes, const NCB: usize, const ADD: bool>(self, out: &mut [f32], c0: usize) {
+        let mut r0 = 0;
+        while r0 + 2 * V::LANES <= self.m {
+            // SAFETY: the block's rows and columns lie inside `a`, `b` and `out` (see `block`).
+            unsafe { self.block::<V, NCB, ADD>(out, r0, c0) };
+            r0 += 2 * V::LANES;
+        }
+        while V::LANES > lanes::F32x4::LANES && r0 + 2 * lanes::F32x4::LANES <= self.m {
+            // SAFETY: as above.
+            unsafe { self.block::<lanes::F32x4, NCB, ADD>(out, r0, c0) };
+            r0 += 2 * lanes::F32x4::LANES;
+        }
+        while r0 < self.m {
+            self.row::<NCB, ADD>(out, r0, c0);
+            r0 += 1;
+        }
+    }
+
+    /// One register block of the output: rows `r0..r0 + 2·V::LANES`, columns
+    /// `c0..c0 + NCB`, its accumulators in `2·NCB` vector registers.
+    ///
+    /// SAFETY: `r0 + 2·V::LANES ≤ m`, `c0 + NCB ≤ n_cols`, the bounds
+    /// [`axpy_gemm`] checked, and `V`'s target feature enabled.
+    #[inline(always)]
+    unsafe fn block<V: Lanes, const NCB: usize, const ADD: bool>(self, out: &mut [f32], r0: usize, c0: usize) {
+        let Kernel { a, m, s_len, b, ss, sc } = self;
+        debug_assert!(r0 + 2 * V::LANES <= m && (c0 + NCB) * m <= out.len());
+        unsafe {
+            let mut acc = [[V::zero(); 2]; NCB];
+            for s in 0..s_len {
+                // The strip lies in `a` (a.len() = m·s_len); the index of `b` is at
+                // most (s_len − 1)·ss + (n_cols − 1)·sc < b.len().
+                let strip = a.as_ptr().add(s * m + r0);
+                let strip = [V::load(strip), V::load(strip.add(V::LANES))];
+                for (c, acc_c) in acc.iter_mut().enumerate() {
+                    let coef = V::splat(*b.get_unchecked(s * ss + (c0 + c) * sc));
+                    for (acc_cr, strip_r) in acc_c.iter_mut().zip(strip) {
+                        *acc_cr = acc_cr.add(strip_r.mul(coef));
+                    }
+                }
+            }
+            for (c, acc_c) in acc.iter().enumerate() {
+                let col = out.as_mut_ptr().add((c0 + c) * m + r0);
+                for (h, &sum) in acc_c.iter().enumerate() {
+                    let p = col.add(h * V::LANES);
+                    let sum = if ADD { V::load(p).add(sum) } else { sum };
+                    sum.store(p);
+                }
             }
         }
     }
-    for (c, acc_c) in acc.iter().enumerate() {
-        let col = &mut out[(c0 + c) * m + r0..(c0 + c) * m + r0 + MRB];
-        for r in 0..MRB {
-            col[r] = finish(col[r], acc_c[r]);
+
+    /// One row `r0` of the output's columns `c0..c0 + NCB`, in scalars.
+    #[inline(always)]
+    fn row<const NCB: usize, const ADD: bool>(self, out: &mut [f32], r0: usize, c0: usize) {
+        let Kernel { a, m, s_len, b, ss, sc } = self;
+        let mut acc = [0.0f32; NCB];
+        for s in 0..s_len {
+            let x = a[s * m + r0];
+            for (c, acc_c) in acc.iter_mut().enumerate() {
+                *acc_c += x * b[s * ss + (c0 + c) * sc];
+            }
+        }
+        for (c, &sum) in acc.iter().enumerate() {
+            let o = &mut out[(c0 + c) * m + r0];
+            *o = if ADD { *o + sum } else { sum };
         }
     }
 }
 
 #[inline(always)]
-fn matmul_generic<const MR: usize>(a: &[f32], m: usize, k: usize, b: &[f32], n: usize, out: &mut [f32]) {
+fn matmul_generic<V: Lanes>(a: &[f32], m: usize, k: usize, b: &[f32], n: usize, out: &mut [f32]) {
     assert_eq!(b.len(), k * n);
-    axpy_gemm::<MR>(a, m, k, b, 1, k, out, n, |_, sum| sum);
+    axpy_gemm::<V, false>(a, m, k, b, 1, k, out, n);
 }
 
 widest! {
@@ -198,7 +212,7 @@ widest! {
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn dense_generic<const MR: usize>(
+fn dense_generic<V: Lanes>(
     w: &[f32],
     m: usize,
     k: usize,
@@ -210,7 +224,7 @@ fn dense_generic<const MR: usize>(
 ) {
     assert_eq!(x.len(), k * n);
     assert_eq!(bias.len(), m);
-    axpy_gemm::<MR>(w, m, k, x, 1, k, out, n, |_, sum| sum);
+    axpy_gemm::<V, false>(w, m, k, x, 1, k, out, n);
     // A second pass over the output, still in L1 cache, vectorises the
     // activation whole; one loop per activation, so none tests which it is per element.
     let columns = out.chunks_exact_mut(m);
@@ -245,9 +259,9 @@ widest! {
 }
 
 #[inline(always)]
-fn add_a_bt_generic<const MR: usize>(a: &[f32], m: usize, n: usize, b: &[f32], k: usize, out: &mut [f32]) {
+fn add_a_bt_generic<V: Lanes>(a: &[f32], m: usize, n: usize, b: &[f32], k: usize, out: &mut [f32]) {
     assert_eq!(b.len(), k * n);
-    axpy_gemm::<MR>(a, m, n, b, k, 1, out, k, |old, sum| old + sum);
+    axpy_gemm::<V, true>(a, m, n, b, k, 1, out, k);
 }
 
 widest! {
@@ -257,7 +271,7 @@ widest! {
 
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn add_at_b_generic<const MR: usize>(
+fn add_at_b_generic<V: Lanes>(
     a: &[f32],
     m: usize,
     k: usize,
@@ -267,27 +281,58 @@ fn add_at_b_generic<const MR: usize>(
     scratch: &mut Vec<f32>,
 ) {
     assert_eq!(a.len(), m * k);
-    // Every element is written below, so the buffer is only ever grown.
-    scratch.resize(k * m, 0.0);
-    // aᵀ is k×m: its column r is row r of a.
-    for (p, a_col) in a.chunks_exact(m).enumerate() {
-        for (r, &v) in a_col.iter().enumerate() {
-            scratch[r * k + p] = v;
+    assert_eq!(b.len(), m * n);
+    assert_eq!(out.len(), k * n);
+    // Either way every output is Σ_r a[r, j]·b[r, c] over r ascending, then
+    // added to `out`: the same bits. Which one moves fewer floats through
+    // transposes depends on the shapes: a 256×256 layer's `a` on a batch of 40
+    // is three times `b` and the product together.
+    if m * k <= n * (m + k) {
+        // aᵀ is k×m: its column r is row r of a.
+        let at = grown(scratch, k * m);
+        transpose(a, m, k, at);
+        axpy_gemm::<V, true>(at, k, m, b, 1, m, out, n);
+    } else {
+        // (aᵀ·b)ᵀ = bᵀ·a, n×k, from bᵀ (n×m), then transposed into `out`.
+        let (bt, product) = grown(scratch, n * m + n * k).split_at_mut(n * m);
+        transpose(b, m, n, bt);
+        axpy_gemm::<V, false>(bt, n, m, a, 1, m, product, k);
+        for (j, product_col) in product.chunks_exact(n).enumerate() {
+            for (c, &v) in product_col.iter().enumerate() {
+                out[c * k + j] += v;
+            }
         }
     }
-    assert_eq!(b.len(), m * n);
-    axpy_gemm::<MR>(scratch, k, m, b, 1, m, out, n, |old, sum| old + sum);
+}
+
+/// The first `len` floats of `buf`, which is only ever grown: every caller
+/// writes all of them before it reads any.
+fn grown(buf: &mut Vec<f32>, len: usize) -> &mut [f32] {
+    if buf.len() < len {
+        buf.resize(len, 0.0);
+    }
+    &mut buf[..len]
+}
+
+/// `out = xᵀ` for `x` of shape `rows × cols` (both column-major).
+#[inline(always)]
+fn transpose(x: &[f32], rows: usize, cols: usize, out: &mut [f32]) {
+    for (c, x_col) in x.chunks_exact(rows).enumerate() {
+        for (r, &v) in x_col.iter().enumerate() {
+            out[r * cols + c] = v;
+        }
+    }
 }
 
 widest! {
-    /// `out += aᵀ · b` with `a` m×k, `b` m×n, `out` k×n (the input gradient `Wᵀ·G`).
-    /// `a` is first transposed into `scratch`, so this too is the axpy kernel,
-    /// summing over the m rows of `a` in ascending order.
+    /// `out += aᵀ · b` with `a` m×k, `b` m×n, `out` k×n (the input gradient
+    /// `Wᵀ·G`), summing over the m rows of `a` in ascending order. `a` or
+    /// `b` is first transposed into `scratch`, so this too is the axpy kernel.
     pub fn add_at_b(a: &[f32], m: usize, k: usize, b: &[f32], n: usize, out: &mut [f32], scratch: &mut Vec<f32>) => add_at_b_generic
 }
 
 #[inline(always)]
-fn activation_grad_generic<const MR: usize>(activation: Activation, g: &[f32], y: &[f32], dz: &mut Vec<f32>) {
+fn activation_grad_generic<V: Lanes>(activation: Activation, g: &[f32], y: &[f32], dz: &mut Vec<f32>) {
     dz.clear();
     let pairs = g.iter().zip(y);
     match activation {

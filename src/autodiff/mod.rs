@@ -7,6 +7,7 @@
 //! contiguous in nalgebra's column-major storage and the hot loops in
 //! [`kernels`] run over long contiguous rows of features.
 pub mod kernels;
+pub(crate) mod lanes;
 mod params;
 mod tape;
 
