@@ -9,7 +9,7 @@ use crate::autodiff::{ParamId, Params, Tape, Var};
 use crate::nn::{ActorCritic, Role, OBS_DIM};
 
 /// How many parts `pg_variance` splits a batch into.
-pub const PG_PARTS: usize = 4;
+const PG_PARTS: usize = 4;
 
 /// 1 − Var(R − V)/Var(R), in f64; none when Var(R) is 0.
 pub(super) fn explained_variance(returns: &[f32], values: &[f32]) -> Option<f64> {
@@ -97,7 +97,7 @@ pub(super) fn pg_variance(tape: &mut Tape, net: &mut ActorCritic, batch: &Batch,
 }
 
 /// (1/(K − 1))·Σ_k ‖g_k − ḡ‖² of K ≥ 2 vectors of one length.
-pub fn spread(grads: &[Vec<f64>]) -> f64 {
+fn spread(grads: &[Vec<f64>]) -> f64 {
     let k = grads.len() as f64;
     let dim = grads[0].len();
     let mean: Vec<f64> = (0..dim).map(|j| grads.iter().map(|g| g[j]).sum::<f64>() / k).collect();

@@ -8,7 +8,6 @@ mod diagnostics;
 mod last_update;
 mod update;
 
-pub use diagnostics::{spread, PG_PARTS};
 pub use last_update::{LastUpdate, LOSS_TERMS};
 pub use update::{Batch, Losses};
 
@@ -161,8 +160,7 @@ impl Trainer {
         // The buffers move out for the update and back, so `learn` can borrow `self`.
         let buf = std::mem::replace(&mut self.buf, RolloutBuffer::new(0, 0));
         let batch = Batch { obs: &buf.obs, actions: &buf.actions, advantages: &buf.advantages, returns: &buf.returns };
-        let parts = diagnostics::pg_parts(&buf);
-        let result = self.learn(&batch, worker, parts.as_deref());
+        let result = self.learn(&batch, worker, Some(&buf));
         self.buf = buf;
         self.metrics.global_step += steps;
         self.seconds_training += clock::now() - start;

@@ -1,11 +1,12 @@
 //! The A2C update: the loss L = L_π + c1·L_V − c2·H on a batch, and its
 //! gradient steps, with the remedies the tutorial names: per-part learning
 //! rates, several critic steps before the actor's, an entropy schedule.
-use super::diagnostics::{explained_variance, grad_cosine, layer_grad_norms, pg_variance};
+use super::diagnostics::{explained_variance, grad_cosine, layer_grad_norms, pg_parts, pg_variance};
 use super::{a3c, Trainer};
 use crate::a2c::config::{AdvantageKind, Config};
 use crate::a2c::gae::normalize_advantages;
 use crate::a2c::loss;
+use crate::a2c::rollout::RolloutBuffer;
 use crate::autodiff::{Params, Tape, Var};
 use crate::error::{Error, Result};
 use crate::nn::{ActorCritic, Role, N_ACTIONS, OBS_DIM};
@@ -125,8 +126,9 @@ impl Trainer {
     /// `worker`'s copy of the parameters, or on the network itself; steps
     /// always move the network. On a non-finite loss or gradient the network
     /// and optimiser are left as they were before this update.
-    /// `parts` split the batch by env for `pg_variance`; none leaves it unmeasured.
-    pub(super) fn learn(&mut self, batch: &Batch, worker: Option<usize>, parts: Option<&[Vec<usize>]>) -> Result<Losses> {
+    /// `rollout`, the buffer behind the batch, says which env each sample is
+    /// from, for `pg_variance`; none (a batch given by hand) leaves it unmeasured.
+    pub(super) fn learn(&mut self, batch: &Batch, worker: Option<usize>, rollout: Option<&RolloutBuffer>) -> Result<Losses> {
         // The record's buffer is lent out for the update, so `self` stays free to borrow.
         let mut advantages = std::mem::take(&mut self.record.normalized_advantages);
         advantages.clear();
@@ -134,12 +136,12 @@ impl Trainer {
         if self.config.normalize_advantage {
             normalize_advantages(&mut advantages);
         }
-        let result = self.learn_with(batch, &advantages, worker, parts);
+        let result = self.learn_with(batch, &advantages, worker, rollout);
         self.record.normalized_advantages = advantages;
         result
     }
 
-    fn learn_with(&mut self, batch: &Batch, advantages: &[f32], worker: Option<usize>, parts: Option<&[Vec<usize>]>) -> Result<Losses> {
+    fn learn_with(&mut self, batch: &Batch, advantages: &[f32], worker: Option<usize>, rollout: Option<&RolloutBuffer>) -> Result<Losses> {
         let c1 = self.config.value_coef as f32;
         let c2 = self.entropy_coef_now();
         self.metrics.entropy_coef = c2;
@@ -150,9 +152,10 @@ impl Trainer {
 
         let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
         // Before the loss is recorded: these passes reuse the tape.
-        self.metrics.pg_variance = parts
+        self.metrics.pg_variance = rollout
             .filter(|_| measure)
-            .map(|parts| pg_variance(&mut self.tape, source, batch, advantages, parts));
+            .and_then(pg_parts)
+            .map(|parts| pg_variance(&mut self.tape, source, batch, advantages, &parts));
         let mut recorded = record_loss(&mut self.tape, source, batch, advantages, c1, c2);
         let mut losses = recorded.losses;
         let values = self.tape.value(&source.params, recorded.values).as_slice();
