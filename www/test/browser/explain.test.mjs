@@ -191,7 +191,10 @@ test('the A3C comparison with Reset and the remedy, on every preset', TIMEOUT, a
       10_000, `expected ${name} running after Reset`);
     assert.equal(await shadow(page, 'select[data-ref="preset"]').inputValue(), name, `${name}: the menu shows the preset that runs`);
     const k = preset.critic_updates;
-    assert.match(await shadow(page, 'button[data-ref="step"]').getAttribute('title'), k > 1 ? new RegExp(`then ${k + 1} gradient steps \\(${k} on the critic`) : /then one gradient step on L$/, `${name}: Step says what it does`);
+    // REINFORCE trains no critic, whatever critic_updates says.
+    const steps = preset.advantage === 'mc' ? /then one gradient step on L_π − c2·H \(the critic is not trained\)$/
+      : k > 1 ? new RegExp(`then ${k + 1} gradient steps \\(${k} on the critic`) : /then one gradient step on L$/;
+    assert.match(await shadow(page, 'button[data-ref="step"]').getAttribute('title'), steps, `${name}: Step says what it does`);
     assert.match(decodeURIComponent(await page.evaluate(() => location.hash)), new RegExp(`preset=${name}(&|$)`), `${name}: the address names it`);
     if (comparable) {
       assert.equal(state.compare, 4, `${name}: compared`);
