@@ -33,7 +33,11 @@ const trainer = new Trainer({ ...config, entropy_coef: 0.02, gae_lambda: 0.95 })
 const metrics: Metrics = trainer.train(2_000);
 console.log(metrics.policy_loss, metrics.layer_grad_norms['shared.0']);
 const last: LastUpdate | null = trainer.lastUpdate();
-if (last) console.log(last.advantages.length === last.n_steps * last.n_envs, last.losses.clip_coef);
+if (last) {
+  // n_steps is null when the update learned from whole episodes (advantage "mc" or "mc_baseline").
+  const samples = last.n_steps === null ? Array.from(last.episode_lengths ?? []).reduce((s, n) => s + n, 0) : last.n_steps * last.n_envs;
+  console.log(last.advantages.length === samples, last.losses.clip_coef);
+}
 const map = trainer.stateMap({ plane: 'x', size: 8 });
 console.log(map.value.length, map.x_range[0]);
 console.log(configFields().map((f) => `${f.name}: ${f.doc}`));
