@@ -71,7 +71,7 @@ widest! {
     /// Σ x², in eight interleaved lanes (lane i takes elements i, i+8, ...)
     /// that are then added in lane order; the lanes fix the order, so the
     /// vector width changes no bit.
-    fn sum_of_squares(xs: &[f32]) -> f64 => sum_of_squares_generic
+    pub(crate) fn sum_of_squares(xs: &[f32]) -> f64 => sum_of_squares_generic
 }
 
 #[inline(always)]

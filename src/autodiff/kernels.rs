@@ -185,11 +185,14 @@ impl Kernel<'_> {
     #[inline(always)]
     fn row<const NCB: usize, const ADD: bool>(self, out: &mut [f32], r0: usize, c0: usize) {
         let Kernel { a, m, s_len, b, ss, sc } = self;
+        debug_assert!(r0 < m && (c0 + NCB) * m <= out.len());
         let mut acc = [0.0f32; NCB];
         for s in 0..s_len {
-            let x = a[s * m + r0];
+            // SAFETY: r0 < m and s < s_len, so the index is below a.len() = m·s_len;
+            // that of `b` is at most (s_len − 1)·ss + (n_cols − 1)·sc < b.len(), as in `block`.
+            let x = unsafe { *a.get_unchecked(s * m + r0) };
             for (c, acc_c) in acc.iter_mut().enumerate() {
-                *acc_c += x * b[s * ss + (c0 + c) * sc];
+                *acc_c += x * unsafe { *b.get_unchecked(s * ss + (c0 + c) * sc) };
             }
         }
         for (c, &sum) in acc.iter().enumerate() {

@@ -4,6 +4,7 @@
 use crate::a2c::metrics::layer_of;
 use crate::autodiff::{ParamId, Params, Tape, Var};
 use crate::nn::{ActorCritic, Role};
+use crate::optim::sum_of_squares;
 
 /// 1 − Var(R − V)/Var(R), in f64; none when Var(R) is 0.
 pub(super) fn explained_variance(returns: &[f32], values: &[f32]) -> Option<f64> {
@@ -42,7 +43,9 @@ pub(super) fn layer_grad_norms(params: &Params) -> Vec<(String, f32)> {
     for id in params.ids() {
         let name = params.name(id);
         let layer = layer_of(name);
-        let sq: f64 = params.grad(id).as_slice().iter().map(|&g| g as f64 * g as f64).sum();
+        // In the clipping norm's eight lanes: a single running sum was a chain
+        // of dependent adds, a tenth of an update on the 256-wide presets.
+        let sq = sum_of_squares(params.grad(id).as_slice());
         match layers.last_mut() {
             Some((l, s)) if l == layer => *s += sq,
             _ => layers.push((layer.to_string(), sq)),
