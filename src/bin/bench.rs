@@ -441,7 +441,7 @@ fn run(args: Args) -> Result<(), String> {
         println!("{section}");
         report += &format!("\n{section}");
     }
-    report += "\nWhere the time goes (instruction profiles of `sb3` and `seed`): bench/profile.md. \
+    report += "\nWhere the time goes (profiles of `sb3` and `seed`): bench/profile.md. \
                How the `fast` preset was found: bench/fast_search.md.\n";
     args.runs.write(&report)
 }
