@@ -530,11 +530,14 @@ export class A2cPlayground extends HTMLElement {
     const chosen = this.own.compare;
     const lines = [];
     let compared = null;
+    // Settings that are wrong themselves say so in the form, once; no
+    // comparison repeats it.
+    const valid = settings && !invalid && (await this.compareGate.reason(settings)) === null;
     for (const option of ui.compareChoice.options) {
       if (option.value === 'none') continue;
       // The rule for A3C is about A3C at all, so the number typed (or any) will do.
       const choice = option.value === chosen?.name ? chosen : { name: option.value, workers: Number(ui.compareWorkers.value) || 1 };
-      const found = settings && !invalid ? await this.compareGate.sides(choice, settings, this.catalog) : null;
+      const found = valid ? await this.compareGate.sides(choice, settings, this.catalog) : null;
       const reason = found?.reason ?? null;
       const isChosen = option.value === chosen?.name;
       option.disabled = reason !== null && !isChosen;
