@@ -25,9 +25,11 @@ fn every_preset_parses_validates_and_has_a_note() {
                 assert!(text.len() > 40, "{name}: a lesson text this short explains nothing: {text:?}");
             }
             assert!([lesson.failure_preset, lesson.remedy_preset].contains(&name), "{name}: its lesson is another pair's");
-            for other in [lesson.failure_preset, lesson.remedy_preset] {
-                assert_eq!(preset_notes(other).and_then(|n| n.lesson), Some(lesson), "{other} should share {name}'s lesson");
-            }
+            let remedy = preset_notes(lesson.remedy_preset).and_then(|n| n.lesson);
+            assert_eq!(remedy, Some(lesson), "{} should share {name}'s lesson", lesson.remedy_preset);
+            // A failure with a second remedy keeps its first lesson, so the page's remedy button has one target.
+            let failure = preset_notes(lesson.failure_preset).and_then(|n| n.lesson);
+            assert_eq!(failure.map(|l| (l.failure_preset, l.symptom, l.cause)), Some((lesson.failure_preset, lesson.symptom, lesson.cause)));
         }
     }
     assert!(preset_notes("entropy-collapse-fixd").is_none());
@@ -46,6 +48,9 @@ fn presets_json_lists_every_preset_with_its_note_and_config() {
     }
     let collapse = &list[names.iter().position(|&n| n == "entropy-collapse").unwrap()];
     assert_eq!(collapse["lesson"]["remedy_preset"], "entropy-collapse-fixed");
+    let bonus = &list[names.iter().position(|&n| n == "entropy-collapse-bonus").unwrap()];
+    assert_eq!(bonus["lesson"]["failure_preset"], "entropy-collapse");
+    assert_eq!(bonus["config"]["entropy_coef"], 0.05);
     assert!(list[0]["lesson"].is_null());
 }
 
@@ -71,7 +76,7 @@ fn presets_fingerprint() -> u64 {
 fn preset_values_change_only_with_the_presets_version() {
     assert_eq!(
         (PRESETS_VERSION, presets_fingerprint()),
-        (2, 0x72b9_9e25_326b_b82d),
+        (3, 0x83c0_3b73_3014_99f2),
         "a preset's values changed: bump PRESETS_VERSION (old run links made from preset diffs then say they cannot replay) and update this constant"
     );
 }

@@ -4,8 +4,8 @@
 //! `failure_modes [--presets entropy-collapse,...] [--seeds 0-4] [--threads 2]
 //! [--out bench/failure_modes.md] [--<config key> VALUE ...]`
 //!
-//! Each preset runs on every seed and is judged by its criterion, which the
-//! name selects (`…-fixed` is the remedy's); a criterion holds for the preset
+//! Each preset runs on every seed and is judged by its criterion, which its
+//! lesson selects (a lesson's remedy preset is judged as the remedy); a criterion holds for the preset
 //! when at least 9 in 10 of the seeds meet it ([`MIN_SHARE_MET`]), and for a
 //! failure also at the page's default seed ([`PAGE_SEED`]). A config key flag
 //! overrides that key in every preset run, for trying settings before they
@@ -80,17 +80,16 @@ struct Criterion {
 
 impl Criterion {
     fn of(preset: &str) -> Criterion {
-        let (base, fixed) = match preset.strip_suffix("-fixed") {
-            Some(base) => (base, true),
-            None => (preset, false),
-        };
-        let lesson = match base {
+        // A remedy is judged by its lesson's failure; `entropy-collapse` has two remedies.
+        let lesson = preset_notes(preset).and_then(|n| n.lesson);
+        let fixed = lesson.is_some_and(|l| l.remedy_preset == preset);
+        let lesson = match lesson.map_or(preset, |l| l.failure_preset) {
             "entropy-collapse" => Lesson::EntropyCollapse,
             "critic-too-slow" => Lesson::CriticTooSlow,
             "coupling-instability" => Lesson::Coupling,
             _ => Lesson::None,
         };
-        Criterion { lesson, fixed: fixed && lesson != Lesson::None }
+        Criterion { lesson, fixed }
     }
 
     /// Env steps a run needs for the criterion to be decided.
@@ -229,10 +228,17 @@ fn train(config: Config, criterion: &Criterion) -> Result<Trace, String> {
     Ok(trace)
 }
 
-/// The presets of the failure modes and their remedies, and `online`, in the page's order.
+/// The presets of the failure modes and their remedies, and `online`, in the
+/// page's order but each remedy beside its failure, wherever the menu lists it.
 fn lesson_presets() -> Vec<String> {
     let teaches = |name: &str| name == "online" || preset_notes(name).is_some_and(|n| n.lesson.is_some());
-    preset_names().iter().filter(|n| teaches(n)).map(|n| n.to_string()).collect()
+    let failure_at = |name: &str| {
+        let failure = preset_notes(name).and_then(|n| n.lesson).map(|l| l.failure_preset);
+        failure.and_then(|f| preset_names().iter().position(|&p| p == f))
+    };
+    let mut names: Vec<&str> = preset_names().iter().copied().filter(|n| teaches(n)).collect();
+    names.sort_by_key(|&n| failure_at(n));
+    names.into_iter().map(String::from).collect()
 }
 
 fn parse_args(args: &[String]) -> Result<Runs, String> {

@@ -43,3 +43,12 @@ test('an older link with only the changed fields replays only on the presets it 
   assert.equal(staleLink(changed, FIELDS, DIFF_LINKS_PRESETS_VERSION), null);
   assert.match(staleLink(changed, FIELDS, 2), /made when the presets had other values \(version 1; now 2\).*cannot replay its run exactly/);
 });
+
+test('an older link on a preset retuned in version 3, or on a remedy built on it, no longer replays', () => {
+  for (const preset of ['entropy-collapse', 'entropy-collapse-fixed', 'coupling-instability', 'coupling-instability-fixed']) {
+    const pairs = decodePairs(`#preset=${preset}&seed=3&lr=0.001`);
+    assert.equal(staleLink(pairs, FIELDS, DIFF_LINKS_PRESETS_VERSION), null, preset);
+    assert.match(staleLink(pairs, FIELDS, 3), /\(version 1; now 3\)/, preset);
+  }
+  assert.equal(staleLink(decodePairs('#preset=critic-too-slow-fixed&seed=3'), FIELDS, 3), null, 'its values never changed');
+});

@@ -14,9 +14,14 @@ export const DIFF_LINKS_PRESETS_VERSION = 1;
 
 // The presets whose values have changed since then (the trainer's
 // presets_version history: 2 gave critic-too-slow's critic 1e-6 instead of
-// 1e-5). A link naming only what differed from any other preset, or naming
-// no preset at all (it then means fast, unchanged), still replays exactly.
-export const CHANGED_SINCE_DIFF_LINKS = ['critic-too-slow'];
+// 1e-5; 3 retuned entropy-collapse and coupling-instability, whose remedies
+// are built on them). A link naming only what differed from any other
+// preset, or naming no preset at all (it then means fast, unchanged), still
+// replays exactly.
+export const CHANGED_SINCE_DIFF_LINKS = [
+  'critic-too-slow',
+  'entropy-collapse', 'entropy-collapse-fixed', 'coupling-instability', 'coupling-instability-fixed',
+];
 
 // config: the run's full config; preset: its preset's name; fields:
 // configFields(). extra: further pairs (e.g. compare) appended as given.

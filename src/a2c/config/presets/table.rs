@@ -12,7 +12,12 @@ use crate::nn::{Activation, Architecture};
 ///
 /// 2: `critic-too-slow`'s critic learns at 1e-6 (it was 1e-5, at which some
 /// seeds learned well enough to pass a 100-episode mean of 200).
-pub const PRESETS_VERSION: u32 = 2;
+/// 3: `entropy-collapse` (and so its remedy) has ReLU units and an actor at
+/// 3e-2 (it was tanh at 1.5e-2, from which half the seeds recovered and
+/// solved); `coupling-instability` (and so its remedy) learns at 2.5e-3 with
+/// no entropy bonus and counts time-outs as failures (at 3e-3, bonus 0.01
+/// and bootstrapped time-outs, two seeds in ten never crashed).
+pub const PRESETS_VERSION: u32 = 3;
 
 const fn preset(
     name: &'static str,
@@ -44,6 +49,7 @@ pub(super) const PRESETS: &[Preset] = &[
     CRITIC_TOO_SLOW_FIXED,
     COUPLING_INSTABILITY,
     COUPLING_INSTABILITY_FIXED,
+    ENTROPY_COLLAPSE_BONUS,
 ];
 
 /// The tutorial's settings, [`Config::default`].
@@ -123,19 +129,25 @@ const ONLINE: Preset = preset(
 // the failures show at this size, and they train fast enough to watch live in
 // a browser tab. The criteria they meet are measured in bench/failure_modes.md.
 
+const ENTROPY_COLLAPSE_SYMPTOM: &str = "The entropy drops to near 0 early, mostly within the first 10,000 steps, \
+    while the 100-episode mean is still low, and then the reward stops improving: the policy has settled on one action per state \
+    (often one action everywhere) before it found good ones.";
+
+const ENTROPY_COLLAPSE_CAUSE: &str = "There is no entropy bonus and the actor learns at 3e-2, a hundred times the \
+    tutorial's 3e-4. Adam's steps have about the size of the learning rate whatever the gradient, so a few dozen updates \
+    push the two logits far apart. Once π(a|s) is close to 1 the other action is hardly ever tried, and the expected \
+    gradient that could change the choice shrinks with its probability: the policy keeps what it had when exploration \
+    stopped.";
+
 const ENTROPY_COLLAPSE_LESSON: Lesson = Lesson {
-    symptom: "The entropy drops to near 0 early on, while the mean reward is still low, \
-        and then the reward stops improving: the policy has settled on one action per state before it found good ones.",
-    cause: "There is no entropy bonus and the actor learns at 1.5e-2, fifty times the tutorial's 3e-4. Adam's steps \
-        have about the size of the learning rate whatever the gradient, so a few hundred updates push the two logits far \
-        apart. Once π(a|s) is close to 1 the other action is hardly ever tried, and the expected gradient that could change \
-        the choice shrinks with its probability: the policy keeps what it had when exploration stopped.",
+    symptom: ENTROPY_COLLAPSE_SYMPTOM,
+    cause: ENTROPY_COLLAPSE_CAUSE,
     remedy: "Same learning rate, plus an entropy schedule: the coefficient starts at 0.5, strong enough to hold the \
         entropy up while the policy is still learning, and falls linearly to 0 over 200,000 steps, so that the policy can \
         become nearly deterministic once it is good.",
-    remedy_shows: "The entropy stays well above 0.2 while the reward climbs, and the 100-episode mean passes 400 \
-        after about 80,000 to 115,000 steps; only then, as the coefficient keeps falling, does the policy become nearly \
-        deterministic.",
+    remedy_shows: "The entropy stays above 0.2 while the reward climbs, and the 100-episode mean passes 400 after \
+        about 90,000 to 145,000 steps; only then, as the coefficient keeps falling, does the policy become nearly \
+        deterministic. In about one seed in ten the strong early bonus keeps the policy near random for the whole run.",
     failure_preset: "entropy-collapse",
     remedy_preset: "entropy-collapse-fixed",
 };
@@ -146,8 +158,9 @@ const ENTROPY_COLLAPSE: Preset = preset(
     "No entropy bonus and a fast actor: watch the entropy fall to near 0 while the reward is still low.",
     Some(&ENTROPY_COLLAPSE_LESSON),
     || Config {
-        actor_lr: Some(1.5e-2),
+        actor_lr: Some(3e-2),
         entropy_coef: 0.0,
+        network: network(Architecture::Separate, 64, Activation::Relu),
         ..CRITIC_TOO_SLOW_FIXED.config()
     },
 );
@@ -161,6 +174,33 @@ const ENTROPY_COLLAPSE_FIXED: Preset = preset(
         entropy_coef: 0.5,
         entropy_coef_final: Some(0.0),
         entropy_decay_steps: 200_000,
+        ..ENTROPY_COLLAPSE.config()
+    },
+);
+
+/// The tutorial's first solution to entropy collapse, beside the schedule.
+const ENTROPY_COLLAPSE_BONUS_LESSON: Lesson = Lesson {
+    symptom: ENTROPY_COLLAPSE_SYMPTOM,
+    cause: ENTROPY_COLLAPSE_CAUSE,
+    remedy: "The tutorial's first solution: the same fast actor with a constant entropy bonus, entropy_coef 0.05 \
+        (five times the tutorial's 0.01). The loss subtracts c2·H, so every update pays the actor for keeping both actions \
+        likely, from the first step to the last.",
+    remedy_shows: "It does not cure this collapse. The entropy still falls to near 0 within the first 50,000 steps \
+        and the 100-episode mean stays near 9 (one action everywhere), unsolved at 200,000 steps, where the schedule \
+        solves in 60,000 to 105,000. Once π(a|s) is saturated, the entropy's gradient vanishes with it, so a small \
+        bonus cannot pull the policy back; the schedule's 0.5 holds the entropy up before the logits run apart.",
+    failure_preset: "entropy-collapse",
+    remedy_preset: "entropy-collapse-bonus",
+};
+
+const ENTROPY_COLLAPSE_BONUS: Preset = preset(
+    "entropy-collapse-bonus",
+    "Entropy collapse, constant bonus",
+    "The same agent with a constant entropy bonus of 0.05, the tutorial's first fix: at this actor step it does not \
+     prevent the collapse.",
+    Some(&ENTROPY_COLLAPSE_BONUS_LESSON),
+    || Config {
+        entropy_coef: 0.05,
         ..ENTROPY_COLLAPSE.config()
     },
 );
@@ -211,19 +251,23 @@ const CRITIC_TOO_SLOW_FIXED: Preset = preset(
 );
 
 const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
-    symptom: "The reward climbs fast and holds the 500-step limit, then crashes: episodes fall back from 500 steps \
-        to below 150, the 100-episode mean drops with them, and it takes tens of thousands of steps to come back. At the \
-        crash the value loss and the gradient norm jump by orders of magnitude.",
-    cause: "Actor and critic are two heads on one trunk of 128 ReLU units, trained at lr 3e-3 (ten times the \
-        tutorial's) without gradient clipping. While every episode lasts 500 steps, V learns to predict about the same \
-        for every state. The first episode that fails again brings value errors in the thousands; the gradient of that \
-        value loss, with a norm of hundreds to thousands, goes unclipped into the shared trunk and rewrites the features \
-        the policy head reads, so the actor loses what it had learned.",
+    symptom: "The reward climbs to the 500-step limit or near it, then crashes: episodes fall back from 500 steps to \
+        below 150, the 100-episode mean drops with them, and it takes tens of thousands of steps to come back. The value \
+        loss and the gradient norm stay in the hundreds to thousands all along.",
+    cause: "Actor and critic are two heads on one trunk of 128 ReLU units, trained at lr 2.5e-3 (about eight times the \
+        tutorial's) with neither gradient clipping nor an entropy bonus, and, as in the tutorial's code, the 500-step \
+        time-out counts as a failure. So V must predict a return of 0 at the time-out from a state that looks like any \
+        other, and the better the policy, the more of its batches hold such a surprise: value errors near 100, a value \
+        loss in the hundreds. The gradient of that loss, with a norm of hundreds to thousands, goes unclipped into the \
+        shared trunk and rewrites the features the policy head reads, so the actor loses what it had learned. The \
+        diagnostic grad_cosine, the cosine between the actor's and the critic's gradients on the shared weights, shows \
+        the conflict: it hovers near 0, with single readings down to about -0.3, while the reward holds, and readings \
+        of -0.6 to -0.7 appear around the crash, the critic's step pointing against the actor's.",
     remedy: "Separate actor and critic networks of the same size, so no weight receives both gradients; the gradient \
         norm clipped at 0.5, so no single update moves far; and lr 1e-4. A separate critic at 1e-4 learns too slowly to \
         be a useful baseline (see \"Critic too slow\"), so the critic gets 1e-3 and five steps per update.",
     remedy_shows: "The reward climbs to the 500-step limit and stays there: no crash within 300,000 steps, and the \
-        gradient norm, clipped at 0.5, stays small.",
+        gradient norm, clipped at 0.5, stays small. grad_cosine has nothing to measure: no weight is shared.",
     failure_preset: "coupling-instability",
     remedy_preset: "coupling-instability-fixed",
 };
@@ -231,11 +275,13 @@ const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
 const COUPLING_INSTABILITY: Preset = preset(
     "coupling-instability",
     "Actor-critic coupling instability",
-    "One shared trunk, a large learning rate and no clipping: fast learning, then crashes.",
+    "One shared trunk, a large learning rate and no clipping: fast learning, then crashes; watch grad_cosine.",
     Some(&COUPLING_INSTABILITY_LESSON),
     || Config {
-        lr: 3e-3,
+        lr: 2.5e-3,
         max_grad_norm: NO_CLIPPING,
+        entropy_coef: 0.0,
+        bootstrap_truncated: false,
         network: network(Architecture::Shared, 128, Activation::Relu),
         ..Config::default()
     },
