@@ -187,7 +187,7 @@ const ENTROPY_COLLAPSE_BONUS_LESSON: Lesson = Lesson {
         likely, from the first step to the last.",
     remedy_shows: "It does not cure this collapse. The entropy still falls to near 0 within the first 50,000 steps \
         and the 100-episode mean stays near 9 (one action everywhere), unsolved at 200,000 steps, where the schedule \
-        solves in 60,000 to 105,000. Once π(a|s) is saturated, the entropy's gradient vanishes with it, so a small \
+        solves in 60,000 to 105,000 in nine seeds of ten. Once π(a|s) is saturated, the entropy's gradient vanishes with it, so a small \
         bonus cannot pull the policy back; the schedule's 0.5 holds the entropy up before the logits run apart.",
     failure_preset: "entropy-collapse",
     remedy_preset: "entropy-collapse-bonus",
