@@ -51,7 +51,7 @@ async function aloneTo(page, settings, updates) {
 }
 
 test('compare="remedy": two band sets and two summary lines; each setting\'s seeds are its single runs, bit for bit', TIMEOUT, async () => {
-  const { page, problems } = await open(`${site.server.url}#preset=entropy-collapse&seed=5&seeds=2&compare=remedy`);
+  const { page, problems } = await open(`${site.server.url}#preset=reinforce&seed=5&seeds=2&compare=remedy`);
   let state = await stateOf(page);
   assert.equal(state.compareChoice, 'remedy', 'the hash brings the comparison');
   assert.equal(await shadow(page, 'select[data-ref="compareChoice"]').inputValue(), 'remedy');
@@ -59,15 +59,15 @@ test('compare="remedy": two band sets and two summary lines; each setting\'s see
   // The page's address, rewritten from the run, and the element's link keep it.
   assert.match(await page.evaluate(() => location.hash), /(^#|&)compare=remedy(&|$)/);
   assert.match(await page.evaluate(() => document.querySelector('a2c-playground').shareLink), /#.*&compare=remedy(&|$)/);
-  assert.match(await shadow(page, '[data-ref="compareBlocked"]').textContent(), /trains entropy-collapse and entropy-collapse-fixed on the same seeds/);
+  assert.match(await shadow(page, '[data-ref="compareBlocked"]').textContent(), /trains reinforce and reinforce-baseline on the same seeds/);
   // The Seeds panel says what its button trains.
   assert.equal(await shadow(page, 'button[data-ref="seedsRun"]').textContent(), 'Run 2 seeds of each');
-  assert.match(await shadow(page, '[data-ref="seedsCompared"]').textContent(), /^Each seed trains entropy-collapse and entropy-collapse-fixed/);
+  assert.match(await shadow(page, '[data-ref="seedsCompared"]').textContent(), /^Each seed trains reinforce and reinforce-baseline/);
 
   const runs = await page.evaluate((steps) => document.querySelector('a2c-playground').runSeeds({ steps }), BUDGET);
   const sets = await page.evaluate(() => document.querySelector('a2c-playground').compareSeedRuns);
-  assert.deepEqual(sets.map((s) => s.label), ['entropy-collapse', 'entropy-collapse-fixed']);
-  assert.deepEqual(sets.map((s) => s.settings.preset), ['entropy-collapse', 'entropy-collapse-fixed']);
+  assert.deepEqual(sets.map((s) => s.label), ['reinforce', 'reinforce-baseline']);
+  assert.deepEqual(sets.map((s) => s.settings.preset), ['reinforce', 'reinforce-baseline']);
   for (const set of sets) {
     assert.deepEqual(set.runs.map((r) => r.seed), [5, 6], `${set.label}: the same seeds`);
     for (const r of set.runs) assert.ok(r.metrics.global_step >= BUDGET, `${set.label} seed ${r.seed} trained its budget (${r.metrics.global_step})`);
@@ -76,12 +76,12 @@ test('compare="remedy": two band sets and two summary lines; each setting\'s see
   assert.notDeepEqual(exact(sets[0].runs[0].metrics), exact(sets[1].runs[0].metrics), 'the settings differ');
 
   state = await until(page, (s) => s.seeds.done && s.seeds.bandSets === 2, 5_000, 'expected two band sets drawn');
-  assert.deepEqual(state.seeds.sets, ['entropy-collapse', 'entropy-collapse-fixed']);
+  assert.deepEqual(state.seeds.sets, ['reinforce', 'reinforce-baseline']);
   assert.equal(state.seeds.seedLines, 4, 'a thin line per seed of each setting');
   const lines = state.seeds.summary.split('\n');
   assert.equal(lines.length, 2, state.seeds.summary);
-  assert.match(lines[0], /^entropy-collapse: (No seed of 2 reached|\d of 2 seeds reached) a 20-episode mean of 475/);
-  assert.match(lines[1], /^entropy-collapse-fixed: (No seed of 2 reached|\d of 2 seeds reached) a 20-episode mean of 475/);
+  assert.match(lines[0], /^reinforce: (No seed of 2 reached|\d of 2 seeds reached) a 20-episode mean of 475/);
+  assert.match(lines[1], /^reinforce-baseline: (No seed of 2 reached|\d of 2 seeds reached) a 20-episode mean of 475/);
   await mkdir(RESULTS, { recursive: true });
   await shadow(page, '[data-panel="seeds"]').screenshot({ path: `${RESULTS}compare-seeds-desktop.png` });
 
@@ -177,7 +177,7 @@ test('compare values: a number and "a3c" train A3C beside, round-trip through th
 test('two settings over seeds on a phone in the dark', TIMEOUT, async () => {
   const phone = await launch({ width: 390, height: 844, colorScheme: 'dark' });
   try {
-    const { page, problems } = await open(`${site.server.url}#preset=coupling-instability&seed=1&seeds=3&compare=remedy`, phone.context);
+    const { page, problems } = await open(`${site.server.url}#preset=reinforce&seed=1&seeds=3&compare=remedy`, phone.context);
     await page.evaluate((steps) => document.querySelector('a2c-playground').runSeeds({ steps }), BUDGET * 2);
     await until(page, (s) => s.seeds.done && s.seeds.bandSets === 2, 5_000, 'expected two band sets');
     await mkdir(RESULTS, { recursive: true });
