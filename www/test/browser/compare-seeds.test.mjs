@@ -8,7 +8,7 @@ import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { launch, openPage, stateOf, until } from './browser.mjs';
-import { siteAndBrowser, collectErrors } from './site.mjs';
+import { siteAndBrowser, collectErrors, exact } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 120_000 };
@@ -25,11 +25,6 @@ async function open(url, context = site.browser.context) {
 
 function shadow(page, selector) {
   return page.locator(`a2c-playground ${selector}`);
-}
-
-// Everything but fps, the trainer's wall-clock rate.
-function exact({ fps, ...rest }) {
-  return rest;
 }
 
 // The element's own run of `settings` from a fresh start, one update at a time to `updates`.

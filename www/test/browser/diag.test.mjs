@@ -6,8 +6,8 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
-import { openPage, stateOf, until, launch, afterFrames } from './browser.mjs';
-import { siteAndBrowser } from './site.mjs';
+import { openPage, until, launch, afterFrames } from './browser.mjs';
+import { siteAndBrowser, stepN } from './site.mjs';
 
 const TIMEOUT = { timeout: 120_000 };
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
@@ -28,12 +28,6 @@ async function runPreset(page, preset) {
   await until(page, (s) => s.changed.length > 0 || s.formErrors.preset, 5_000, `expected preset ${preset} in the form`);
   await page.locator('a2c-playground button[data-ref="reset"]').click();
   return until(page, (s) => s.metrics.updates === 0 && s.changed.length === 0, 10_000, `expected a fresh ${preset} run`);
-}
-
-async function stepN(page, n) {
-  const start = (await stateOf(page)).metrics.updates;
-  await page.evaluate((k) => { for (let i = 0; i < k; i++) document.querySelector('a2c-playground').step(); }, n);
-  return until(page, (s) => s.metrics.updates === start + n, 20_000, `expected ${n} more updates`);
 }
 
 test('the gradient-norm chart draws max_grad_norm where it clips, and the clipped fraction', TIMEOUT, async () => {

@@ -7,6 +7,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { serve } from './serve.mjs';
 import { launch, openPage, stateOf, until } from './browser.mjs';
+import { exact } from './site.mjs';
 
 const TIMEOUT = { timeout: 90_000 };
 const STRICT_CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self'";
@@ -81,12 +82,6 @@ async function stepN(page, n, selector = 'a2c-playground') {
   const start = (await stateOf(page, selector)).metrics.updates;
   await page.evaluate(([sel, k]) => { for (let i = 0; i < k; i++) document.querySelector(sel).step(); }, [selector, n]);
   return until(page, (s) => s.metrics.updates === start + n, 20_000, `expected ${n} more updates`, selector);
-}
-
-// Metrics that must match bit for bit between two runs (fps is wall-clock).
-function exact(metrics) {
-  const { fps, ...rest } = metrics;
-  return rest;
 }
 
 test('the lesson page: three figures train independently, and nothing leaves the origin', TIMEOUT, async () => {

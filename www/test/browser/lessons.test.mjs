@@ -5,7 +5,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { openPage, stateOf, until } from './browser.mjs';
-import { siteAndBrowser } from './site.mjs';
+import { siteAndBrowser, stepN } from './site.mjs';
 
 const TIMEOUT = { timeout: 90_000 };
 
@@ -26,12 +26,6 @@ async function runPreset(page, preset) {
   await until(page, (s) => s.changed.length > 0 || s.formErrors.preset, 5_000, `expected preset ${preset} in the form`);
   await button(page, 'reset').click();
   return until(page, (s) => s.metrics.updates === 0 && s.changed.length === 0, 10_000, `expected a fresh ${preset} run`);
-}
-
-async function stepN(page, n) {
-  const start = (await stateOf(page)).metrics.updates;
-  await page.evaluate((k) => { for (let i = 0; i < k; i++) document.querySelector('a2c-playground').step(); }, n);
-  return until(page, (s) => s.metrics.updates === start + n, 20_000, `expected ${n} more updates`);
 }
 
 test('diagnostics: explained variance, grad_cosine, per-layer gradient norms and the entropy schedule', TIMEOUT, async () => {

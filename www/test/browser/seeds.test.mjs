@@ -7,7 +7,7 @@ import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { launch, openPage, stateOf, until } from './browser.mjs';
-import { siteAndBrowser, collectErrors } from './site.mjs';
+import { siteAndBrowser, collectErrors, exact } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 60_000 };
@@ -20,11 +20,6 @@ async function open(url, context = site.browser.context) {
   const opened = await openPage(context, url, { init: collectErrors });
   await opened.page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.metrics, null, { timeout: 20_000 });
   return opened;
-}
-
-// Everything but fps, the trainer's wall-clock rate.
-function exact({ fps, ...rest }) {
-  return rest;
 }
 
 test('seeds="3" trains three seeds, draws their bands and summary, each the same run as the element trains alone', TIMEOUT, async () => {

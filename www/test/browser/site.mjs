@@ -3,7 +3,7 @@
 
 import { before, after } from 'node:test';
 import { serve } from './serve.mjs';
-import { launch } from './browser.mjs';
+import { launch, stateOf, until } from './browser.mjs';
 
 // Returns {server, browser}, both set by the time the file's tests run.
 // launchOptions: as launch() takes them (the window size).
@@ -24,4 +24,18 @@ export function siteAndBrowser(launchOptions) {
 export function collectErrors() {
   window.a2cErrors = [];
   document.addEventListener('a2c-error', (e) => window.a2cErrors.push(e.detail));
+}
+
+// n more updates of the page's element, one step() at a time; resolves to the
+// state after the last.
+export async function stepN(page, n) {
+  const start = (await stateOf(page)).metrics.updates;
+  await page.evaluate((k) => { for (let i = 0; i < k; i++) document.querySelector('a2c-playground').step(); }, n);
+  return until(page, (s) => s.metrics.updates === start + n, 20_000, `expected ${n} more updates`);
+}
+
+// Metrics that must match bit for bit between two runs: all but fps, the
+// trainer's wall-clock rate.
+export function exact({ fps, ...rest }) {
+  return rest;
 }
