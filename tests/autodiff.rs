@@ -304,3 +304,27 @@ fn the_tape_reuses_its_buffers_and_recomputes() {
         assert_eq!(params.grad(id)[0], x);
     }
 }
+
+#[test]
+fn a_negligible_gradient_stops_at_a_dense_layer() {
+    use kernels::Activation;
+    // d(k·Σ (w·x + b))/dw = k·Σ_columns xᵀ, db = k per column: exact in f32 for these k.
+    let (w, x, b) = (m(1, 2, &[0.5, -0.25]), m(2, 2, &[1.0, 2.0, 3.0, 4.0]), m(1, 1, &[0.0]));
+    let grads = |k: f32| {
+        exact(&[w.clone(), x.clone(), b.clone()], |g, v| {
+            let y = g.dense(v[0], v[1], v[2], Activation::Identity);
+            let s = g.sum(y);
+            g.scale(s, k)
+        })
+        .1
+    };
+    let at = 2.0f32.powi(-64);
+    let kept = grads(at);
+    assert_eq!(kept[0].as_slice(), &[4.0 * at, 6.0 * at]);
+    assert_eq!(kept[2].as_slice(), &[2.0 * at]);
+    // Below 2^-64 the products would head for subnormals: the layer passes nothing on.
+    let dropped = grads(at / 2.0);
+    for grad in &dropped {
+        assert!(grad.as_slice().iter().all(|&d| d == 0.0), "{:?}", grad.as_slice());
+    }
+}

@@ -339,9 +339,31 @@ fn activation_grad_generic<V: Lanes>(activation: Activation, g: &[f32], y: &[f32
     dz.clear();
     let pairs = g.iter().zip(y);
     match activation {
-        Activation::Identity => dz.extend_from_slice(g),
-        Activation::Relu => dz.extend(pairs.map(|(&gi, &yi)| if yi > 0.0 { gi } else { 0.0 })),
-        Activation::Tanh => dz.extend(pairs.map(|(&gi, &yi)| gi * (1.0 - yi * yi))),
+        Activation::Identity => dz.extend(g.iter().map(|&gi| negligible_to_zero(gi))),
+        Activation::Relu => dz.extend(pairs.map(|(&gi, &yi)| if yi > 0.0 { negligible_to_zero(gi) } else { 0.0 })),
+        Activation::Tanh => dz.extend(pairs.map(|(&gi, &yi)| negligible_to_zero(gi * (1.0 - yi * yi)))),
+    }
+}
+
+/// Below this magnitude a layer's pre-activation gradient counts as zero.
+///
+/// When the policy is nearly certain, the gradients of its logits fall
+/// towards 1e-35 and, scaled by the weights layer after layer, become
+/// subnormal inside the products of the backward pass; x86 and wasm engines
+/// compute every operation on a subnormal in microcode, and long runs slowed
+/// to a third of their speed. A gradient this small changes nothing: added to
+/// any contribution above 2^-40 it is lost in f32 rounding, and alone it gives
+/// an optimiser step below 1e-10 of the learning rate (Adam's and RMSprop's
+/// `eps` dominate its denominator). Zeroing it by an explicit comparison, not
+/// by the CPU's flush-to-zero mode, keeps every target's bits the same.
+const NEGLIGIBLE_GRAD: f32 = f32::from_bits(63 << 23); // 2^-64
+
+#[inline(always)]
+fn negligible_to_zero(x: f32) -> f32 {
+    if x.abs() < NEGLIGIBLE_GRAD {
+        0.0
+    } else {
+        x
     }
 }
 
