@@ -13,6 +13,20 @@ const SOLVED = 475;
 // and the chart's text says so instead.
 export const CLIP_LINE_REACH = 10;
 
+// A log axis's range: whole decades around the data, within [LOG_FLOOR,
+// 1/LOG_FLOOR]. From a minimum below about 1e-22 the chart library's log
+// splits never reach the next decade (measured: 1e-22 draws in 50 ms, 1e-23
+// loops for 9 s and holds a gigabyte), and pg_variance of a nearly certain
+// policy goes far below that. Smaller values are drawn on the axis's bottom
+// edge; the legend shows them as they are.
+export const LOG_FLOOR = 1e-15;
+export function logRange(u, min, max) {
+  const decade = (v, round) => 10 ** round(Math.log10(Math.min(Math.max(v, LOG_FLOOR), 1 / LOG_FLOOR)));
+  const hi = max > 0 ? decade(max, Math.ceil) : 1;
+  const lo = min > 0 ? decade(min, Math.floor) : LOG_FLOOR;
+  return [Math.min(lo, hi / 10), hi];
+}
+
 // The max_grad_norm line, for a config (null before the first run) and the
 // largest gradient norm plotted; none when it is out of reach.
 export function clipRefs(config, maxPlotted) {
@@ -81,7 +95,7 @@ export const CHARTS = [
   // Measured every diagnostics_every updates; it falls by orders of
   // magnitude as a critic takes over from the raw returns, hence the log axis.
   {
-    id: 'pg_variance', source: 'metrics', yLabel: 'pg_variance', log: true,
+    id: 'pg_variance', source: 'metrics', yLabel: 'pg_variance', log: true, range: logRange,
     series: [{ col: 'pg_variance', label: 'pg_variance', color: 'accent', spanGaps: true }],
   },
   // The coupling lesson's own diagnostic beside the reward it explains: the
