@@ -138,6 +138,7 @@ bench:
 	wasm-pack build --release --target nodejs --out-dir target/pkg-node
 	cargo run --release --bin bench -- --out bench/results.md $(BENCH_ARGS)
 	cargo run --release --bin failure_modes
+	scripts/critic_too_fast_search.sh
 	cargo run --release --bin scatter_ev
 	cargo run --release --bin reinforce -- --out bench/reinforce.md
 

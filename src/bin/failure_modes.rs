@@ -28,6 +28,8 @@ const PAGE_SEED: u64 = 42;
 const STILL_FAILED_BELOW: f64 = 200.0;
 /// The solve test's deadline: the remedies must solve by this many env steps.
 const SOLVE_BY: u64 = 200_000;
+/// A critic too fast for its actor shows by this many env steps.
+const FAST_CRITIC_BY: u64 = 50_000;
 
 /// What one update leaves for the criteria.
 struct Point {
@@ -61,6 +63,17 @@ impl Trace {
     fn still_failed(&self) -> bool {
         self.final_mean().is_some_and(|m| m < STILL_FAILED_BELOW)
     }
+
+    /// The points of the updates that end after `from` and at most at `to` env steps.
+    fn between(&self, from: u64, to: u64) -> impl Iterator<Item = &Point> {
+        self.points.iter().filter(move |p| p.step > from && p.step <= to)
+    }
+
+    /// The mean explained variance of the updates that end after `from` and at most at `to`.
+    fn mean_explained_variance(&self, from: u64, to: u64) -> Option<f64> {
+        let window: Vec<f64> = self.between(from, to).filter_map(|p| p.explained_variance).collect();
+        (!window.is_empty()).then(|| window.iter().sum::<f64>() / window.len() as f64)
+    }
 }
 
 /// Which lesson a preset teaches, and whether it is the broken or the fixed side.
@@ -68,6 +81,7 @@ impl Trace {
 enum Lesson {
     EntropyCollapse,
     CriticTooSlow,
+    CriticTooFast,
     Coupling,
     /// `online` and any other preset: no criterion, only how it learns.
     None,
@@ -86,6 +100,7 @@ impl Criterion {
         let lesson = match lesson.map_or(preset, |l| l.failure_preset) {
             "entropy-collapse" => Lesson::EntropyCollapse,
             "critic-too-slow" => Lesson::CriticTooSlow,
+            "critic-too-fast" => Lesson::CriticTooFast,
             "coupling-instability" => Lesson::Coupling,
             _ => Lesson::None,
         };
@@ -98,6 +113,8 @@ impl Criterion {
             (Lesson::EntropyCollapse, false) => SOLVE_BY,
             (Lesson::EntropyCollapse, true) => 300_000,
             (Lesson::CriticTooSlow | Lesson::None, _) => SOLVE_BY,
+            (Lesson::CriticTooFast, false) => FAST_CRITIC_BY,
+            (Lesson::CriticTooFast, true) => SOLVE_BY,
             (Lesson::Coupling, _) => 300_000,
         }
     }
@@ -110,6 +127,7 @@ impl Criterion {
                 t.solved_at().is_some() && t.points.iter().any(|p| p.mean_reward.is_some_and(|m| m > 400.0))
             }
             (Lesson::CriticTooSlow, true) => step >= 50_000 && t.solved_at().is_some(),
+            (Lesson::CriticTooFast, true) => t.solved_at().is_some(),
             _ => false,
         }
     }
@@ -126,6 +144,10 @@ impl Criterion {
                 "explained variance averaged over 40,000–50,000 steps < 0.2, and the 100-episode mean < 200 at 200,000 steps"
             }
             (Lesson::CriticTooSlow, true) => "explained variance averaged over 40,000–50,000 steps > 0.5, and solved by 200,000 steps",
+            (Lesson::CriticTooFast, false) => {
+                "explained variance averaged over 20,000–50,000 steps ≥ 0.5 while the entropy stays ≥ 0.6, and the 100-episode mean < 100 at 50,000 steps"
+            }
+            (Lesson::CriticTooFast, true) => "solved (20-episode mean ≥ 475) by 200,000 steps",
             (Lesson::Coupling, false) => "within 300,000 steps the 20-episode mean falls from ≥ 400 to ≤ 150 at least once",
             (Lesson::Coupling, true) => "no such fall within 300,000 steps",
             (Lesson::None, _) => "none (how it learns in 200,000 steps)",
@@ -138,6 +160,8 @@ impl Criterion {
             (Lesson::EntropyCollapse, true) => &["100-ep mean > 400 at", "min entropy before", "solved at"],
             (Lesson::CriticTooSlow, false) => &["mean explained variance 40k–50k", "100-ep mean at 200k"],
             (Lesson::CriticTooSlow, true) => &["mean explained variance 40k–50k", "solved at"],
+            (Lesson::CriticTooFast, false) => &["mean explained variance 20k–50k", "min entropy to 50k", "100-ep mean at 50k"],
+            (Lesson::CriticTooFast, true) => &["solved at"],
             (Lesson::Coupling, _) => &["highest 20-ep mean", "fall ≥ 400 → ≤ 150 at", "solved at"],
             (Lesson::None, _) => &["solved at", "100-ep mean at end"],
         }
@@ -169,13 +193,7 @@ impl Criterion {
                 (cells, Some(met))
             }
             (Lesson::CriticTooSlow, fixed) => {
-                let window: Vec<f64> = t
-                    .points
-                    .iter()
-                    .filter(|p| p.step > 40_000 && p.step <= 50_000)
-                    .filter_map(|p| p.explained_variance)
-                    .collect();
-                let mean = (!window.is_empty()).then(|| window.iter().sum::<f64>() / window.len() as f64);
+                let mean = t.mean_explained_variance(40_000, 50_000);
                 let met = match mean {
                     None => false,
                     Some(ev) if fixed => ev > 0.5 && t.solved_in_time(),
@@ -184,6 +202,13 @@ impl Criterion {
                 let last = if fixed { steps_text(solved) } else { number(t.final_mean()) };
                 (vec![number(mean), last], Some(met))
             }
+            (Lesson::CriticTooFast, false) => {
+                let mean = t.mean_explained_variance(20_000, FAST_CRITIC_BY);
+                let min_entropy = t.between(0, FAST_CRITIC_BY).map(|p| p.entropy).fold(f32::INFINITY, f32::min);
+                let met = mean.is_some_and(|ev| ev >= 0.5) && min_entropy >= 0.6 && t.final_mean().is_some_and(|m| m < 100.0);
+                (vec![number(mean), format!("{min_entropy:.3}"), number(t.final_mean())], Some(met))
+            }
+            (Lesson::CriticTooFast, true) => (vec![steps_text(solved)], Some(t.solved_in_time())),
             (Lesson::Coupling, fixed) => {
                 let means = t.episodes.window_means();
                 let highest = means.iter().map(|&(_, m)| m).reduce(f64::max);

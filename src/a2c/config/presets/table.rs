@@ -47,6 +47,8 @@ pub(super) const PRESETS: &[Preset] = &[
     ENTROPY_COLLAPSE_FIXED,
     CRITIC_TOO_SLOW,
     CRITIC_TOO_SLOW_FIXED,
+    CRITIC_TOO_FAST,
+    CRITIC_TOO_FAST_FIXED,
     COUPLING_INSTABILITY,
     COUPLING_INSTABILITY_FIXED,
     ENTROPY_COLLAPSE_BONUS,
@@ -249,6 +251,55 @@ const CRITIC_TOO_SLOW_FIXED: Preset = preset(
         critic_updates: 5,
         network: network(Architecture::Separate, 64, Activation::Tanh),
         ..Config::default()
+    },
+);
+
+const CRITIC_TOO_FAST_LESSON: Lesson = Lesson {
+    symptom: "The explained variance climbs to about 0.8 and the value loss stays low, yet the actor stays random: \
+        the entropy stays above 0.65, close to the ln 2 ≈ 0.69 of a coin toss, and the 100-episode mean near 30 at \
+        50,000 steps, by which \"Fast\", the same agent with the critic's loss weighted as usual, has reached the \
+        500-step limit.",
+    cause: "One optimiser step moves both networks on the whole loss L_π + c1·L_V, and its gradient is clipped to a \
+        norm of 0.25 as one vector. With c1 at 10,000 the critic's part of that gradient is about a hundred thousand \
+        times the actor's (a norm of 10^5 to 3.5·10^5 against about 1), so clipping scales every gradient by about \
+        10^-6. RMSprop divides the critic's gradient by its own running size, so the critic still steps at its full \
+        learning rate; what is left of the actor's gradient is far below RMSprop's ε of 1e-5, which then fills its \
+        denominator, and the actor's weights hardly move. Each update goes almost wholly to the critic: it learns the \
+        value of the random policy well, and the policy it judges never changes. No setting of the actor's is touched; \
+        the critic's share of the step starves it.",
+    remedy: "The tutorial's second strategy: five steps on c1·L_V, then one on L_π (critic_updates 5). Each step clips \
+        its own gradient, so the actor's is no longer scaled down by the critic's; c1 stays at 10,000, which under RMSprop \
+        leaves the critic's own steps as they were.",
+    remedy_shows: "The actor learns at once: the entropy falls as the reward climbs, and it reaches the 500-step limit \
+        after about 20,000 to 36,000 steps, sooner than \"Fast\" itself (40,000 to 56,000), the critic's five steps per \
+        update giving the actor a better baseline.",
+    failure_preset: "critic-too-fast",
+    remedy_preset: "critic-too-fast-fixed",
+};
+
+/// Only the critic's side differs from `fast`: the weight of its loss here,
+/// and its steps in the remedy.
+const CRITIC_TOO_FAST: Preset = preset(
+    "critic-too-fast",
+    "Critic too fast",
+    "The critic's loss weighted 10,000 times in the one clipped step it shares with the actor: watch the explained \
+     variance rise while the entropy stays near 0.69 and the reward low.",
+    Some(&CRITIC_TOO_FAST_LESSON),
+    || Config {
+        value_coef: 10_000.0,
+        ..FAST.config()
+    },
+);
+
+const CRITIC_TOO_FAST_FIXED: Preset = preset(
+    "critic-too-fast-fixed",
+    "Critic too fast, remedied",
+    "The same weight, with the critic's five steps taken apart from the actor's one: the actor's step is clipped on \
+     its own, and it learns.",
+    Some(&CRITIC_TOO_FAST_LESSON),
+    || Config {
+        critic_updates: 5,
+        ..CRITIC_TOO_FAST.config()
     },
 );
 
