@@ -40,10 +40,10 @@ entropy falls below 0.6 within the first 50,000 steps in every such row.
 Advantages are not normalised in `fast`, but RMSprop divides each gradient
 by its running size, so a critic that leaves small advantages does not slow
 the actor either. A critic fast enough to be unstable (0.01 with several
-steps, 0.03 and up) mostly no longer explains the returns at all. There is no key for the critic's
-width alone (`hidden_dim` sizes both networks), and `gae_lambda` and
-`n_steps` shape the actor's advantages as much as the critic's targets, so
-they are not the critic's side.
+steps, 0.03 and up) mostly no longer explains the returns at all. There is
+no key for the critic's width alone (`hidden_dim` sizes both networks), and
+`gae_lambda` and `n_steps` shape the actor's advantages as much as the
+critic's targets, so they are not the critic's side.
 
 What does it: with `critic_updates` 1 both networks take one step on
 L_π + c1·L_V whose gradient is clipped to a norm of 0.25 as one vector.
@@ -53,6 +53,12 @@ down with it, falls below RMSprop's ε (1e-5) and its steps vanish. From
 c1 4,096 the actor stays random; at c1 10,000 with the critic at 3e-4 the
 critic itself learns too slowly to explain the returns, which shows that the
 critic's steps, not c1 alone, make the symptom.
+
+c1 weighs only the critic's loss, and neither the actor's settings (`lr`,
+`actor_lr`) nor the clipping norm differ from `fast`; but it acts through the
+step the two networks share, so the actor is starved rather than outpaced:
+the critic's own steps are no larger than in `fast`, but it takes all of
+each update.
 
 | overrides of `critic-too-fast` | seed 0 | seed 1 | seed 42 | seeds met |
 |---|---|---|---|---:|
