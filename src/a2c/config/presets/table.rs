@@ -255,14 +255,14 @@ const CRITIC_TOO_SLOW_FIXED: Preset = preset(
 );
 
 const CRITIC_TOO_FAST_LESSON: Lesson = Lesson {
-    symptom: "The explained variance climbs to about 0.8 and the value loss stays low, yet the actor stays random: \
-        the entropy stays above 0.65, close to the ln 2 ≈ 0.69 of a coin toss, and the 100-episode mean near 30 at \
-        50,000 steps, by which \"Fast\", the same agent with the critic's loss weighted as usual, has reached the \
-        500-step limit.",
+    symptom: "The explained variance climbs to about 0.8, so the value loss is about a fifth of the returns' \
+        variance: the critic predicts the returns of the policy it sees. Yet the actor stays random: the entropy stays \
+        above 0.65, close to the ln 2 ≈ 0.69 of a coin toss, and the 100-episode mean is near 30 at 50,000 steps, by \
+        which \"Fast\", the same agent with the critic's loss weighted as usual, has reached the 500-step limit.",
     cause: "One optimiser step moves both networks on the whole loss L_π + c1·L_V, and its gradient is clipped to a \
         norm of 0.25 as one vector. With c1 at 10,000 the critic's part of that gradient is about a hundred thousand \
-        times the actor's (a norm of 10^5 to 3.5·10^5 against about 1), so clipping scales every gradient by about \
-        10^-6. RMSprop divides the critic's gradient by its own running size, so the critic still steps at its full \
+        times the actor's (a norm of 10⁵ to 3.5·10⁵ against about 1), so clipping scales every gradient by about \
+        10⁻⁶. RMSprop divides the critic's gradient by its own running size, so the critic still steps at its full \
         learning rate; what is left of the actor's gradient is far below RMSprop's ε of 1e-5, which then fills its \
         denominator, and the actor's weights hardly move. Each update goes almost wholly to the critic: it learns the \
         value of the random policy well, and the policy it judges never changes. No setting of the actor's is touched; \
