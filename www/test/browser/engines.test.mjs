@@ -14,6 +14,7 @@ import { readFileSync } from 'node:fs';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { serve, DIST } from './serve.mjs';
 import { launch, waitFor, enginesToRun } from './engines/index.mjs';
+import { exact } from './site.mjs';
 import { metricsObject } from '../../src/lib/metrics.js';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
@@ -33,11 +34,6 @@ function reference(config) {
   const metrics = metricsObject(trainer.metricNames(), trainer.metricsArray());
   trainer.free();
   return exact(metrics);
-}
-
-// Everything but fps, the trainer's wall-clock rate.
-function exact({ fps, ...rest }) {
-  return rest;
 }
 
 // --- in the page ---------------------------------------------------------------
