@@ -304,3 +304,55 @@ fn the_tape_reuses_its_buffers_and_recomputes() {
         assert_eq!(params.grad(id)[0], x);
     }
 }
+
+#[test]
+fn given_dense_outputs_record_the_same_values_and_gradients() {
+    use a2c_playground::autodiff::Activation;
+    let mut rng = Rng::new(5, 0);
+    let mut params = Params::new();
+    let mut layer = |name: &str, rows, cols| {
+        let w = params.add(&format!("{name}.weight"), random(&mut rng, rows, cols));
+        (w, params.add(&format!("{name}.bias"), random(&mut rng, rows, 1)))
+    };
+    let layers = [layer("0", 6, 4), layer("1", 2, 6)];
+    let x = random(&mut rng, 4, 5);
+    // The net on columns `cols` of x, its loss Σ out², with the dense outputs given or not.
+    let run = |tape: &mut Tape, params: &Params, cols: std::ops::Range<usize>, given: &[Matrix]| {
+        let mut g = tape.graph_with_dense_outputs(params, given);
+        let mut h = g.input(4, cols.len(), &x.as_slice()[cols.start * 4..cols.end * 4]);
+        for (i, &(w, b)) in layers.iter().enumerate() {
+            let (w, b) = (g.param(w), g.param(b));
+            h = g.dense(w, h, b, if i == 0 { Activation::Tanh } else { Activation::Identity });
+        }
+        let sq = g.square(h);
+        g.sum(sq)
+    };
+    let mut tape = Tape::new();
+    // Two batches' outputs side by side are the whole batch's.
+    let halves: Vec<Vec<Matrix>> = [0..2, 2..5]
+        .into_iter()
+        .map(|cols| {
+            run(&mut tape, &params, cols, &[]);
+            tape.dense_values().cloned().collect()
+        })
+        .collect();
+    let given: Vec<Matrix> = (0..2)
+        .map(|j| {
+            let (a, b) = (&halves[0][j], &halves[1][j]);
+            Matrix::from_iterator(a.nrows(), 5, a.iter().chain(b.iter()).copied())
+        })
+        .collect();
+    let mut results = Vec::new();
+    for given in [&[][..], &given] {
+        params.zero_grad();
+        let loss = run(&mut tape, &params, 0..5, given);
+        let value = tape.value(&params, loss).clone();
+        tape.backward(&mut params, loss);
+        results.push((value, params.ids().map(|id| params.grad(id).clone()).collect::<Vec<_>>()));
+    }
+    assert_eq!(results[0], results[1]);
+    // The given outputs are used, not recomputed: a zero output gives a zero loss.
+    let zero_output = [given[0].clone(), Matrix::zeros(2, 5)];
+    let loss = run(&mut tape, &params, 0..5, &zero_output);
+    assert_eq!(tape.value(&params, loss)[0], 0.0);
+}

@@ -1,7 +1,7 @@
 //! Collecting one rollout of `n_steps × n_envs` transitions, and keeping what
 //! the page shows of it (env 0's states, finished episodes' values and rewards).
 use super::gae::{compute_gae, Estimates, Rollout};
-use crate::autodiff::Tape;
+use crate::autodiff::{Matrix, Tape};
 use crate::categorical;
 use crate::env::VecEnv;
 use crate::error::{Error, Result};
@@ -35,6 +35,11 @@ pub struct RolloutBuffer {
     /// each env's episode length: the buffers hold env 0's episode, then env
     /// 1's, and so on, each step after step.
     pub episode_lengths: Vec<usize>,
+    /// The acting network's dense outputs on `obs`, one matrix per dense node
+    /// (its width × the samples), which are the update's forward pass as long
+    /// as the parameters have not moved. Empty when the rollout did not
+    /// compute them in the batch's order (whole episodes).
+    pub forward: Vec<Matrix>,
 }
 
 impl RolloutBuffer {
@@ -55,7 +60,28 @@ impl RolloutBuffer {
             advantages: vec![0.0; n],
             returns: vec![0.0; n],
             episode_lengths: Vec::new(),
+            forward: Vec::new(),
         }
+    }
+
+    /// Step `t`'s dense outputs, `n_envs` columns each, become columns
+    /// `t·n_envs..` of [`RolloutBuffer::forward`].
+    fn store_forward<'a>(&mut self, t: usize, outputs: impl Iterator<Item = &'a Matrix>) {
+        let samples = self.n_steps * self.n_envs;
+        let mut count = 0;
+        for (j, step) in outputs.enumerate() {
+            if self.forward.len() == j {
+                self.forward.push(Matrix::zeros(0, 0));
+            }
+            let all = &mut self.forward[j];
+            if all.shape() != (step.nrows(), samples) {
+                *all = Matrix::zeros(step.nrows(), samples);
+            }
+            let len = step.len();
+            all.as_mut_slice()[t * len..(t + 1) * len].copy_from_slice(step.as_slice());
+            count = j + 1;
+        }
+        self.forward.truncate(count);
     }
 
     /// Every column at `n` samples.
@@ -297,6 +323,7 @@ impl Collector {
                 }
                 self.observers.trace_step(t, state0, logp, buf.values[t * n]);
             }
+            buf.store_forward(t, self.tape.dense_values());
             self.envs.step(&self.actions)?;
             let mut any_truncated = false;
             for e in 0..n {
@@ -368,6 +395,8 @@ impl Collector {
         // Env e's step t is staged at e·MAX + t, then the episodes are closed up.
         let max = MAX_EPISODE_STEPS as usize;
         buf.resize(max * n);
+        // Staged out of the batch's order: the update does its own forward pass.
+        buf.forward.clear();
         self.observers.env0_trace.resize(max * TRACE_WIDTH, 0.0);
         let mut active = vec![true; n];
         let mut lengths = vec![0; n];

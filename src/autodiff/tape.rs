@@ -87,6 +87,9 @@ pub struct Tape {
 pub struct Graph<'a> {
     tape: &'a mut Tape,
     params: &'a Params,
+    /// Outputs of the dense nodes still to be recorded, known already (see
+    /// [`Tape::graph_with_dense_outputs`]).
+    dense_outputs: std::slice::Iter<'a, Matrix>,
 }
 
 /// The values of the recorded nodes, a parameter's read from [`Params`].
@@ -140,10 +143,27 @@ impl Tape {
 
     /// Starts a new recording, forgetting the previous one but not its buffers.
     pub fn graph<'a>(&'a mut self, params: &'a Params) -> Graph<'a> {
+        self.graph_with_dense_outputs(params, &[])
+    }
+
+    /// Starts a new recording in which the first dense nodes take their
+    /// values from `outputs`, one matrix per node in recording order, instead
+    /// of computing them; later ones are computed. Each must be what
+    /// [`Graph::dense`] would compute there, with these parameters: then the
+    /// recording, and its backward pass, are the same as without them, and the
+    /// forward products are not done twice. (A product's columns do not
+    /// depend on each other, so the outputs of several smaller batches, put
+    /// side by side, are the bits of the whole batch's.)
+    pub fn graph_with_dense_outputs<'a>(&'a mut self, params: &'a Params, outputs: &'a [Matrix]) -> Graph<'a> {
         self.ops.clear();
         self.needs_grad.clear();
         self.indices.clear();
-        Graph { tape: self, params }
+        Graph { tape: self, params, dense_outputs: outputs.iter() }
+    }
+
+    /// The values of the recording's dense nodes, in recording order.
+    pub fn dense_values(&self) -> impl Iterator<Item = &Matrix> {
+        self.ops.iter().zip(&self.values).filter(|(op, _)| matches!(op, Op::Dense { .. })).map(|(_, v)| v)
     }
 
     /// The value of a recorded node (parameters are read from `params`).
@@ -404,7 +424,12 @@ impl Graph<'_> {
         let ((m, k), (k2, n)) = (self.shape(w), self.shape(x));
         assert_eq!(k, k2, "dense layer of {m}×{k} weights on a {k2}×{n} input");
         assert_eq!(self.shape(b), (m, 1), "bias must be a {m}×1 column");
-        self.record(Op::Dense { w, x, b, activation }, m, n, |out, values| {
+        let op = Op::Dense { w, x, b, activation };
+        if let Some(given) = self.dense_outputs.next() {
+            assert_eq!(given.shape(), (m, n), "a given dense output must be {m}×{n}");
+            return self.record(op, m, n, |out, _| out.copy_from_slice(given.as_slice()));
+        }
+        self.record(op, m, n, |out, values| {
             kernels::dense(values.of(w), m, k, values.of(x), n, values.of(b), activation, out)
         })
     }

@@ -7,7 +7,7 @@ use crate::a2c::config::{AdvantageKind, Config};
 use crate::a2c::gae::normalize_advantages;
 use crate::a2c::loss;
 use crate::a2c::rollout::RolloutBuffer;
-use crate::autodiff::{Params, Tape, Var};
+use crate::autodiff::{Matrix, Params, Tape, Var};
 use crate::error::{Error, Result};
 use crate::nn::{ActorCritic, Role, N_ACTIONS, OBS_DIM};
 use crate::optim::{clip_coef, clip_grad_norm};
@@ -82,10 +82,12 @@ impl Part {
     }
 }
 
-/// Records the loss of `batch` for `net` on `tape`.
-fn record_loss(tape: &mut Tape, net: &ActorCritic, batch: &Batch, advantages: &[f32], c1: f32, c2: f32) -> Recorded {
+/// Records the loss of `batch` for `net` on `tape`; the network's dense
+/// nodes take their values from `forward` when it holds them (see
+/// [`RolloutBuffer::forward`]).
+fn record_loss(tape: &mut Tape, net: &ActorCritic, forward: &[Matrix], batch: &Batch, advantages: &[f32], c1: f32, c2: f32) -> Recorded {
     let b = batch.actions.len();
-    let mut g = tape.graph(&net.params);
+    let mut g = tape.graph_with_dense_outputs(&net.params, forward);
     let obs = g.input(OBS_DIM, b, batch.obs);
     let (logits, values) = net.record(&mut g, obs);
     let log_probs = g.log_softmax(logits);
@@ -156,7 +158,9 @@ impl Trainer {
             .filter(|_| measure)
             .and_then(pg_parts)
             .map(|parts| pg_variance(&mut self.tape, source, batch, advantages, &parts));
-        let mut recorded = record_loss(&mut self.tape, source, batch, advantages, c1, c2);
+        // The rollout's forward pass was on these very parameters.
+        let forward = rollout.map_or(&[][..], |r| &r.forward);
+        let mut recorded = record_loss(&mut self.tape, source, forward, batch, advantages, c1, c2);
         let mut losses = recorded.losses;
         let values = self.tape.value(&source.params, recorded.values).as_slice();
         self.metrics.explained_variance = explained_variance(batch.returns, values);
@@ -184,7 +188,7 @@ impl Trainer {
             let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
             // A step after the first descends the loss at the parameters the step before left.
             if i > 0 {
-                recorded = record_loss(&mut self.tape, source, batch, advantages, c1, c2);
+                recorded = record_loss(&mut self.tape, source, &[], batch, advantages, c1, c2);
             }
             if part == Part::Value {
                 self.record.value_step_losses.push(recorded.losses.value_loss);
