@@ -24,10 +24,37 @@ pub fn ln_f32(x: f32) -> f32 {
 /// the loops over it vectorise (it is always inlined: wasm builds otherwise
 /// call it per element); it is within 4 ulp of the true tanh (tests/math.rs).
 ///
-/// |x| < 0.55: the odd Taylor series to x¹⁹ (the next term is < 3e-9·|x|).
+/// |x| < [`TANH_SERIES_BELOW`]: the odd Taylor series to x¹⁹ (the next term is < 3e-9·|x|).
 /// Otherwise 1 − 2/(e^{2|x|} + 1), with |x| capped at 10, where tanh rounds to 1.
 #[inline(always)]
 pub fn tanh_f32(x: f32) -> f32 {
+    let a = x.abs();
+    let (series, rational) = (tanh_series(a), tanh_rational(a));
+    let t = if a < TANH_SERIES_BELOW { series } else { rational };
+    // NaN stays NaN, so a diverging network is still caught.
+    if x.is_nan() { x } else { t.copysign(x) }
+}
+
+/// Where [`tanh_f32`] changes from its series to its rational form.
+pub const TANH_SERIES_BELOW: f32 = 0.55;
+
+/// [`tanh_f32`] for |x| < [`TANH_SERIES_BELOW`] only, with its bits: its
+/// series alone. A vector of such inputs needs nothing else.
+#[inline(always)]
+pub fn tanh_small_f32(x: f32) -> f32 {
+    tanh_series(x.abs()).copysign(x)
+}
+
+/// [`tanh_f32`] for |x| ≥ [`TANH_SERIES_BELOW`] only (so not NaN), with its
+/// bits: its rational form alone.
+#[inline(always)]
+pub fn tanh_large_f32(x: f32) -> f32 {
+    tanh_rational(x.abs()).copysign(x)
+}
+
+/// tanh(a) for 0 ≤ a < [`TANH_SERIES_BELOW`].
+#[inline(always)]
+fn tanh_series(a: f32) -> f32 {
     const SERIES: [f32; 9] = [
         -1.0 / 3.0,
         2.0 / 15.0,
@@ -39,18 +66,19 @@ pub fn tanh_f32(x: f32) -> f32 {
         6_404_582.0 / 10_854_718_875.0,
         -443_861_162.0 / 1_856_156_927_625.0,
     ];
-    let a = x.abs();
-    let a = if a > 10.0 { 10.0 } else { a };
     let a2 = a * a;
     let mut poly = 0.0f32;
     for c in SERIES.iter().rev() {
         poly = a2 * (c + poly);
     }
-    let series = a + a * poly;
-    let rational = 1.0 - 2.0 / (exp_small_f32(2.0 * a) + 1.0);
-    let t = if a < 0.55 { series } else { rational };
-    // NaN stays NaN, so a diverging network is still caught.
-    if x.is_nan() { x } else { t.copysign(x) }
+    a + a * poly
+}
+
+/// tanh(a) for a ≥ [`TANH_SERIES_BELOW`].
+#[inline(always)]
+fn tanh_rational(a: f32) -> f32 {
+    let a = if a > 10.0 { 10.0 } else { a };
+    1.0 - 2.0 / (exp_small_f32(2.0 * a) + 1.0)
 }
 
 /// e^y for 0 ≤ y ≤ 20 (tanh's range), branch-free: y = k·ln 2 + r with

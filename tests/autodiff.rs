@@ -128,6 +128,29 @@ fn kernels_match_the_textbook_loop_bit_for_bit() {
 }
 
 #[test]
+fn dense_tanh_is_tanh_f32_of_each_sum_bit_for_bit() {
+    use a2c_playground::autodiff::Activation;
+    use a2c_playground::math::tanh_f32;
+    // One column of 70 sums: runs of 16 all small, all large, mixed, one with
+    // a NaN, and a remainder of 6; from w = I, x = 0, they are the biases.
+    let sums: Vec<f32> = (0..70)
+        .map(|i| match i / 16 {
+            0 => (i as f32 - 8.0) * 0.06,
+            1 => (i as f32 - 24.0) * 1.3 + 0.3f32.copysign(i as f32 - 24.0),
+            2 => (i as f32 - 40.0) * 0.1,
+            3 if i == 50 => f32::NAN,
+            _ => (i as f32 - 60.0) * 0.2,
+        })
+        .collect();
+    let identity = Matrix::identity(70, 70);
+    let mut out = vec![0.0; 70];
+    kernels::dense(identity.as_slice(), 70, 70, &[0.0; 70], 1, &sums, Activation::Tanh, &mut out);
+    for (&got, &z) in out.iter().zip(&sums) {
+        assert_eq!(got.to_bits(), tanh_f32(z).to_bits(), "tanh({z})");
+    }
+}
+
+#[test]
 fn add_bias_gradients() {
     let mut rng = Rng::new(3, 0);
     check(&[random(&mut rng, 5, 3), random(&mut rng, 5, 1)], |g, x| g.add_bias(x[0], x[1]));

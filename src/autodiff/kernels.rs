@@ -234,7 +234,45 @@ fn dense_generic<V: Lanes>(
     match activation {
         Activation::Identity => columns.for_each(|col| add_map(col, bias, |v| v)),
         Activation::Relu => columns.for_each(|col| add_map(col, bias, relu)),
-        Activation::Tanh => columns.for_each(|col| add_map(col, bias, math::tanh_f32)),
+        Activation::Tanh => columns.for_each(|col| add_tanh(col, bias)),
+    }
+}
+
+/// `col[r] = tanh(col[r] + bias[r])`, [`math::tanh_f32`]'s bits. Its two
+/// forms are both computed for every element, so that a vector of them
+/// needs no branch; a run of [`TANH_RUN`] inputs all on one side of
+/// [`math::TANH_SERIES_BELOW`] computes only that side's, which is most runs.
+#[inline(always)]
+fn add_tanh(col: &mut [f32], bias: &[f32]) {
+    let mut runs = col.chunks_exact_mut(TANH_RUN);
+    let mut bias_runs = bias.chunks_exact(TANH_RUN);
+    for (run, b) in (&mut runs).zip(&mut bias_runs) {
+        let mut z = [0.0f32; TANH_RUN];
+        for ((z, &o), &b) in z.iter_mut().zip(&*run).zip(b) {
+            *z = o + b;
+        }
+        // NaN is neither: it takes the whole tanh_f32, which keeps it.
+        let small = z.iter().fold(true, |all, v| all & (v.abs() < math::TANH_SERIES_BELOW));
+        let large = z.iter().fold(true, |all, v| all & (v.abs() >= math::TANH_SERIES_BELOW));
+        if small {
+            map_run(run, &z, math::tanh_small_f32);
+        } else if large {
+            map_run(run, &z, math::tanh_large_f32);
+        } else {
+            map_run(run, &z, math::tanh_f32);
+        }
+    }
+    add_map(runs.into_remainder(), bias_runs.remainder(), math::tanh_f32);
+}
+
+/// Inputs per run of [`add_tanh`]: one AVX-512 vector, four of wasm's.
+const TANH_RUN: usize = 16;
+
+/// `out[i] = f(z[i])` over one run.
+#[inline(always)]
+fn map_run(out: &mut [f32], z: &[f32; TANH_RUN], f: impl Fn(f32) -> f32) {
+    for (o, &z) in out.iter_mut().zip(z) {
+        *o = f(z);
     }
 }
 
