@@ -5,7 +5,7 @@ use super::update::Batch;
 use crate::a2c::loss;
 use crate::a2c::metrics::layer_of;
 use crate::a2c::rollout::RolloutBuffer;
-use crate::autodiff::{ParamId, Params, Tape, Var};
+use crate::autodiff::{Matrix, ParamId, Params, Tape, Var};
 use crate::nn::{ActorCritic, Role, OBS_DIM};
 use crate::optim::sum_of_squares;
 
@@ -34,12 +34,19 @@ pub(super) fn grad_cosine(tape: &mut Tape, net: &mut ActorCritic, policy_part: V
         net.params.zero_grad();
         tape.backward(&mut net.params, loss);
         for &id in &shared {
-            out.extend(net.params.grad(id).as_slice().iter().map(|&g| g as f64));
+            out.extend_from_slice(net.params.grad(id).as_slice());
         }
     }
-    let dot: f64 = flat[0].iter().zip(&flat[1]).map(|(a, b)| a * b).sum();
-    let norm = |v: &[f64]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
-    let denom = norm(&flat[0]) * norm(&flat[1]);
+    // Each sum runs in order from -0.0, as `Iterator::sum` does; the three in
+    // one loop, so that their chains of dependent adds overlap.
+    let (mut dot, mut sq0, mut sq1) = (-0.0f64, -0.0f64, -0.0f64);
+    for (&a, &b) in flat[0].iter().zip(&flat[1]) {
+        let (a, b) = (a as f64, b as f64);
+        dot += a * b;
+        sq0 += a * a;
+        sq1 += b * b;
+    }
+    let denom = sq0.sqrt() * sq1.sqrt();
     (denom > 0.0).then(|| dot / denom)
 }
 
@@ -78,13 +85,23 @@ pub(super) fn pg_parts(buf: &RolloutBuffer) -> Option<Vec<Vec<usize>>> {
 /// uses them), over every parameter; then (1/(K − 1))·Σ_k ‖g_k − ḡ‖², the
 /// unbiased variance of the K estimates summed over the parameters. K backward
 /// passes on the parts, which together are one batch.
-pub(super) fn pg_variance(tape: &mut Tape, net: &mut ActorCritic, batch: &Batch, advantages: &[f32], parts: &[Vec<usize>]) -> f64 {
-    let mut grads: Vec<Vec<f64>> = Vec::with_capacity(parts.len());
+/// The network's dense outputs on the batch (see `RolloutBuffer::forward`),
+/// when given, spare the parts their forward passes: a part's are their columns.
+pub(super) fn pg_variance(
+    tape: &mut Tape,
+    net: &mut ActorCritic,
+    forward: &[Matrix],
+    batch: &Batch,
+    advantages: &[f32],
+    parts: &[Vec<usize>],
+) -> f64 {
+    let mut grads: Vec<Vec<f32>> = Vec::with_capacity(parts.len());
     for samples in parts {
         let obs: Vec<f32> = samples.iter().flat_map(|&i| batch.obs[i * OBS_DIM..(i + 1) * OBS_DIM].iter().copied()).collect();
         let actions: Vec<usize> = samples.iter().map(|&i| batch.actions[i]).collect();
         let adv: Vec<f32> = samples.iter().map(|&i| advantages[i]).collect();
-        let mut g = tape.graph(&net.params);
+        let part_forward: Vec<Matrix> = forward.iter().map(|all| all.select_columns(samples)).collect();
+        let mut g = tape.graph_with_dense_outputs(&net.params, &part_forward);
         let x = g.input(OBS_DIM, samples.len(), &obs);
         let (logits, _) = net.record(&mut g, x);
         let log_probs = g.log_softmax(logits);
@@ -94,16 +111,24 @@ pub(super) fn pg_variance(tape: &mut Tape, net: &mut ActorCritic, batch: &Batch,
         net.params.zero_grad();
         tape.backward(&mut net.params, policy_loss);
         let ids: Vec<ParamId> = net.params.ids().collect();
-        grads.push(ids.iter().flat_map(|&id| net.params.grad(id).as_slice().iter().map(|&x| x as f64)).collect());
+        grads.push(ids.iter().flat_map(|&id| net.params.grad(id).as_slice().iter().copied()).collect());
     }
     spread(&grads)
 }
 
-/// (1/(K − 1))·Σ_k ‖g_k − ḡ‖² of K ≥ 2 vectors of one length.
-fn spread(grads: &[Vec<f64>]) -> f64 {
+/// (1/(K − 1))·Σ_k ‖g_k − ḡ‖² of K ≥ 2 vectors of one length, in f64.
+fn spread(grads: &[Vec<f32>]) -> f64 {
     let k = grads.len() as f64;
-    let dim = grads[0].len();
-    let mean: Vec<f64> = (0..dim).map(|j| grads.iter().map(|g| g[j]).sum::<f64>() / k).collect();
-    let sq: f64 = grads.iter().map(|g| g.iter().zip(&mean).map(|(x, m)| (x - m) * (x - m)).sum::<f64>()).sum();
-    sq / (k - 1.0)
+    // Each sum runs in order from -0.0, as `Iterator::sum` does: ḡ_j over k,
+    // each ‖g_k − ḡ‖² over j (the K of them in one loop, so that their chains
+    // of dependent adds overlap), then their sum over k.
+    let mut sq = vec![-0.0f64; grads.len()];
+    for j in 0..grads[0].len() {
+        let mean = grads.iter().fold(-0.0f64, |s, g| s + g[j] as f64) / k;
+        for (sq, g) in sq.iter_mut().zip(grads) {
+            let d = g[j] as f64 - mean;
+            *sq += d * d;
+        }
+    }
+    sq.iter().sum::<f64>() / (k - 1.0)
 }

@@ -153,13 +153,13 @@ impl Trainer {
         let measure = (update - 1) % self.config.diagnostics_every == 0;
 
         let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
+        // The rollout's forward pass was on these very parameters.
+        let forward = rollout.map_or(&[][..], |r| &r.forward);
         // Before the loss is recorded: these passes reuse the tape.
         self.metrics.pg_variance = rollout
             .filter(|_| measure)
             .and_then(pg_parts)
-            .map(|parts| pg_variance(&mut self.tape, source, batch, advantages, &parts));
-        // The rollout's forward pass was on these very parameters.
-        let forward = rollout.map_or(&[][..], |r| &r.forward);
+            .map(|parts| pg_variance(&mut self.tape, source, forward, batch, advantages, &parts));
         let mut recorded = record_loss(&mut self.tape, source, forward, batch, advantages, c1, c2);
         let mut losses = recorded.losses;
         let values = self.tape.value(&source.params, recorded.values).as_slice();
