@@ -110,8 +110,11 @@ pub(super) fn pg_variance(
         let policy_loss = loss::policy_loss(&mut g, log_pi, adv);
         net.params.zero_grad();
         tape.backward(&mut net.params, policy_loss);
-        let ids: Vec<ParamId> = net.params.ids().collect();
-        grads.push(ids.iter().flat_map(|&id| net.params.grad(id).as_slice().iter().copied()).collect());
+        let mut flat = Vec::with_capacity(grads.first().map_or(0, Vec::len));
+        for id in net.params.ids() {
+            flat.extend_from_slice(net.params.grad(id).as_slice());
+        }
+        grads.push(flat);
     }
     spread(&grads)
 }
