@@ -293,6 +293,8 @@ fn against_jax(peer: &Result<jax::Peer, String>, config: &Config, native: Timing
 /// acting forward pass, the update's forward pass and the update's two
 /// backward products (the weight's and the input's gradient), so 8 per
 /// weight. Biases, activations, the loss, the optimiser and the env are left out.
+/// Ours takes the update's forward pass from the acting one and does 6 of the
+/// 8; counting the 8 keeps the GFLOP/s of both sides a rate of the same work.
 fn flops_per_env_step(config: &Config) -> Result<f64, String> {
     let net = ActorCritic::new(config.network.shape(), 0).map_err(|e| e.to_string())?;
     let p = &net.params;
@@ -306,7 +308,8 @@ fn scaling_section(args: &Args, peer: &Result<jax::Peer, String>) -> Result<Stri
         "\n### Scaling\n\nThe `{PEER_PRESET}` configuration with the hidden width (of both layers of both networks) \
          or the number of envs changed; steps/s of one run of ≥ {SCALING_SECONDS} s per platform (wall clock), and \
          the GFLOP/s they mean, counting the matmuls only (8 FLOP per weight per env step: acting forward pass, \
-         update forward pass, two backward products).\n\n"
+         update forward pass, two backward products; ours reuses the acting pass as the update's and does 6 of \
+         the 8, JAX all 8).\n\n"
     );
     if let Err(e) = peer {
         s += &format!("JAX: {e}; its columns are empty.\n\n");
