@@ -128,6 +128,29 @@ fn kernels_match_the_textbook_loop_bit_for_bit() {
 }
 
 #[test]
+fn dense_tanh_is_tanh_f32_of_each_sum_bit_for_bit() {
+    use a2c_playground::autodiff::Activation;
+    use a2c_playground::math::tanh_f32;
+    // One column of 70 sums: runs of 16 all small, all large, mixed, one with
+    // a NaN, and a remainder of 6; from w = I, x = 0, they are the biases.
+    let sums: Vec<f32> = (0..70)
+        .map(|i| match i / 16 {
+            0 => (i as f32 - 8.0) * 0.06,
+            1 => (i as f32 - 24.0) * 1.3 + 0.3f32.copysign(i as f32 - 24.0),
+            2 => (i as f32 - 40.0) * 0.1,
+            3 if i == 50 => f32::NAN,
+            _ => (i as f32 - 60.0) * 0.2,
+        })
+        .collect();
+    let identity = Matrix::identity(70, 70);
+    let mut out = vec![0.0; 70];
+    kernels::dense(identity.as_slice(), 70, 70, &[0.0; 70], 1, &sums, Activation::Tanh, &mut out);
+    for (&got, &z) in out.iter().zip(&sums) {
+        assert_eq!(got.to_bits(), tanh_f32(z).to_bits(), "tanh({z})");
+    }
+}
+
+#[test]
 fn add_bias_gradients() {
     let mut rng = Rng::new(3, 0);
     check(&[random(&mut rng, 5, 3), random(&mut rng, 5, 1)], |g, x| g.add_bias(x[0], x[1]));
@@ -327,4 +350,56 @@ fn a_negligible_gradient_stops_at_a_dense_layer() {
     for grad in &dropped {
         assert!(grad.as_slice().iter().all(|&d| d == 0.0), "{:?}", grad.as_slice());
     }
+}
+
+#[test]
+fn given_dense_outputs_record_the_same_values_and_gradients() {
+    use a2c_playground::autodiff::Activation;
+    let mut rng = Rng::new(5, 0);
+    let mut params = Params::new();
+    let mut layer = |name: &str, rows, cols| {
+        let w = params.add(&format!("{name}.weight"), random(&mut rng, rows, cols));
+        (w, params.add(&format!("{name}.bias"), random(&mut rng, rows, 1)))
+    };
+    let layers = [layer("0", 6, 4), layer("1", 2, 6)];
+    let x = random(&mut rng, 4, 5);
+    // The net on columns `cols` of x, its loss Σ out², with the dense outputs given or not.
+    let run = |tape: &mut Tape, params: &Params, cols: std::ops::Range<usize>, given: &[Matrix]| {
+        let mut g = tape.graph_with_dense_outputs(params, given);
+        let mut h = g.input(4, cols.len(), &x.as_slice()[cols.start * 4..cols.end * 4]);
+        for (i, &(w, b)) in layers.iter().enumerate() {
+            let (w, b) = (g.param(w), g.param(b));
+            h = g.dense(w, h, b, if i == 0 { Activation::Tanh } else { Activation::Identity });
+        }
+        let sq = g.square(h);
+        g.sum(sq)
+    };
+    let mut tape = Tape::new();
+    // Two batches' outputs side by side are the whole batch's.
+    let halves: Vec<Vec<Matrix>> = [0..2, 2..5]
+        .into_iter()
+        .map(|cols| {
+            run(&mut tape, &params, cols, &[]);
+            tape.dense_values().cloned().collect()
+        })
+        .collect();
+    let given: Vec<Matrix> = (0..2)
+        .map(|j| {
+            let (a, b) = (&halves[0][j], &halves[1][j]);
+            Matrix::from_iterator(a.nrows(), 5, a.iter().chain(b.iter()).copied())
+        })
+        .collect();
+    let mut results = Vec::new();
+    for given in [&[][..], &given] {
+        params.zero_grad();
+        let loss = run(&mut tape, &params, 0..5, given);
+        let value = tape.value(&params, loss).clone();
+        tape.backward(&mut params, loss);
+        results.push((value, params.ids().map(|id| params.grad(id).clone()).collect::<Vec<_>>()));
+    }
+    assert_eq!(results[0], results[1]);
+    // The given outputs are used, not recomputed: a zero output gives a zero loss.
+    let zero_output = [given[0].clone(), Matrix::zeros(2, 5)];
+    let loss = run(&mut tape, &params, 0..5, &zero_output);
+    assert_eq!(tape.value(&params, loss)[0], 0.0);
 }
