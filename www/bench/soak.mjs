@@ -4,7 +4,7 @@
 // its compute time alone: when the first falls and the second does not, the
 // worker is being starved of the CPU, not slower), the load average,
 // the main thread's busy share, the JS heap after a forced
-// garbage collection, the trainer's wasm memory, DOM nodes, frame rate, and
+// garbage collection (training paused for it), the trainer's wasm memory, DOM nodes, frame rate, and
 // the bounded buffers' sizes. Numbers, no assertions (timing depends on the
 // machine); the targets are printed beside them.
 //   SOAK_STEPS=10000000 SOAK_EVERY=1000000 npm --prefix www run soak
@@ -61,6 +61,10 @@ try {
   while (next <= STEPS) {
     await page.waitForFunction((target) => document.querySelector('a2c-playground').debugState.metrics.global_step >= target, next, { timeout: 600_000, polling: POLL_MS });
     const now = await sample();
+    // Paused, with the worker's last messages handled, the heap holds what
+    // the page keeps, not whichever batches happen to be in flight.
+    await page.evaluate(() => document.querySelector('a2c-playground').pause());
+    await page.waitForFunction(() => !document.querySelector('a2c-playground').debugState.running, null, { polling: 50 });
     await cdp.send('HeapProfiler.collectGarbage');
     const heap = (await perf()).JSHeapUsedSize;
     const { wasmBytes } = await page.evaluate(() => document.querySelector('a2c-playground').debugMemory());
@@ -79,6 +83,7 @@ try {
     };
     rows.push(row);
     console.log(`${String(row.step).padStart(12)} ${row.sps.toFixed(0).padStart(9)} ${row.trainerFps.toFixed(0).padStart(10)} ${row.load.toFixed(1).padStart(5)} ${row.busy.toFixed(1).padStart(7)} ${row.heap.toFixed(1).padStart(9)} ${row.wasm.toFixed(1).padStart(8)} ${String(row.nodes).padStart(10)} ${row.fps.toFixed(1).padStart(8)} ${String(row.points).padStart(17)} ${String(row.scatter).padStart(15)}`);
+    await page.evaluate(() => document.querySelector('a2c-playground').play());
     last = await sample();
     next += EVERY;
   }
