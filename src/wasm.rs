@@ -577,7 +577,8 @@ pub fn max_episode_steps() -> u32 {
     MAX_EPISODE_STEPS
 }
 
-/// Every config field: `{name, type, default, min?, max?, choices?, doc}`.
+/// Every config field: `{name, type, default, min?, max?, choices?, doc,
+/// moot_when?}` (see `config::fields_json`).
 #[wasm_bindgen(js_name = configFields)]
 pub fn config_fields() -> JsValue {
     from_json(&config::fields_json())

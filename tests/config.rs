@@ -342,6 +342,11 @@ fn fields_json_gives_the_page_everything() {
         (&lr["type"], &lr["min_exclusive"]),
         (&json!("number"), &json!(true))
     );
+    // The whole-episode modes make the rollout's settings moot, and only them.
+    let moot: Vec<_> = entries.iter().filter(|e| e.get("moot_when").is_some()).map(|e| &e["name"]).collect();
+    assert_eq!(moot, [&json!("n_steps"), &json!("gae_lambda")]);
+    let when = &entries.iter().find(|e| e["name"] == "n_steps").unwrap()["moot_when"];
+    assert_eq!((&when["key"], &when["values"]), (&json!("advantage"), &json!(["mc", "mc_baseline"])));
 }
 
 #[test]

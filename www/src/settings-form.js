@@ -41,7 +41,7 @@ export class SettingsForm {
   // check it; the verdict is shown when it comes.
   async changed() {
     const { values, errors } = this.panel.read();
-    this.panel.setMoot(mootFields(values));
+    this.panel.setMoot(mootFields(values, this.fields));
     const seed = parseFieldValue(this.seedField, this.ui.seed.value);
     if ('error' in seed) errors.seed = seed.error;
     const edit = this.state.edit({ preset: this.preset, ...values, seed: seed.value }, errors);

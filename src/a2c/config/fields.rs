@@ -243,10 +243,26 @@ pub fn fields() -> &'static [Field] {
     FIELDS
 }
 
+/// When another key's value makes key `name` moot (it stays in the config,
+/// so full configs, checkpoints and links keep working, but nothing reads
+/// it): `{key, values, why}`. The whole-episode advantage modes collect no
+/// rollouts of `n_steps` and estimate no GAE.
+fn moot_when(name: &str) -> Option<Value> {
+    match name {
+        "n_steps" | "gae_lambda" => {
+            let values: Vec<&str> = AdvantageKind::VARIANTS.iter().filter(|k| k.whole_episodes()).map(|k| k.name()).collect();
+            let why = "learns from one whole episode per env, not from rollouts of n_steps";
+            Some(serde_json::json!({ "key": "advantage", "values": values, "why": why }))
+        }
+        _ => None,
+    }
+}
+
 /// [`fields`] as JSON for the page: for each key its `name`, `type`
 /// ("integer", "number", "boolean" or "string"), `default`, `accepts` (the
 /// range in words), `min`/`max` (and `min_exclusive`) or `choices`,
-/// `nullable` (null turns the setting off), `network` and `doc`.
+/// `nullable` (null turns the setting off), `network`, `doc`, and for a key
+/// another can make moot, `moot_when` (see [`moot_when`]).
 pub fn fields_json() -> Value {
     let defaults = Config::default().to_json_map();
     let describe = |f: &Field| {
@@ -285,6 +301,9 @@ pub fn fields_json() -> Value {
         m.insert("type".into(), type_name.into());
         m.insert("network".into(), f.network.into());
         m.insert("doc".into(), f.doc.into());
+        if let Some(moot) = moot_when(f.name) {
+            m.insert("moot_when".into(), moot);
+        }
         Value::Object(m)
     };
     Value::Array(FIELDS.iter().map(describe).collect())
