@@ -340,6 +340,11 @@ fn check_config_keys_a_rule_by_the_field_that_breaks_it() {
     // A field given at its preset's value is never the cause.
     let e = errors(json!({"preset": "seed", "n_envs": 8, "a3c_workers": 2, "critic_updates": 3}));
     assert_eq!(fields(&e), ["critic_updates"]);
+    // A rule the given fields meet together is no field's error, whatever
+    // the preset's values: 8 × 1966 fits the batch, fast's 12 × 1966 not.
+    let given = json!({"preset": "fast", "n_envs": 8, "n_steps": 1966});
+    assert_eq!(errors(given.clone()), []);
+    assert_eq!(check_config(&given).config, Some(Config::from_json_value(&given).unwrap()));
     // Two rules broken: no single field mends both.
     let e = errors(json!({"a3c_workers": 2, "critic_updates": 3, "n_envs": 256, "n_steps": 100}));
     assert_eq!(fields(&e), [""]);

@@ -13,9 +13,9 @@ pub struct Checked {
     pub errors: Vec<(String, String)>,
 }
 
-/// Each given field is checked alone on the given preset (so every wrong
-/// field is reported at once), then the whole config for the rules that tie
-/// fields together. A rule's error goes to the given field which, set back
+/// The preset, then each given field by itself (so every wrong field is
+/// reported at once, and none for a rule another given field satisfies),
+/// then the whole config for the rules that tie fields together. A rule's error goes to the given field which, set back
 /// to its preset's value, makes the config valid (the first such in the
 /// order of [`super::config::fields`]), or to `""` when no single field does.
 pub fn check_config(given: &Value) -> Checked {
@@ -23,18 +23,14 @@ pub fn check_config(given: &Value) -> Checked {
         return whole(given, || "");
     };
     let mut errors = Vec::new();
-    let mut base = Map::new();
     if let Some(preset) = settings.get(PRESET_KEY) {
         let alone = Map::from_iter([(PRESET_KEY.to_string(), preset.clone())]);
-        match Config::from_json_value(&Value::Object(alone.clone())) {
-            Ok(_) => base = alone,
-            Err(e) => errors.push((PRESET_KEY.to_string(), e.0)),
+        if let Err(e) = Config::from_json_value(&Value::Object(alone)) {
+            errors.push((PRESET_KEY.to_string(), e.0));
         }
     }
     for (key, value) in settings.iter().filter(|(key, _)| *key != PRESET_KEY) {
-        let mut alone = base.clone();
-        alone.insert(key.clone(), value.clone());
-        if let Err(e) = Config::from_json_value(&Value::Object(alone)) {
+        if let Err(e) = Config::check_key(key, value) {
             errors.push((key.clone(), e.0));
         }
     }

@@ -120,15 +120,30 @@ fn from_json_value<T: Settings>(value: &Value) -> Result<T> {
         .iter()
         .filter(|(key, _)| Some(key.as_str()) != T::BASE_KEY)
     {
-        let field = T::FIELDS.iter().find(|f| f.name == key);
-        let field = field.ok_or_else(|| T::unknown_key(key))?;
-        let checked = field.kind.check(field.name, value)?;
-        settings.set(field.name, &checked).ok_or_else(|| {
-            Error::new(format!("{}: {} cannot hold {checked}", T::WHAT, field.name))
-        })?;
+        overlay(&mut settings, key, value)?;
     }
     validate(&settings)?;
     Ok(settings)
+}
+
+/// Sets one given key: it must be a field, and the value of its kind.
+fn overlay<T: Settings>(settings: &mut T, key: &str, value: &Value) -> Result<()> {
+    let field = T::FIELDS.iter().find(|f| f.name == key);
+    let field = field.ok_or_else(|| T::unknown_key(key))?;
+    let checked = field.kind.check(field.name, value)?;
+    settings.set(field.name, &checked).ok_or_else(|| {
+        Error::new(format!("{}: {} cannot hold {checked}", T::WHAT, field.name))
+    })?;
+    Ok(())
+}
+
+/// One key checked by itself, as [`from_json_value`] checks it, but not the
+/// rules that tie it to other keys: whether it is wrong does not depend on
+/// what else is given.
+fn check_key<T: Settings>(key: &str, value: &Value) -> Result<()> {
+    let mut settings = T::base(&Map::new())?;
+    overlay(&mut settings, key, value)?;
+    check_fields(&settings)
 }
 
 fn from_json_str<T: Settings>(text: &str) -> Result<T> {
@@ -139,12 +154,18 @@ fn from_json_str<T: Settings>(text: &str) -> Result<T> {
 
 /// Checks every key's range, then the settings that constrain each other.
 fn validate<T: Settings>(settings: &T) -> Result<()> {
+    check_fields(settings)?;
+    settings.check_together()
+}
+
+/// Checks every key's range.
+fn check_fields<T: Settings>(settings: &T) -> Result<()> {
     let map = settings.to_json_map();
     for field in T::FIELDS {
         let value = map.get(field.name).unwrap_or(&Value::Null);
         field.kind.check(field.name, value)?;
     }
-    settings.check_together()
+    Ok(())
 }
 
 fn unknown_key<'a>(key: &str, valid: impl Iterator<Item = &'a str> + Clone, what: &str) -> Error {
@@ -168,6 +189,12 @@ macro_rules! json_methods {
             /// only the network keys; every other key overrides the base.
             pub fn from_json_value(value: &Value) -> Result<$settings> {
                 from_json_value(value)
+            }
+
+            /// One key (not the base's) checked by itself: known, of its
+            /// field's kind and in its range, whatever the other keys are.
+            pub fn check_key(key: &str, value: &Value) -> Result<()> {
+                check_key::<$settings>(key, value)
             }
 
             /// [`Self::from_json_value`] of JSON text.

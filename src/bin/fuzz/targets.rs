@@ -212,9 +212,11 @@ pub fn config_text(g: &mut Gen, f: &Fixtures) -> Case {
 pub fn form_check(g: &mut Gen, f: &Fixtures) -> Case {
     let (input, _) = settings_input(g, f, &field_names(false));
     let checked = check_config(&input);
-    let parsed = Config::from_json_value(&input).ok();
+    let verdict = Config::from_json_value(&input);
+    let parsed = verdict.as_ref().ok().cloned();
     if checked.config != parsed || checked.config.is_some() != checked.errors.is_empty() {
-        return Err("checkConfig and validateConfig disagree".into());
+        let validated = verdict.map_or_else(|e| e.0, |_| "accepted".into());
+        return Err(format!("checkConfig ({:?}) and validateConfig ({validated}) disagree on {input}", checked.errors));
     }
     let given = |field: &str| field.is_empty() || input.get(field).is_some();
     if let Some((field, _)) = checked.errors.iter().find(|(field, m)| !given(field) || m.is_empty()) {
