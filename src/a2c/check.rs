@@ -15,9 +15,10 @@ pub struct Checked {
 
 /// The preset, then each given field by itself (so every wrong field is
 /// reported at once, and none for a rule another given field satisfies),
-/// then the whole config for the rules that tie fields together. A rule's error goes to the given field which, set back
-/// to its preset's value, makes the config valid (the first such in the
-/// order of [`super::config::fields`]), or to `""` when no single field does.
+/// then the whole config for the rules that tie fields together. A rule's
+/// error goes to the given field which, set back to its preset's value,
+/// makes the config valid (the first such in the order of
+/// [`super::config::fields`]), or to `""` when no single field does.
 pub fn check_config(given: &Value) -> Checked {
     let Some(settings) = given.as_object() else {
         return whole(given, || "");
