@@ -9,6 +9,8 @@ test('numbers are short enough for an axis', () => {
   assert.equal(formatNumber(2500000), '2.5M');
   assert.equal(formatNumber(-0.693147), '-0.693');
   assert.equal(formatNumber(0.000123), '1.23e-4');
+  assert.equal(formatNumber(1e-12), '1e-12');
+  assert.equal(formatNumber(-1.5e-7), '-1.5e-7');
 });
 
 test('fixed decimals never print a signed zero', () => {

@@ -1,11 +1,12 @@
 // Numbers as the page prints them.
 
-// 12345 → "12.3k", 0.000123 → "1.23e-4": short enough for an axis.
+// 12345 → "12.3k", 0.000123 → "1.23e-4", 1e-12 → "1e-12": short enough for
+// an axis (a log axis's decades among them), with no trailing zeros.
 export function formatNumber(v) {
   const a = Math.abs(v);
   if (a >= 1e6) return `${+(v / 1e6).toPrecision(3)}M`;
   if (a >= 1e4) return `${+(v / 1e3).toPrecision(3)}k`;
-  if (a !== 0 && a < 1e-3) return v.toExponential(2);
+  if (a !== 0 && a < 1e-3) return v.toExponential(2).replace(/\.?0+e/, 'e');
   return String(+v.toPrecision(3));
 }
 
