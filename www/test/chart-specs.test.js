@@ -9,13 +9,6 @@ test('a log range is whole decades around the data', () => {
   assert.ok(Math.abs(lo - -3) < 1e-12 && Math.abs(hi - 2) < 1e-12, `${lo} ${hi}`);
   const [l1, h1] = decades(logRange(null, 0.5, 0.5));
   assert.ok(h1 - l1 >= 1 - 1e-12, 'one value still spans a decade');
-  // Before the first measurement (uPlot passes no finite extremes), and for
-  // zeros alone: one decade.
-  for (const [min, max] of [[null, null], [Infinity, -Infinity], [0, 0]]) {
-    assert.deepEqual(logRange(null, min, max), [0.1, 1], `${min}…${max}`);
-  }
-  // Zeros beside positive values sit on the floor.
-  assert.equal(logRange(null, 0, 3)[0], LOG_FLOOR);
 });
 
 test('a log range stays inside what the chart library can step through', () => {

@@ -17,15 +17,12 @@ export const CLIP_LINE_REACH = 10;
 // 1/LOG_FLOOR]. From a minimum below about 1e-22 the chart library's log
 // splits never reach the next decade (measured: 1e-22 draws in 50 ms, 1e-23
 // loops for 9 s and holds a gigabyte), and pg_variance of a nearly certain
-// policy goes far below that. Smaller values, and zeros, are drawn on the
-// axis's bottom edge; the legend shows them as they are. With nothing above
-// zero to show (before the first measurement) the axis is one decade, not
-// fifteen empty ones.
+// policy goes far below that. Smaller values are drawn on the axis's bottom
+// edge; the legend shows them as they are.
 export const LOG_FLOOR = 1e-15;
 export function logRange(u, min, max) {
   const decade = (v, round) => 10 ** round(Math.log10(Math.min(Math.max(v, LOG_FLOOR), 1 / LOG_FLOOR)));
-  if (!(max > 0)) return [0.1, 1];
-  const hi = decade(max, Math.ceil);
+  const hi = max > 0 ? decade(max, Math.ceil) : 1;
   const lo = min > 0 ? decade(min, Math.floor) : LOG_FLOOR;
   return [Math.min(lo, hi / 10), hi];
 }
