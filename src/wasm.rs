@@ -7,7 +7,7 @@
 use crate::a2c::check::{self, Checked};
 use crate::a2c::config::{self, Config, NetworkConfig, MAX_SAFE_INTEGER};
 use crate::a2c::feed::{page_trace_columns, Finished};
-use crate::a2c::metrics::Metrics;
+use crate::a2c::metrics::{self, Metrics};
 use crate::a2c::run::Run;
 use crate::a2c::state_map::{state_map, MapSpec};
 use crate::a2c::trainer::{Batch, Trainer as RustTrainer, LOSS_TERMS};
@@ -563,6 +563,14 @@ impl Trainer {
 #[wasm_bindgen(js_name = metricNames)]
 pub fn metric_names() -> JsValue {
     strings(Metrics::NAMES)
+}
+
+/// Every scalar metric, in the order of `metricNames()`: `{name, unit,
+/// chart, kept, doc}`, where `chart` names the page's chart that draws it
+/// (null for none) and `kept` says whether a checkpoint keeps it.
+#[wasm_bindgen(js_name = metricFields)]
+pub fn metric_fields() -> JsValue {
+    from_json(&metrics::fields_json())
 }
 
 /// The columns of `trainer.pageTrace()`.

@@ -1,8 +1,13 @@
 //! What the learner reports after each update, under the tutorial's names.
+//! Every metric is declared once, in the table at the bottom of this file:
+//! its name, Rust type, unit, the page's chart it is drawn on, whether a
+//! checkpoint keeps it, and a one-line doc. The struct, the names and numbers
+//! of the JSON object, the CSV and the page's arrays, the checkpoint's state
+//! and the page's chart list (`metricFields()`) all come from that table.
 use serde_json::{Map, Value};
 use std::collections::VecDeque;
 use crate::autodiff::Params;
-use crate::error::Result;
+use crate::error::{Error, Result};
 use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// How many finished episodes `mean_reward` and `mean_length` average over.
@@ -17,49 +22,19 @@ pub const CLIP_WINDOW: usize = 100;
 pub const LAYER_GRAD_NORMS: &str = "layer_grad_norms";
 pub const VALUE_LAYER_GRAD_NORMS: &str = "value_layer_grad_norms";
 
-/// One update's metrics. Losses are the f32 values the update computed.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Metrics {
-    pub policy_loss: f32,
-    pub value_loss: f32,
-    pub entropy: f32,
-    pub grad_norm: f32,
-    pub total_loss: f32,
-    pub global_step: u64,
-    pub updates: u64,
-    pub episodes: u64,
-    /// Mean return of the last [`RECENT_EPISODES`] finished episodes; none before the first.
-    pub mean_reward: Option<f64>,
-    pub mean_length: Option<f64>,
-    /// Env steps per second of time spent training (pauses do not count).
-    pub fps: f64,
-    /// The entropy coefficient this update used (it follows the schedule, if any).
-    pub entropy_coef: f64,
-    /// 1 − Var(R − V)/Var(R) over the update's batch; none when the returns do not vary.
-    pub explained_variance: Option<f64>,
-    /// Cosine between the gradients of the policy part and of the value part
-    /// of the loss on the shared parameters, from the latest measurement;
-    /// none for separate networks.
-    pub grad_cosine: Option<f64>,
-    /// The spread of the policy gradient over 4 parts of the batch split by
-    /// env, every `diagnostics_every` updates (see `Trainer` diagnostics);
-    /// none on the other updates and when n_envs is not a multiple of 4. It
-    /// belongs to the update that measured it, so a checkpoint leaves it out.
-    pub pg_variance: Option<f64>,
-    /// The fraction of the last [`CLIP_WINDOW`] optimiser steps (of all of
-    /// them while there are fewer) whose gradient norm exceeded
-    /// `max_grad_norm`, so that clipping scaled the gradient down; each of an
-    /// update's k + 1 steps counts when `critic_updates` is k > 1. None before
-    /// the first step.
-    pub grad_clip_fraction: Option<f64>,
-    /// The gradient norm of each layer (weight and bias) before clipping, in
-    /// the order of [`layer_names`], of the update's last step: the step on
-    /// the whole loss, or with `critic_updates` > 1 the policy step, whose
-    /// loss L_π − c2·H leaves the critic's own layers at 0.
-    pub layer_grad_norms: Vec<(String, f32)>,
-    /// With `critic_updates` > 1, the same for the last value step, whose
-    /// loss c1·L_V leaves the actor's own layers at 0; else empty.
-    pub value_layer_grad_norms: Vec<(String, f32)>,
+/// One metric, as the page and the docs show it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MetricField {
+    pub name: &'static str,
+    /// What one unit of it is ("" for a pure number).
+    pub unit: &'static str,
+    /// The page's chart it is drawn on; none for a metric no chart plots.
+    pub chart: Option<&'static str>,
+    /// Whether a checkpoint keeps it. A diagnostic measured on some updates
+    /// only belongs to the update that measured it, so a resumed run starts
+    /// without it.
+    pub kept: bool,
+    pub doc: &'static str,
 }
 
 /// A metric's value as the update computed it (an f32 loss stays f32), for
@@ -82,52 +57,140 @@ impl Number {
             Number::Missing => f64::NAN,
         }
     }
+
+    fn to_json(self) -> Value {
+        match self {
+            Number::F32(x) => Value::from(x as f64),
+            Number::F64(x) => Value::from(x),
+            Number::Int(x) => Value::from(x),
+            Number::Missing => Value::Null,
+        }
+    }
 }
 
-impl Metrics {
-    /// The names, in CSV column order.
-    pub const NAMES: [&'static str; 16] = [
-        "global_step",
-        "updates",
-        "episodes",
-        "mean_reward",
-        "mean_length",
-        "policy_loss",
-        "value_loss",
-        "entropy",
-        "grad_norm",
-        "total_loss",
-        "fps",
-        "entropy_coef",
-        "explained_variance",
-        "grad_cosine",
-        "pg_variance",
-        "grad_clip_fraction",
-    ];
+/// The Rust types a metric can have: how each reads as a [`Number`] and is
+/// written to and read from a checkpoint's state.
+trait Reading {
+    fn number(&self) -> Number;
+    fn save(&self, w: &mut Writer);
+    fn load(&mut self, r: &mut Reader) -> Result<()>;
+}
 
-    /// The values of [`Metrics::NAMES`], name for name.
-    pub fn numbers(&self) -> [Number; 16] {
-        let opt = |v: Option<f64>| v.map_or(Number::Missing, Number::F64);
-        [
-            Number::Int(self.global_step),
-            Number::Int(self.updates),
-            Number::Int(self.episodes),
-            opt(self.mean_reward),
-            opt(self.mean_length),
-            Number::F32(self.policy_loss),
-            Number::F32(self.value_loss),
-            Number::F32(self.entropy),
-            Number::F32(self.grad_norm),
-            Number::F32(self.total_loss),
-            Number::F64(self.fps),
-            Number::F64(self.entropy_coef),
-            opt(self.explained_variance),
-            opt(self.grad_cosine),
-            opt(self.pg_variance),
-            opt(self.grad_clip_fraction),
-        ]
+/// `Reading` for a plain number: its [`Number`] variant and its `Writer` and `Reader` methods.
+macro_rules! plain_reading {
+    ($($ty:ty: $variant:ident, $io:ident;)*) => {$(
+        impl Reading for $ty {
+            fn number(&self) -> Number {
+                Number::$variant(*self)
+            }
+            fn save(&self, w: &mut Writer) {
+                w.$io(*self);
+            }
+            fn load(&mut self, r: &mut Reader) -> Result<()> {
+                *self = r.$io()?;
+                Ok(())
+            }
+        }
+    )*};
+}
+
+plain_reading! {
+    f32: F32, f32;
+    f64: F64, f64;
+    u64: Int, u64;
+}
+
+impl Reading for Option<f64> {
+    fn number(&self) -> Number {
+        self.map_or(Number::Missing, Number::F64)
     }
+    fn save(&self, w: &mut Writer) {
+        w.opt_f64(*self);
+    }
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        *self = r.opt_f64()?;
+        Ok(())
+    }
+}
 
+/// Declares the metrics: a row `name: Type, "unit", chart, kept, "doc";` per
+/// metric, in the order of the CSV's columns.
+macro_rules! metrics {
+    (
+        $(#[$doc:meta])*
+        pub struct Metrics {
+            $($name:ident: $ty:ty, $unit:literal, $chart:expr, $kept:expr, $mdoc:literal;)*
+        }
+    ) => {
+        $(#[$doc])*
+        #[derive(Clone, Debug, Default, PartialEq)]
+        pub struct Metrics {
+            $(#[doc = $mdoc] pub $name: $ty,)*
+            /// The gradient norm of each layer (weight and bias) before
+            /// clipping, in the order of [`layer_names`], of the update's last
+            /// step: the step on the whole loss, or with `critic_updates` > 1
+            /// the policy step, whose loss L_π − c2·H leaves the critic's own
+            /// layers at 0.
+            pub layer_grad_norms: Vec<(String, f32)>,
+            /// With `critic_updates` > 1, the same for the last value step,
+            /// whose loss c1·L_V leaves the actor's own layers at 0; else empty.
+            pub value_layer_grad_norms: Vec<(String, f32)>,
+        }
+
+        /// Every metric, in the order of the CSV's columns.
+        pub const METRIC_FIELDS: &[MetricField] = &[
+            $(MetricField { name: stringify!($name), unit: $unit, chart: $chart, kept: $kept, doc: $mdoc },)*
+        ];
+
+        impl Metrics {
+            /// The names, in CSV column order.
+            pub const NAMES: [&'static str; METRIC_FIELDS.len()] = [$(stringify!($name)),*];
+
+            /// The values of [`Metrics::NAMES`], name for name.
+            pub fn numbers(&self) -> [Number; METRIC_FIELDS.len()] {
+                [$(self.$name.number()),*]
+            }
+
+            /// The metric of this name, to be read from a checkpoint.
+            fn reading_mut(&mut self, name: &str) -> Option<&mut dyn Reading> {
+                match name {
+                    $(stringify!($name) => Some(&mut self.$name),)*
+                    _ => None,
+                }
+            }
+
+            /// The metric of this name, to be written to a checkpoint.
+            fn reading(&self, name: &str) -> Option<&dyn Reading> {
+                match name {
+                    $(stringify!($name) => Some(&self.$name),)*
+                    _ => None,
+                }
+            }
+        }
+    };
+}
+
+/// The metrics a version-3 checkpoint holds, in its order (the state then
+/// had no names).
+const V3_ORDER: [&str; 15] = [
+    "policy_loss",
+    "value_loss",
+    "entropy",
+    "grad_norm",
+    "total_loss",
+    "global_step",
+    "updates",
+    "episodes",
+    "mean_reward",
+    "mean_length",
+    "explained_variance",
+    "grad_cosine",
+    "grad_clip_fraction",
+    "fps",
+    "entropy_coef",
+];
+
+impl Metrics {
     /// [`Metrics::numbers`], then the gradient norm of each of the network's
     /// `layers` layers, then each layer's of the last value step (each missing
     /// where the update did not measure it).
@@ -138,16 +201,8 @@ impl Metrics {
 
     /// A JSON object; a missing mean is `null`, and an f32 becomes the f64 of the same value.
     pub fn to_json(&self) -> Value {
-        let mut map = Map::new();
-        for (name, n) in Self::NAMES.iter().zip(self.numbers()) {
-            let v = match n {
-                Number::F32(x) => Value::from(x as f64),
-                Number::F64(x) => Value::from(x),
-                Number::Int(x) => Value::from(x),
-                Number::Missing => Value::Null,
-            };
-            map.insert(name.to_string(), v);
-        }
+        let mut map: Map<String, Value> =
+            Self::NAMES.iter().zip(self.numbers()).map(|(name, n)| (name.to_string(), n.to_json())).collect();
         for (key, norms) in [(LAYER_GRAD_NORMS, &self.layer_grad_norms), (VALUE_LAYER_GRAD_NORMS, &self.value_layer_grad_norms)] {
             let layers = norms.iter().map(|(n, g)| (n.clone(), Value::from(*g as f64)));
             map.insert(key.to_string(), Value::Object(layers.collect()));
@@ -159,6 +214,65 @@ impl Metrics {
     pub fn deterministic_part(&self) -> Metrics {
         Metrics { fps: 0.0, ..self.clone() }
     }
+
+    /// Into a checkpoint's state: each kept metric by name, so a metric
+    /// added later needs no new format; then the layer norms.
+    pub fn save(&self, w: &mut Writer) {
+        let kept: Vec<&MetricField> = METRIC_FIELDS.iter().filter(|f| f.kept).collect();
+        w.u64(kept.len() as u64);
+        for field in kept {
+            w.str(field.name);
+            self.reading(field.name).expect("every field is a metric").save(w);
+        }
+        self.save_layer_norms(w);
+    }
+
+    /// From a checkpoint's state of `version` (3: the metrics of [`V3_ORDER`]
+    /// without names); a metric the state does not hold keeps its value.
+    pub fn load(&mut self, r: &mut Reader, version: u64) -> Result<()> {
+        if version == 3 {
+            for name in V3_ORDER {
+                self.reading_mut(name).expect("every version-3 metric is a metric").load(r)?;
+            }
+        } else {
+            for _ in 0..r.len(None, METRIC_FIELDS.len())? {
+                let name = r.str()?;
+                let kept = METRIC_FIELDS.iter().any(|f| f.kept && f.name == name);
+                match self.reading_mut(&name) {
+                    Some(reading) if kept => reading.load(r)?,
+                    _ => return Err(Error::new(format!("checkpoint: the state holds \"{name}\", which is no metric a checkpoint keeps"))),
+                }
+            }
+        }
+        self.load_layer_norms(r)
+    }
+
+    fn save_layer_norms(&self, w: &mut Writer) {
+        for norms in [&self.layer_grad_norms, &self.value_layer_grad_norms] {
+            w.u64(norms.len() as u64);
+            for (name, norm) in norms {
+                w.str(name);
+                w.f32(*norm);
+            }
+        }
+    }
+
+    fn load_layer_norms(&mut self, r: &mut Reader) -> Result<()> {
+        for norms in [&mut self.layer_grad_norms, &mut self.value_layer_grad_norms] {
+            let n = r.len(None, 1 << 16)?;
+            *norms = (0..n).map(|_| Ok((r.str()?, r.f32()?))).collect::<Result<_>>()?;
+        }
+        Ok(())
+    }
+}
+
+/// Every metric as JSON, in column order: `{name, unit, chart, kept, doc}`,
+/// `chart` null for a metric no chart plots.
+pub fn fields_json() -> Value {
+    let field = |f: &MetricField| {
+        serde_json::json!({ "name": f.name, "unit": f.unit, "chart": f.chart, "kept": f.kept, "doc": f.doc })
+    };
+    Value::Array(METRIC_FIELDS.iter().map(field).collect())
 }
 
 /// `layers` norms: those given, then missing ones.
@@ -243,53 +357,6 @@ pub fn layer_names(params: &Params) -> Vec<String> {
     layers
 }
 
-impl Snapshot for Metrics {
-    fn save(&self, w: &mut Writer) {
-        for x in [self.policy_loss, self.value_loss, self.entropy, self.grad_norm, self.total_loss] {
-            w.f32(x);
-        }
-        for n in [self.global_step, self.updates, self.episodes] {
-            w.u64(n);
-        }
-        for x in [self.mean_reward, self.mean_length, self.explained_variance, self.grad_cosine, self.grad_clip_fraction] {
-            w.opt_f64(x);
-        }
-        w.f64(self.fps);
-        w.f64(self.entropy_coef);
-        for norms in [&self.layer_grad_norms, &self.value_layer_grad_norms] {
-            w.u64(norms.len() as u64);
-            for (name, norm) in norms {
-                w.str(name);
-                w.f32(*norm);
-            }
-        }
-    }
-    fn load(&mut self, r: &mut Reader) -> Result<()> {
-        for x in [&mut self.policy_loss, &mut self.value_loss, &mut self.entropy, &mut self.grad_norm, &mut self.total_loss] {
-            *x = r.f32()?;
-        }
-        for n in [&mut self.global_step, &mut self.updates, &mut self.episodes] {
-            *n = r.u64()?;
-        }
-        for x in [
-            &mut self.mean_reward,
-            &mut self.mean_length,
-            &mut self.explained_variance,
-            &mut self.grad_cosine,
-            &mut self.grad_clip_fraction,
-        ] {
-            *x = r.opt_f64()?;
-        }
-        self.fps = r.f64()?;
-        self.entropy_coef = r.f64()?;
-        for norms in [&mut self.layer_grad_norms, &mut self.value_layer_grad_norms] {
-            let n = r.len(None, 1 << 16)?;
-            *norms = (0..n).map(|_| Ok((r.str()?, r.f32()?))).collect::<Result<_>>()?;
-        }
-        Ok(())
-    }
-}
-
 impl Snapshot for ClipWindow {
     fn save(&self, w: &mut Writer) {
         w.u64(self.clipped.len() as u64);
@@ -316,5 +383,43 @@ impl Snapshot for RecentEpisodes {
         let n = r.len(None, RECENT_EPISODES)?;
         self.episodes = (0..n).map(|_| Ok((r.f32()?, r.u64()?.min(u32::MAX as u64) as u32))).collect::<Result<_>>()?;
         Ok(())
+    }
+}
+
+metrics! {
+    /// One update's metrics. Losses are the f32 values the update computed.
+    pub struct Metrics {
+        global_step: u64, "env steps", None, true,
+            "Env steps taken so far, over all envs.";
+        updates: u64, "updates", None, true,
+            "Updates made so far.";
+        episodes: u64, "episodes", None, true,
+            "Episodes finished so far, over all envs.";
+        mean_reward: Option<f64>, "reward", None, true,
+            "Mean return of the last 100 finished episodes (RECENT_EPISODES); none before the first.";
+        mean_length: Option<f64>, "env steps", None, true,
+            "Mean length of the last 100 finished episodes; none before the first.";
+        policy_loss: f32, "", Some("losses"), true,
+            "L_π = −mean(log π(a_t|s_t)·Â_t) over the update's batch.";
+        value_loss: f32, "", Some("losses"), true,
+            "L_V = mean((V(s_t) − R_t)²) over the update's batch.";
+        entropy: f32, "nats", Some("entropy"), true,
+            "H = mean entropy of π(·|s_t) over the update's batch.";
+        grad_norm: f32, "", Some("grad_norm"), true,
+            "The gradient's L2 norm before clipping, of the update's last step.";
+        total_loss: f32, "", None, true,
+            "L = L_π + c1·L_V − c2·H.";
+        fps: f64, "env steps / s", None, true,
+            "Env steps per second of time spent training (pauses do not count).";
+        entropy_coef: f64, "", Some("entropy_coef"), true,
+            "The entropy coefficient c2 this update used (it follows the schedule, if any).";
+        explained_variance: Option<f64>, "", Some("ev_cosine"), true,
+            "1 − Var(R − V)/Var(R) over the update's batch; none when the returns do not vary.";
+        grad_cosine: Option<f64>, "", Some("ev_cosine"), true,
+            "Cosine between the gradients of the policy part and of the value part of the loss on the shared parameters, from the latest measurement (every diagnostics_every updates); none for separate networks.";
+        pg_variance: Option<f64>, "", Some("pg_variance"), false,
+            "The spread of the policy gradient over 4 parts of the batch split by env, (1/3)·Σ‖g_k − ḡ‖², every diagnostics_every updates; none on the other updates and when n_envs is not a multiple of 4.";
+        grad_clip_fraction: Option<f64>, "", Some("grad_norm"), true,
+            "The fraction of the last 100 optimiser steps (CLIP_WINDOW; all of them while there are fewer) whose gradient norm exceeded max_grad_norm, each of an update's k + 1 steps counting when critic_updates is k > 1; none before the first step.";
     }
 }

@@ -11,7 +11,11 @@ const CHECKPOINT_FORMAT: &str = "a2c-playground checkpoint";
 /// 2: a finished episode cut by the time limit keeps the state it ended in.
 /// 3: the clipping of the latest optimiser steps (`grad_clip_fraction`) and
 /// the last value step's layer norms are kept.
-const CHECKPOINT_VERSION: u64 = 3;
+/// 4: the metrics are kept by name, so that a new metric needs no new version.
+const CHECKPOINT_VERSION: u64 = 4;
+/// The versions this build reads: version 3 differs only in its metrics, and
+/// versions 1 and 2 hold no record of the optimiser steps' clipping.
+const READABLE_VERSIONS: [u64; 2] = [3, CHECKPOINT_VERSION];
 
 impl Trainer {
     /// The whole run as JSON: `format`, `version`, the full `config` (seed
@@ -20,7 +24,7 @@ impl Trainer {
     /// optimiser moments, envs, random generators, episode records) as base64.
     pub fn checkpoint_json(&self) -> String {
         let mut w = Writer::default();
-        self.save(&mut w);
+        self.save_state(&mut w);
         json!({
             "format": CHECKPOINT_FORMAT,
             "version": CHECKPOINT_VERSION,
@@ -40,18 +44,19 @@ impl Trainer {
         if v.get("format").and_then(Value::as_str) != Some(CHECKPOINT_FORMAT) {
             return Err(Error::new(format!("checkpoint: \"format\" must be \"{CHECKPOINT_FORMAT}\"; is this a checkpoint file?")));
         }
-        if v.get("version").and_then(Value::as_u64) != Some(CHECKPOINT_VERSION) {
+        let version = v.get("version").and_then(Value::as_u64).filter(|v| READABLE_VERSIONS.contains(v));
+        let Some(version) = version else {
             return Err(Error::new(format!(
-                "checkpoint: \"version\" must be {CHECKPOINT_VERSION}, got {}",
+                "checkpoint: \"version\" must be 3 or {CHECKPOINT_VERSION}, got {}",
                 v.get("version").unwrap_or(&Value::Null)
             )));
-        }
+        };
         let config = v.get("config").ok_or_else(|| Error::new("checkpoint: \"config\" is missing"))?;
         let config = Config::from_json_value(config).map_err(|e| Error::new(format!("checkpoint: config: {e}")))?;
         let state = v.get("state").and_then(Value::as_str).ok_or_else(|| Error::new("checkpoint: \"state\" must be a string"))?;
         let mut trainer = Trainer::new(config)?;
         let mut r = Reader::from_base64(state)?;
-        trainer.load(&mut r)?;
+        trainer.load_state(&mut r, version)?;
         r.finish()?;
         if v.get("global_step").and_then(Value::as_u64) != Some(trainer.metrics.global_step) {
             return Err(Error::new("checkpoint: \"global_step\" does not match the state"));
@@ -61,8 +66,8 @@ impl Trainer {
 }
 
 /// The order of the fields is the state's format: changing it needs a new `CHECKPOINT_VERSION`.
-impl Snapshot for Trainer {
-    fn save(&self, w: &mut Writer) {
+impl Trainer {
+    fn save_state(&self, w: &mut Writer) {
         self.net.params.save(w);
         for copy in self.target.iter().chain(&self.snapshots) {
             copy.params.save(w);
@@ -77,7 +82,7 @@ impl Snapshot for Trainer {
         w.bool(self.diverged.is_some());
         w.str(self.diverged.as_deref().unwrap_or(""));
     }
-    fn load(&mut self, r: &mut Reader) -> Result<()> {
+    fn load_state(&mut self, r: &mut Reader, version: u64) -> Result<()> {
         self.net.params.load(r)?;
         for copy in self.target.iter_mut().chain(&mut self.snapshots) {
             copy.params.load(r)?;
@@ -86,7 +91,7 @@ impl Snapshot for Trainer {
         for c in &mut self.collectors {
             c.load(r)?;
         }
-        self.metrics.load(r)?;
+        self.metrics.load(r, version)?;
         self.recent.load(r)?;
         self.clips.load(r)?;
         self.episode_rewards = r.f32s()?;

@@ -1,7 +1,7 @@
 //! What an update measures beside its losses, to tell the failure modes
 //! apart: how much of the returns the critic explains, whether the actor and
 //! critic pull the shared layers the same way, and each layer's gradient.
-use super::update::Batch;
+use super::batch::Batch;
 use crate::a2c::loss;
 use crate::a2c::metrics::layer_of;
 use crate::a2c::rollout::RolloutBuffer;

@@ -3,13 +3,15 @@
 //! as options: per-part learning rates, several critic steps, a target critic,
 //! an entropy schedule, and A3C's stale gradients simulated deterministically.
 mod a3c;
+mod batch;
 mod checkpoint;
 mod diagnostics;
 mod last_update;
 mod update;
 
 pub use last_update::{LastUpdate, LOSS_TERMS};
-pub use update::{Batch, Losses};
+pub use batch::Batch;
+pub use update::Losses;
 
 use super::config::{AdvantageKind, Config, OptimizerKind};
 use super::metrics::{ClipWindow, Metrics, RecentEpisodes};
@@ -187,7 +189,7 @@ impl Trainer {
     /// input rather than a run gone wrong: it is refused and changes nothing.
     pub fn update_from_batch(&mut self, batch: &Batch) -> Result<&Metrics> {
         self.check_running()?;
-        update::check_batch(batch)?;
+        batch::check_batch(batch)?;
         // lastUpdate() describes rollouts only: a caller's batch has none behind it.
         self.record.valid = false;
         let metrics = self.metrics.clone();

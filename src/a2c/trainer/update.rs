@@ -1,6 +1,7 @@
 //! The A2C update: the loss L = L_π + c1·L_V − c2·H on a batch, and its
 //! gradient steps, with the remedies the tutorial names: per-part learning
 //! rates, several critic steps before the actor's, an entropy schedule.
+use super::batch::Batch;
 use super::diagnostics::{explained_variance, grad_cosine, layer_grad_norms, pg_parts, pg_variance};
 use super::{a3c, Trainer};
 use crate::a2c::config::{AdvantageKind, Config};
@@ -9,7 +10,7 @@ use crate::a2c::loss;
 use crate::a2c::rollout::RolloutBuffer;
 use crate::autodiff::{Matrix, Params, Tape, Var};
 use crate::error::{Error, Result};
-use crate::nn::{ActorCritic, Role, N_ACTIONS, OBS_DIM};
+use crate::nn::{ActorCritic, Role, OBS_DIM};
 use crate::optim::{clip_coef, clip_grad_norm};
 
 /// The loss terms of one update, as the tutorial names them.
@@ -20,16 +21,6 @@ pub struct Losses {
     pub entropy: f32,
     pub total_loss: f32,
     pub grad_norm: f32,
-}
-
-/// A batch given by hand (see [`Trainer::update_from_batch`]).
-#[derive(Clone, Copy)]
-pub struct Batch<'a> {
-    /// B observations of 4 floats, sample after sample.
-    pub obs: &'a [f32],
-    pub actions: &'a [usize],
-    pub advantages: &'a [f32],
-    pub returns: &'a [f32],
 }
 
 /// The loss recorded on a tape.
@@ -277,30 +268,4 @@ fn check_finite(l: &Losses, update: u64) -> Result<()> {
         Some(&(name, v)) => Err(diverged(name, v, update)),
         None => Ok(()),
     }
-}
-
-pub(super) fn check_batch(batch: &Batch) -> Result<()> {
-    let b = batch.actions.len();
-    if b == 0 {
-        return Err(Error::new("actions: the batch must hold at least one transition"));
-    }
-    if batch.obs.len() != b * OBS_DIM {
-        return Err(Error::new(format!(
-            "obs: expected {} numbers (4 per action, {b} actions), got {}",
-            b * OBS_DIM,
-            batch.obs.len()
-        )));
-    }
-    if let Some(i) = batch.actions.iter().position(|&a| a >= N_ACTIONS) {
-        return Err(Error::new(format!("actions[{i}]: must be 0 or 1, got {}", batch.actions[i])));
-    }
-    for (name, xs) in [("obs", batch.obs), ("advantages", batch.advantages), ("returns", batch.returns)] {
-        if name != "obs" && xs.len() != b {
-            return Err(Error::new(format!("{name}: expected {b} numbers (one per action), got {}", xs.len())));
-        }
-        if let Some(i) = xs.iter().position(|v| !v.is_finite()) {
-            return Err(Error::new(format!("{name}[{i}]: must be finite, got {}", xs[i])));
-        }
-    }
-    Ok(())
 }
