@@ -1,11 +1,11 @@
 //! Every metric comes from one declaration row: the names, numbers, JSON,
-//! checkpoint and chart list agree with it.
+//! checkpoint and chart list agree with it; `approx_kl` is what it says.
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::metrics::{fields_json, Metrics, METRIC_FIELDS};
-use a2c_playground::a2c::trainer::Trainer;
+use a2c_playground::a2c::trainer::{Batch, Trainer};
 
 const V3_CHECKPOINT: &str = include_str!("fixtures/checkpoint_v3.json");
 /// The metrics of the update after `V3_CHECKPOINT`, as the build that wrote it computed them.
@@ -30,15 +30,65 @@ fn names_numbers_json_and_fields_follow_the_table() {
     let fields = fields_json();
     let listed: Vec<&str> = fields.as_array().unwrap().iter().map(|f| f["name"].as_str().unwrap()).collect();
     assert_eq!(listed, names);
+    let kl = fields.as_array().unwrap().iter().find(|f| f["name"] == "approx_kl").unwrap();
+    assert_eq!(kl["chart"], "approx_kl");
+    assert_eq!(kl["unit"], "nats");
+}
+
+/// KL(p ‖ q) averaged over samples, from two lists of π(·|s), in f64.
+fn mean_kl(before: &[f32], after: &[f32]) -> f64 {
+    let kl: f64 = before
+        .chunks(2)
+        .zip(after.chunks(2))
+        .map(|(p, q)| p.iter().zip(q).map(|(&p, &q)| p as f64 * (p as f64 / q as f64).ln()).sum::<f64>())
+        .sum();
+    kl / (before.len() / 2) as f64
+}
+
+#[test]
+fn approx_kl_is_the_policy_steps_mean_kl_over_the_batch() {
+    let obs: Vec<f32> = (0..48).map(|i| ((i * 29 % 23) as f32 - 11.0) * 0.04).collect();
+    let actions: Vec<usize> = (0..12).map(|i| (i * 7) % 2).collect();
+    let advantages: Vec<f32> = (0..12).map(|i| (i as f32 - 5.5) * 0.3).collect();
+    let returns: Vec<f32> = (0..12).map(|i| 1.0 + i as f32 * 0.5).collect();
+    let batch = Batch { obs: &obs, actions: &actions, advantages: &advantages, returns: &returns };
+    for json in [
+        r#"{"preset": "sb3", "lr": 0.01, "seed": 4}"#,
+        r#"{"architecture": "shared", "lr": 0.01, "seed": 4}"#,
+        r#"{"preset": "sb3", "lr": 0.01, "critic_updates": 3, "seed": 4}"#,
+    ] {
+        let mut t = Trainer::new(config(json)).unwrap();
+        let probs = |t: &Trainer| {
+            let mut tape = a2c_playground::autodiff::Tape::new();
+            t.network().forward(&mut tape, &obs).unwrap().0
+        };
+        // With critic_updates k > 1 the value steps move the critic only
+        // (separate networks), so π before the policy step is π before the update.
+        let before = probs(&t);
+        let kl = t.update_from_batch(&batch).unwrap().approx_kl.expect("the first update measures");
+        let want = mean_kl(&before, &probs(&t));
+        assert!(kl > 0.0, "{json}: {kl}");
+        assert!((kl - want).abs() <= 1e-4 * want, "{json}: approx_kl {kl}, KL from the probabilities {want}");
+    }
+}
+
+#[test]
+fn approx_kl_is_measured_every_diagnostics_every_updates() {
+    let mut t = Trainer::new(config(r#"{"preset": "sb3", "diagnostics_every": 3}"#)).unwrap();
+    let measured: Vec<bool> = (0..7).map(|_| t.update().unwrap().approx_kl.is_some()).collect();
+    assert_eq!(measured, [true, false, false, true, false, false, true]);
 }
 
 #[test]
 fn a_version_3_checkpoint_resumes_as_its_build_would_have() {
     let mut t = Trainer::from_checkpoint_json(V3_CHECKPOINT).unwrap();
-    let got = t.update().unwrap().deterministic_part().to_json();
+    let mut got = t.update().unwrap().deterministic_part().to_json();
     let want: serde_json::Value = serde_json::from_str(V3_NEXT_UPDATE).unwrap();
+    // The metric that build did not have.
+    assert!(got["approx_kl"].is_number() || got["approx_kl"].is_null());
+    got.as_object_mut().unwrap().remove("approx_kl");
     assert_eq!(got, want);
     // Saved again, it is the current version and resumes the same.
     let again = Trainer::from_checkpoint_json(&t.checkpoint_json()).unwrap();
-    assert_eq!(again.metrics().deterministic_part(), Metrics { pg_variance: None, ..t.metrics().deterministic_part() });
+    assert_eq!(again.metrics().deterministic_part(), Metrics { pg_variance: None, approx_kl: None, ..t.metrics().deterministic_part() });
 }

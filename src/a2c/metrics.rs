@@ -421,5 +421,7 @@ metrics! {
             "The spread of the policy gradient over 4 parts of the batch split by env, (1/3)·Σ‖g_k − ḡ‖², every diagnostics_every updates; none on the other updates and when n_envs is not a multiple of 4.";
         grad_clip_fraction: Option<f64>, "", Some("grad_norm"), true,
             "The fraction of the last 100 optimiser steps (CLIP_WINDOW; all of them while there are fewer) whose gradient norm exceeded max_grad_norm, each of an update's k + 1 steps counting when critic_updates is k > 1; none before the first step.";
+        approx_kl: Option<f64>, "nats", Some("approx_kl"), false,
+            "How far the policy step moved π: the mean over the update's batch of KL(π_before ‖ π_after), every diagnostics_every updates; none on the other updates.";
     }
 }

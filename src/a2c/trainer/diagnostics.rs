@@ -1,11 +1,13 @@
 //! What an update measures beside its losses, to tell the failure modes
 //! apart: how much of the returns the critic explains, whether the actor and
-//! critic pull the shared layers the same way, and each layer's gradient.
+//! critic pull the shared layers the same way, each layer's gradient, and
+//! how far a step moves the policy.
 use super::batch::Batch;
 use crate::a2c::loss;
 use crate::a2c::metrics::layer_of;
 use crate::a2c::rollout::RolloutBuffer;
 use crate::autodiff::{Matrix, ParamId, Params, Tape, Var};
+use crate::math::exp_f32;
 use crate::nn::{ActorCritic, Role, OBS_DIM};
 use crate::optim::sum_of_squares;
 
@@ -48,6 +50,22 @@ pub(super) fn grad_cosine(tape: &mut Tape, net: &mut ActorCritic, policy_part: V
     }
     let denom = sq0.sqrt() * sq1.sqrt();
     (denom > 0.0).then(|| dot / denom)
+}
+
+/// How far a step moved the policy: the mean over the batch of
+/// KL(π_before ‖ π_after) = Σ_a π_before(a|s)·(log π_before(a|s) − log π_after(a|s)),
+/// with π_after the policy `net` holds now; `log_before` holds
+/// log π_before(·|s) of the batch's observations `obs`, as the loss recorded
+/// it. One forward pass; the sum runs in f64, in sample order.
+pub(super) fn approx_kl(tape: &mut Tape, net: &ActorCritic, obs: &[f32], log_before: &[f32]) -> f64 {
+    let b = obs.len() / OBS_DIM;
+    let mut g = tape.graph(&net.params);
+    let x = g.input(OBS_DIM, b, obs);
+    let (logits, _) = net.record(&mut g, x);
+    let log_after = g.log_softmax(logits);
+    let log_after = g.value(log_after).as_slice();
+    let kl = log_before.iter().zip(log_after).fold(-0.0f64, |s, (&p, &q)| s + exp_f32(p) as f64 * (p as f64 - q as f64));
+    kl / b as f64
 }
 
 /// The L2 norm of each layer's gradient (its weight and bias together), in layer order.

@@ -2,7 +2,7 @@
 //! gradient steps, with the remedies the tutorial names: per-part learning
 //! rates, several critic steps before the actor's, an entropy schedule.
 use super::batch::Batch;
-use super::diagnostics::{explained_variance, grad_cosine, layer_grad_norms, pg_parts, pg_variance};
+use super::diagnostics::{approx_kl, explained_variance, grad_cosine, layer_grad_norms, pg_parts, pg_variance};
 use super::{a3c, Trainer};
 use crate::a2c::config::{AdvantageKind, Config};
 use crate::a2c::gae::normalize_advantages;
@@ -175,6 +175,8 @@ impl Trainer {
         // Whether each step clipped, kept until all steps succeed, so a refused update counts none.
         let mut clipped = Vec::with_capacity(schedule.len());
         let mut value_layer_grad_norms = Vec::new();
+        // log π(·|s) of the batch before the policy step, for `approx_kl`.
+        let mut log_before = Vec::new();
         for (i, &part) in schedule.iter().enumerate() {
             let source = a3c::gradient_source(&mut self.net, &mut self.snapshots, worker);
             // A step after the first descends the loss at the parameters the step before left.
@@ -183,6 +185,8 @@ impl Trainer {
             }
             if part == Part::Value {
                 self.record.value_step_losses.push(recorded.losses.value_loss);
+            } else if measure {
+                log_before.extend_from_slice(self.tape.value(&source.params, recorded.log_probs).as_slice());
             }
             source.params.zero_grad();
             self.tape.backward(&mut source.params, part.loss(&recorded.loss));
@@ -206,6 +210,7 @@ impl Trainer {
             }
         }
         self.receive_parameters(worker);
+        self.metrics.approx_kl = measure.then(|| approx_kl(&mut self.tape, &self.net, batch.obs, &log_before));
         self.metrics.value_layer_grad_norms = value_layer_grad_norms;
         clipped.into_iter().for_each(|c| self.clips.push(c));
         self.metrics.grad_clip_fraction = self.clips.fraction();
