@@ -7,7 +7,7 @@
 //! Gymnasium's CartPole calls numpy's cos/sin, which are the platform C
 //! library's (glibc here), and glibc is not correctly rounded either; a
 //! correctly rounded sin/cos is the closest to it that gives one answer on
-//! every target (`trig.rs` says by how much). tests/cartpole.rs checks the
+//! every target (`trig.rs` says by how much). tests/all/cartpole.rs checks the
 //! Gymnasium golden trajectories bit for bit.
 
 pub fn exp_f32(x: f32) -> f32 {
@@ -22,7 +22,7 @@ pub fn ln_f32(x: f32) -> f32 {
 /// it on each hidden unit of each sample, and libm's `tanhf` (a branchy
 /// `expm1f`) was half of the `sb3` preset's time. This one is branch-free, so
 /// the loops over it vectorise (it is always inlined: wasm builds otherwise
-/// call it per element); it is within 4 ulp of the true tanh (tests/math.rs).
+/// call it per element); it is within 4 ulp of the true tanh (tests/all/math.rs).
 ///
 /// |x| < [`TANH_SERIES_BELOW`]: the odd Taylor series to x¹⁹ (the next term is < 3e-9·|x|).
 /// Otherwise 1 − 2/(e^{2|x|} + 1), with |x| capped at 10, where tanh rounds to 1.

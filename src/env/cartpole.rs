@@ -1,6 +1,6 @@
 //! Gymnasium 1.4.0's `CartPole-v1` inside its `TimeLimit(500)` wrapper.
 //! Every expression keeps Gymnasium's operand order, so the f64 state is the
-//! same bits as Gymnasium's (tests/cartpole.rs replays its trajectories).
+//! same bits as Gymnasium's (tests/all/cartpole.rs replays its trajectories).
 use crate::error::{Error, Result};
 use crate::math;
 use crate::rng::{streams, Rng};

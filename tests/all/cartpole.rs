@@ -6,7 +6,7 @@ use a2c_playground::rng::{random_seed, streams, Rng};
 use serde::Deserialize;
 
 /// Trajectories written by Gymnasium 1.4.0 (a copy of ../shared/golden/).
-const GOLDEN: &str = include_str!("golden/cartpole_v1_gymnasium.json");
+const GOLDEN: &str = include_str!("../golden/cartpole_v1_gymnasium.json");
 
 #[derive(Deserialize)]
 struct Golden {
