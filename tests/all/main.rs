@@ -17,6 +17,7 @@ mod js_api;
 mod last_update;
 mod learning;
 mod math;
+mod metric_table;
 mod nn;
 mod optim;
 mod presets;

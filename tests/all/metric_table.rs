@@ -7,9 +7,9 @@ use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::metrics::{fields_json, Metrics, METRIC_FIELDS};
 use a2c_playground::a2c::trainer::{Batch, Trainer};
 
-const V3_CHECKPOINT: &str = include_str!("fixtures/checkpoint_v3.json");
+const V3_CHECKPOINT: &str = include_str!("../fixtures/checkpoint_v3.json");
 /// The metrics of the update after `V3_CHECKPOINT`, as the build that wrote it computed them.
-const V3_NEXT_UPDATE: &str = include_str!("fixtures/checkpoint_v3_next_update.json");
+const V3_NEXT_UPDATE: &str = include_str!("../fixtures/checkpoint_v3_next_update.json");
 
 fn config(json: &str) -> Config {
     Config::from_json_str(json).unwrap()
