@@ -1,9 +1,11 @@
 // The lesson's captions quote their figures' settings: each <span
 // data-field="name"> in a figure's caption shows that field of the run the
-// figure trains, so a caption stays true when a preset changes.
+// figure trains (its <a2c-playground>, or the <a2c-run> it holds), so a
+// caption stays true when a preset changes.
 
 for (const figure of document.querySelectorAll('figure')) {
-  const el = figure.querySelector('a2c-playground');
+  const el = figure.querySelector('a2c-playground, a2c-run');
+  if (!el) continue;
   const caption = figure.querySelector('figcaption');
   const fill = (config) => {
     for (const slot of caption.querySelectorAll('[data-field]')) slot.textContent = quoted(config[slot.dataset.field]);

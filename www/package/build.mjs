@@ -44,7 +44,7 @@ const pkg = {
   license: crate.license,
   type: 'module',
   keywords: ['reinforcement-learning', 'actor-critic', 'a2c', 'cartpole', 'webassembly', 'web-component', 'teaching'],
-  // Importing the element defines <a2c-playground>.
+  // Importing the element defines <a2c-playground>, <a2c-run> and <a2c-figure>.
   sideEffects: ['./a2c-playground.js'],
   exports: {
     '.': { types: './a2c-playground.d.ts', default: './a2c-playground.js' },

@@ -2,7 +2,8 @@
 // value and policy maps: each asks the worker for its data only while it is
 // open and shown, at most one request at a time, after each new update (so
 // Step shows exactly the update it made) and, while training, at most at
-// its own pace, so they never hold training up.
+// its own pace, so they never hold training up. A figure may show only one
+// of the two.
 
 import { UpdateTable } from './render/update-table.js';
 import { MapsView, PLANES } from './render/maps.js';
@@ -21,15 +22,17 @@ export class Inspector {
   constructor(ui, request) {
     this.ui = ui;
     this.request = request;
-    this.table = new UpdateTable(ui);
-    this.maps = new MapsView(ui);
+    this.table = ui.updatePanel ? new UpdateTable(ui) : null;
+    this.maps = ui.mapsPanel ? new MapsView(ui) : null;
     // The sliders' ranges per plane, from the trainer's own stateMap() answers.
     this.ranges = null;
     this.learning = false;
-    this.mapsHint = ui.mapsNote.textContent;
     this.feeds = { update: new Feed(REFRESH_MS.update), maps: new Feed(REFRESH_MS.maps) };
-    ui.mapPlane.addEventListener('change', () => this.showSliders());
-    for (const slider of [ui.mapFixedA, ui.mapFixedB]) slider.addEventListener('input', () => this.showSliders());
+    if (this.maps) {
+      this.mapsHint = ui.mapsNote.textContent;
+      ui.mapPlane.addEventListener('change', () => this.showSliders());
+      for (const slider of [ui.mapFixedA, ui.mapFixedB]) slider.addEventListener('input', () => this.showSliders());
+    }
     this.clear();
   }
 
@@ -37,8 +40,8 @@ export class Inspector {
   clear() {
     for (const f of Object.values(this.feeds)) f.forget();
     this.learning = false;
-    this.table.clear();
-    this.maps.clear();
+    this.table?.clear();
+    this.maps?.clear();
   }
 
   // The colour scheme changed: the maps are drawn again (their axes' colours).
@@ -49,14 +52,17 @@ export class Inspector {
   // Once per frame. run: the element's run (null before the first);
   // running: whether it trains; env: env 0's state shown now, or null.
   frame(now, run, running, env, colors) {
-    this.maps.mark(env);
+    this.maps?.mark(env);
     if (!run) return;
     const ui = this.ui;
     const updates = run.metrics?.updates ?? 0;
-    this.feeds.update.poll({ now, key: `${updates}`, running, open: isOpen(ui.updatePanel) },
-      () => this.request('lastUpdate'),
-      (batch) => this.table.show(batch, run.config),
-      (error) => setText(ui.updateSummary, error.message));
+    if (this.table) {
+      this.feeds.update.poll({ now, key: `${updates}`, running, open: isOpen(ui.updatePanel) },
+        () => this.request('lastUpdate'),
+        (batch) => this.table.show(batch, run.config),
+        (error) => setText(ui.updateSummary, error.message));
+    }
+    if (!this.maps) return;
     if (!this.ranges) {
       if (isOpen(ui.mapsPanel)) this.learnRanges();
       return;
@@ -109,7 +115,7 @@ export class Inspector {
   }
 
   get mapDraws() {
-    return this.maps.draws;
+    return this.maps?.draws ?? 0;
   }
 }
 

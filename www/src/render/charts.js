@@ -10,18 +10,21 @@ import { ChartText, lastRows } from './chart-text.js';
 
 const MEAN = 1 + EPISODE_COLUMNS.indexOf('mean100');
 
+// A plot's height, unless its slot's style sets --chart-height (a compact figure's does).
 const HEIGHT = 150;
 
 export class ChartSet {
-  // slots: {id: element} where each chart goes.
+  // slots: {id: element} where each chart goes; a figure of one view has
+  // the slots of its charts only.
   constructor(slots, colors) {
     this.slots = slots;
+    this.specs = CHARTS.filter((spec) => slots[spec.id]);
     this.colors = colors;
     this.data = {};
     this.plots = new Map();
     // The labels of the reference lines each chart last drew.
     this.drawnRefs = new Map();
-    this.texts = new Map(CHARTS.map((spec) => [spec.id, new ChartText(slots[spec.id], titleOf(slots[spec.id]))]));
+    this.texts = new Map(this.specs.map((spec) => [spec.id, new ChartText(slots[spec.id], titleOf(slots[spec.id]))]));
     this.build();
     this.resizer = new ResizeObserver(() => this.resize());
     for (const slot of Object.values(slots)) this.resizer.observe(slot);
@@ -30,10 +33,10 @@ export class ChartSet {
   build() {
     // The config is read at each draw: the reference lines follow the run.
     const config = () => this.data.config ?? null;
-    for (const spec of CHARTS) {
+    for (const spec of this.specs) {
       const slot = this.slots[spec.id];
       const drawn = (refs) => this.drawnRefs.set(spec.id, refs.map((r) => r.label));
-      const plot = new uPlot(options(spec, this.colors, widthOf(slot), config, drawn), this.chartData(spec), slot);
+      const plot = new uPlot(options(spec, this.colors, widthOf(slot), heightOf(slot), config, drawn), this.chartData(spec), slot);
       this.plots.set(spec.id, plot);
     }
   }
@@ -81,10 +84,10 @@ export class ChartSet {
   }
 
   resize() {
-    for (const spec of CHARTS) {
+    for (const spec of this.specs) {
       const width = widthOf(this.slots[spec.id]);
       const plot = this.plots.get(spec.id);
-      if (width > 0 && plot.width !== width) plot.setSize({ width, height: HEIGHT });
+      if (width > 0 && plot.width !== width) plot.setSize({ width, height: heightOf(this.slots[spec.id]) });
     }
   }
 
@@ -125,6 +128,10 @@ function widthOf(slot) {
   return Math.max(200, Math.floor(slot.clientWidth));
 }
 
+function heightOf(slot) {
+  return Number.parseFloat(getComputedStyle(slot).getPropertyValue('--chart-height')) || HEIGHT;
+}
+
 // uPlot draws null as a gap; NaN would poison its scale ranges. A column
 // with nothing missing goes to uPlot as it is.
 function withGaps(col) {
@@ -133,7 +140,7 @@ function withGaps(col) {
 }
 
 // config(): the run's config at draw time; drawn(refs): told the reference lines of each draw.
-function options(spec, colors, width, config, drawn) {
+function options(spec, colors, width, height, config, drawn) {
   const axis = (label, extra = {}) => ({
     label,
     stroke: colors.muted,
@@ -155,7 +162,7 @@ function options(spec, colors, width, config, drawn) {
   }
   return {
     width,
-    height: HEIGHT,
+    height,
     scales,
     axes,
     cursor: { drag: { x: false, y: false }, points: { size: 6 } },

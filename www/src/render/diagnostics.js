@@ -12,7 +12,8 @@ const fixed2 = (v) => fixed(v, 2);
 export class DiagnosticsView {
   constructor(ui) {
     this.ui = ui;
-    this.layers = new LayerNorms(ui.layers);
+    // A figure of one view has only some of these readouts; setText skips the others.
+    this.layers = ui.layers ? new LayerNorms(ui.layers) : null;
   }
 
   // m: the latest metrics; config: the run's (null before the first run).
@@ -22,15 +23,15 @@ export class DiagnosticsView {
     setText(ui.diagEv, fixed2(m.explained_variance));
     setText(ui.diagCosine, m.grad_cosine == null && !shares ? 'none (nothing shared)' : fixed2(m.grad_cosine));
     setText(ui.diagCoef, m.entropy_coef == null ? '—' : formatNumber(m.entropy_coef));
-    this.layers.show(m.layer_grad_norms, m.value_layer_grad_norms);
+    this.layers?.show(m.layer_grad_norms, m.value_layer_grad_norms);
     setText(ui.layersTitle, Object.keys(m.value_layer_grad_norms ?? {}).length > 0
       ? 'Gradient norm of each layer (last update, log scale): the policy step and, below it, the last value step'
       : 'Gradient norm of each layer (last update, log scale)');
     if (!config) return;
     const title = stepTitle(config);
-    if (ui.step.title !== title) ui.step.title = title;
+    if (ui.step && ui.step.title !== title) ui.step.title = title;
     setText(ui.clipHint, clipHint(config, m));
-    if (!ui.noteWatch.hidden) setText(ui.noteWatchHint, shares
+    if (ui.noteWatch && !ui.noteWatch.hidden) setText(ui.noteWatchHint, shares
       ? `grad_cosine, on the right axis, is measured every ${config.diagnostics_every} updates on the shared trunk: near 1 the policy part's and the value part's gradients pull it the same way, near −1 against each other. Compare it with the rewards before and at a collapse.`
       : 'This run\'s actor and critic are separate networks: no parameter receives both gradients, so there is no grad_cosine to plot. The rewards stay, to compare with the failure preset\'s.');
     setText(ui.cosineHint, shares
@@ -60,6 +61,7 @@ export class DiagnosticsView {
   // then plots it beside the rewards.
   showNote(note, remedy, failure) {
     const ui = this.ui;
+    if (!ui.note) return;
     ui.note.hidden = !note;
     ui.noteWatch.hidden = !failure || failure.architecture === 'separate';
     if (!note) return;

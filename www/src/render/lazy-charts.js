@@ -4,7 +4,6 @@
 // slot then says so in one line. Until the library is there, the data is
 // kept and drawn once it is.
 
-import { CHART_IDS } from './chart-specs.js';
 import { showFallback } from './fallback.js';
 
 export class LazyCharts {
@@ -23,12 +22,12 @@ export class LazyCharts {
       })
       .catch((error) => {
         this.set = null;
-        for (const id of CHART_IDS) this.fail(id, error);
+        for (const id of Object.keys(this.slots)) this.fail(id, error);
       });
   }
 
   update(id, data) {
-    if (this.failed.has(id) || !this.set) return;
+    if (this.failed.has(id) || !this.set || !this.slots[id]) return;
     try {
       this.set.update(id, data);
     } catch (error) {
@@ -44,11 +43,11 @@ export class LazyCharts {
   }
 
   pointCount(id) {
-    return this.set && !this.failed.has(id) ? this.set.pointCount(id) : 0;
+    return this.set && this.slots[id] && !this.failed.has(id) ? this.set.pointCount(id) : 0;
   }
 
   refLabels(id) {
-    return this.set && !this.failed.has(id) ? this.set.refLabels(id) : [];
+    return this.set && this.slots[id] && !this.failed.has(id) ? this.set.refLabels(id) : [];
   }
 
   setColors(colors) {

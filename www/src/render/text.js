@@ -11,8 +11,9 @@ export function setMeter(meter, bar, text, p) {
 }
 
 // Text that changes every frame is only written when it differs, so an
-// unchanged readout costs no style or layout work.
+// unchanged readout costs no style or layout work. A readout this figure
+// does not show (el undefined) is skipped.
 export function setText(el, text) {
-  if (el.textContent !== text) el.textContent = text;
+  if (el && el.textContent !== text) el.textContent = text;
 }
 

@@ -1,8 +1,9 @@
 // The "Use it in a course" snippets of README.md and www/README.md still
 // point at files the package holds and use attributes the element has, with
 // values the learner accepts: each file named (src, href, IFrame, open) must
-// be in www/dist-package, each attribute of <a2c-playground> and each URL
-// parameter of embed.html must be an attribute of the element, and the
+// be in www/dist-package, each attribute of <a2c-playground>, <a2c-run> and
+// <a2c-figure> and each URL parameter of embed.html must be an attribute of
+// its element, a figure's run must be a run of the snippet, and the
 // settings they give must pass validateConfig.
 
 import { test } from 'node:test';
@@ -10,7 +11,7 @@ import assert from 'node:assert/strict';
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import { ELEMENT_ATTRIBUTES } from '../../src/lib/element-attributes.js';
+import { ELEMENT_ATTRIBUTES, RUN_ATTRIBUTES, FIGURE_ATTRIBUTES } from '../../src/lib/element-attributes.js';
 import { configFromPairs, layoutFrom } from '../../src/lib/attributes.js';
 import { normalizeField } from '../../src/lib/fields.js';
 import { speedRate } from '../../src/lib/protocol.js';
@@ -28,7 +29,9 @@ const core = await import(join(PACKAGE_DIR, 'core/a2c_playground.js'));
 const { exports } = JSON.parse(readFileSync(join(PACKAGE_DIR, 'package.json'), 'utf8'));
 core.initSync({ module: readFileSync(join(PACKAGE_DIR, exports['./core.wasm'])) });
 const fields = core.configFields().map(normalizeField);
-const ATTRIBUTES = new Set([...ELEMENT_ATTRIBUTES.map((a) => a.name), ...fields.map((f) => f.name), ...GLOBAL_ATTRIBUTES]);
+const attributesOf = (table) => new Set([...table.map((a) => a.name), ...fields.map((f) => f.name), ...GLOBAL_ATTRIBUTES]);
+const ATTRIBUTES = { 'a2c-playground': attributesOf(ELEMENT_ATTRIBUTES), 'a2c-run': attributesOf(RUN_ATTRIBUTES), 'a2c-figure': attributesOf(FIGURE_ATTRIBUTES) };
+const VIEWS = FIGURE_ATTRIBUTES.find((a) => a.name === 'show').values;
 
 // The code blocks of the section headed "Use it in a course".
 function snippets(readme) {
@@ -56,22 +59,31 @@ function urls(code) {
   return quoted.filter((u) => !u.startsWith('data:'));
 }
 
-// [name, value] pairs: each <a2c-playground>'s attributes, and each page URL's parameters.
+// {tag, pairs: [name, value]}: each element's attributes, and each page
+// URL's parameters (embed.html's are <a2c-playground>'s).
 function settings(code) {
   const sets = [];
-  for (const [, attrs] of code.matchAll(/<a2c-playground\b([^>]*)>/g)) {
-    sets.push([...attrs.matchAll(/([\w-]+)(?:="([^"]*)")?/g)].map((m) => [m[1], m[2] ?? '']));
+  for (const [, tag, attrs] of code.matchAll(/<(a2c-playground|a2c-run|a2c-figure)\b([^>]*)>/g)) {
+    sets.push({ tag, pairs: [...attrs.matchAll(/([\w-]+)(?:="([^"]*)")?/g)].map((m) => [m[1], m[2] ?? '']) });
   }
   for (const url of urls(code)) {
-    if (/\.html\?/.test(url)) sets.push([...new URL(url, 'http://x/').searchParams]);
+    if (/\.html\?/.test(url)) sets.push({ tag: 'a2c-playground', pairs: [...new URL(url, 'http://x/').searchParams] });
   }
   return sets;
 }
 
-function check(pairs) {
-  const wrong = pairs.filter(([name]) => !ATTRIBUTES.has(name)).map(([name]) => name);
-  assert.deepEqual(wrong, [], `not attributes of <a2c-playground>: ${wrong}`);
+function check({ tag, pairs }, code) {
+  const wrong = pairs.filter(([name]) => !ATTRIBUTES[tag].has(name)).map(([name]) => name);
+  assert.deepEqual(wrong, [], `not attributes of <${tag}>: ${wrong}`);
   const get = (name) => pairs.find(([n]) => n === name)?.[1] ?? null;
+  if (tag === 'a2c-figure') {
+    assert.ok(VIEWS.includes(get('show')), `<a2c-figure show="${get('show')}">: not a view`);
+    // A figure of another run takes the run's settings, not its own.
+    if (get('run') !== null) {
+      assert.match(code, new RegExp(`<a2c-run\\b[^>]*\\bid="${get('run')}"`), `<a2c-figure run="${get('run')}">: no such <a2c-run> in the snippet`);
+      return;
+    }
+  }
   const { errors } = layoutFrom({ controls: get('controls'), charts: get('charts'), hide: get('hide') }, fields.map((f) => f.name));
   assert.deepEqual(errors, []);
   if (get('speed') !== null) speedRate(get('speed'));
@@ -95,7 +107,7 @@ for (const readme of READMES) {
         assert.ok(existsSync(join(PACKAGE_DIR, file)), `${readme}: "${url}" names ${file}, which the package does not hold`);
         checked += 1;
       }
-      for (const pairs of settings(code)) check(pairs);
+      for (const set of settings(code)) check(set, code);
     }
     assert.ok(checked > 0, `${readme}: no file checked`);
   });

@@ -1,0 +1,25 @@
+// The Compare menu: the run's comparison (run/compare.js) as a choice, its
+// A3C workers, and why a choice is off limits for these settings.
+
+export class CompareMenu {
+  constructor(ui, run) {
+    this.ui = ui;
+    const choose = () => run.compare.set(ui.compareChoice.value === 'a3c' ? ui.compareWorkers.value : ui.compareChoice.value, true);
+    ui.compareChoice.addEventListener('change', choose);
+    ui.compareWorkers.addEventListener('change', () => ui.compareChoice.value === 'a3c' && choose());
+  }
+
+  // compare: the run's RunCompare. While its last text was wrong, the menu
+  // keeps what was typed beside the message.
+  show({ choice, error, verdict }) {
+    const ui = this.ui;
+    ui.compareErr.textContent = error;
+    if (!error) {
+      ui.compareChoice.value = choice?.name ?? 'none';
+      if (choice?.name === 'a3c') ui.compareWorkers.value = String(choice.workers);
+      ui.compareWorkers.disabled = choice !== null && choice.name !== 'a3c';
+    }
+    for (const option of ui.compareChoice.options) option.disabled = verdict.disabled.has(option.value);
+    ui.compareBlocked.textContent = verdict.text;
+  }
+}

@@ -1,0 +1,138 @@
+// A run's settings as text: the host's attributes, a link's hash (with
+// sync-hash, the page's own) and the link that replays the run. All go into
+// the settings form (settings-form.js) as the user's edits would.
+
+import { isConfigName } from '../lib/attributes.js';
+import { encodeRun, decodePairs, staleLink } from '../lib/share.js';
+import { compareText } from '../lib/compare.js';
+
+// The playground page, which reads a run from its hash: index.html next to
+// the element's module once built, the site's root in the dev server.
+const PLAYGROUND_PAGE = new URL(import.meta.env.DEV ? '../../index.html' : './index.html', import.meta.url);
+// The attributes besides the config fields that are settings of the run.
+const RUN_SETTINGS = ['preset', 'seed', 'compare', 'seeds'];
+
+export class RunLinks {
+  constructor(run) {
+    this.run = run;
+    this.hashWritten = null;
+    // A `seeds` count given before any figure shows the seeds panel.
+    this.seedsText = null;
+    this.onHash = () => this.onHashChange();
+  }
+
+  get syncHash() {
+    return this.run.host.hasAttribute('sync-hash');
+  }
+
+  connect() {
+    if (this.syncHash) addEventListener('hashchange', this.onHash);
+  }
+
+  disconnect() {
+    removeEventListener('hashchange', this.onHash);
+  }
+
+  // The first run, from the page's hash (with sync-hash) or the attributes;
+  // then: the action once the settings are valid.
+  start(then) {
+    const fromHash = this.syncHash ? decodePairs(location.hash) : [];
+    if (fromHash.length > 0) this.applyLink(fromHash, then);
+    else this.applySettings(this.attributePairs(), { base: true, then });
+  }
+
+  attributePairs() {
+    const host = this.run.host;
+    return host.getAttributeNames().map((name) => [name, host.getAttribute(name)]);
+  }
+
+  // Attributes set before the element is on a page are read when it connects.
+  onAttributes(names) {
+    const { run } = this;
+    // Speed applies at once; the worker queues it until it has loaded.
+    if (names.has('speed')) run.setSpeed(run.host.getAttribute('speed') ?? 'max');
+    if (!run.catalog) return;
+    const fieldNames = run.catalog.fields.map((f) => f.name);
+    const settings = [...names].filter((n) => RUN_SETTINGS.includes(n) || isConfigName(n, fieldNames));
+    if (settings.length === 0) return;
+    // A new preset replaces every field, and the field attributes apply on top of it.
+    const pairs = names.has('preset') ? this.attributePairs() : settings.map((n) => [n, run.host.getAttribute(n)]);
+    this.applySettings(pairs, { base: names.has('preset'), then: null });
+  }
+
+  onHashChange() {
+    const pairs = decodePairs(location.hash);
+    if (pairs.length > 0 && this.run.catalog && location.hash.slice(1) !== this.hashWritten) this.applyLink(pairs, 'reset');
+  }
+
+  // A link's settings (the page's hash) into the form, then `then` if they
+  // replay the run the link was made from; if they cannot, the page says so
+  // and starts nothing.
+  applyLink(pairs, then) {
+    const { run } = this;
+    const stale = staleLink(pairs, run.catalog.fields, run.catalog.presetsVersion);
+    run.own.linkWarning = stale;
+    if (stale) run.emitError(stale);
+    this.applySettings(pairs, { base: true, then: stale ? null : then });
+  }
+
+  // Settings as name → text pairs (attributes, URL parameters, a link's hash)
+  // into the form (SettingsForm.applyPairs); a pair whose text is null
+  // removes that setting. then: the action (act()) once every pair is
+  // valid, or null.
+  async applySettings(pairs, { base, then }) {
+    const { run } = this;
+    const present = pairs.filter(([, text]) => text !== null);
+    const removed = pairs.filter(([, text]) => text === null).map(([name]) => name);
+    const compare = present.find(([name]) => name === 'compare');
+    if (compare || removed.includes('compare')) run.compare.set(compare ? compare[1] : null, false);
+    const seeds = present.find(([name]) => name === 'seeds');
+    if (seeds || removed.includes('seeds')) this.setSeeds(seeds ? seeds[1] : null);
+    const given = run.settings.applyPairs(present, removed, base);
+    // The validator's messages for the settings as given (a typo in a
+    // number, an unknown name) go to the host page as a2c-error.
+    let errors;
+    try {
+      ({ errors } = await run.client.request('validate', given));
+    } catch (error) {
+      errors = { '': error.message };
+    }
+    // A wrong preset makes every field's check fail with the same message.
+    for (const message of new Set(Object.values(errors))) run.emitError(message);
+    if (then && Object.keys(errors).length === 0) run.act(then);
+  }
+
+  // How many seeds "Run N seeds" trains, as text (null: 1): the seeds
+  // panel's, once a figure shows one.
+  setSeeds(text) {
+    const panel = this.run.seeds;
+    if (panel) panel.setCount(text);
+    else this.seedsText = text;
+  }
+
+  // A figure with a seeds panel takes a count given before it came.
+  seedsShown(display) {
+    if (display.seeds && display.seeds === this.run.seeds && this.seedsText !== null) {
+      display.seeds.setCount(this.seedsText);
+      this.seedsText = null;
+    }
+  }
+
+  // A link to the playground page that replays the run bit for bit, or null before the first run.
+  get shareLink() {
+    const { run, catalog } = this.run;
+    if (!run) return null;
+    const count = this.run.seeds?.count ?? 1;
+    const hash = encodeRun(run.config, run.preset, catalog.fields, { compare: compareText(this.run.compare.choice), seeds: count > 1 ? count : null });
+    const page = this.syncHash ? new URL(location.href) : new URL(PLAYGROUND_PAGE);
+    page.hash = hash;
+    return page.href;
+  }
+
+  writeHash() {
+    if (!this.syncHash || !this.run.run) return;
+    const link = new URL(this.shareLink);
+    this.hashWritten = link.hash.slice(1);
+    history.replaceState(history.state, '', link.hash);
+  }
+}
