@@ -30,8 +30,9 @@ async function snippets(readme) {
   const text = await readFile(new URL(readme, ROOT), 'utf8');
   const start = text.search(/^#+ .*Use it in a course/m);
   const rest = text.slice(start);
-  const end = rest.slice(1).search(/^#{1,2} /m);
-  const section = end < 0 ? rest : rest.slice(0, end + 1);
+  const body = rest.indexOf('\n');
+  const end = rest.slice(body).search(/^#{1,2} /m);
+  const section = end < 0 ? rest : rest.slice(0, body + end);
   const found = [];
   let last = 0;
   for (const m of section.matchAll(/^(`{3,})[^\n]*\n([\s\S]*?)^\1$/gm)) {

@@ -60,14 +60,22 @@ function urls(code) {
 }
 
 // {tag, pairs: [name, value]}: each element's attributes, and each page
-// URL's parameters (embed.html's are <a2c-playground>'s).
+// URL's parameters: embed.html's are <a2c-playground>'s, or with `show` (a
+// comma list of views) <a2c-run>'s.
 function settings(code) {
   const sets = [];
   for (const [, tag, attrs] of code.matchAll(/<(a2c-playground|a2c-run|a2c-figure)\b([^>]*)>/g)) {
     sets.push({ tag, pairs: [...attrs.matchAll(/([\w-]+)(?:="([^"]*)")?/g)].map((m) => [m[1], m[2] ?? '']) });
   }
   for (const url of urls(code)) {
-    if (/\.html\?/.test(url)) sets.push({ tag: 'a2c-playground', pairs: [...new URL(url, 'http://x/').searchParams] });
+    if (!/\.html\?/.test(url)) continue;
+    const pairs = [...new URL(url, 'http://x/').searchParams];
+    const show = pairs.find(([name]) => name === 'show');
+    if (!show) sets.push({ tag: 'a2c-playground', pairs });
+    else {
+      for (const view of show[1].split(',')) assert.ok(VIEWS.includes(view), `${url}: show="${view}" is not a view`);
+      sets.push({ tag: 'a2c-run', pairs: pairs.filter((pair) => pair !== show) });
+    }
   }
   return sets;
 }
