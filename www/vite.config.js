@@ -41,8 +41,8 @@ const single = {
   plugins: [uplotLocaleGuard(), singleFile(SINGLE_FILE)],
   resolve: {
     alias: [
-      { find: /^\.\/worker-source\.js$/, replacement: here('src/single/worker-source.js') },
-      { find: /^\.\/wasm-source\.js$/, replacement: here('src/single/wasm-source.js') },
+      { find: /^\.\/worker-source\.js$/, replacement: here('src/single/inline-worker.js') },
+      { find: /^\.\/wasm-source\.js$/, replacement: here('src/single/inline-wasm.js') },
     ],
   },
   build: {

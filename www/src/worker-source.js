@@ -1,7 +1,7 @@
 // The training worker: worker.js next to this module. A worker starts only
 // from the page's own origin, so where the page has none it would fail with
 // a bare SecurityError; this says what the author can do instead. (The
-// single-file build starts it from a blob instead: single/worker-source.js.)
+// single-file build starts it from a blob instead: single/inline-worker.js.)
 
 import { originProblem } from './lib/origin.js';
 
