@@ -16,7 +16,7 @@ import { launch, openPage, stateOf, until } from './browser.mjs';
 const TIMEOUT = { timeout: 180_000 };
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const AXE = await readFile(createRequire(import.meta.url).resolve('axe-core/axe.min.js'), 'utf8');
-const PAGES = ['index.html', 'embed.html?preset=seed&seed=1', 'examples/lesson.html'];
+const PAGES = ['index.html', 'embed.html?preset=seed&seed=1', 'examples/lesson.html', 'examples/parts.html'];
 const SIZES = { desktop: { width: 1280, height: 900 }, phone: { width: 390, height: 844 } };
 const FAILING = ['serious', 'critical'];
 
@@ -33,11 +33,11 @@ after(async () => {
   await writeFile(`${RESULTS}axe.json`, `${JSON.stringify(counts, null, 2)}\n`);
 });
 
-// Every figure on the page has loaded and made its first run.
+// Every figure on the page (every playground, every run of parts) has loaded and made its first run.
 async function loaded(page) {
   await page.waitForFunction(() => {
-    const all = [...document.querySelectorAll('a2c-playground')];
-    return all.length > 0 && all.every((el) => el.debugState.config);
+    const all = [...document.querySelectorAll('a2c-playground, a2c-run')];
+    return all.length > 0 && all.every((el) => (el.debugState ?? el).config);
   }, null, { timeout: 30_000 });
 }
 
