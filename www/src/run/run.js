@@ -20,6 +20,7 @@ import { RunData, VIEWS, VIEW_REDRAW_MS } from './run-data.js';
 import { RunLinks } from './run-links.js';
 import { RunCompare } from './run-compare.js';
 import { refsOf } from '../figure/refs.js';
+import { setText } from '../render/text.js';
 import { metricsObject } from '../lib/metrics.js';
 import { speedRate } from '../lib/protocol.js';
 
@@ -450,7 +451,7 @@ export class Run {
   refresh() {
     const state = this.controlState;
     this.form.ui.random.disabled = state.blocked;
-    if (!state.blocked && this.form.ui.settingsHint.textContent !== this.settings.state.hint()) this.form.ui.settingsHint.textContent = this.settings.state.hint();
+    if (!state.blocked) setText(this.form.ui.settingsHint, this.settings.state.hint());
     for (const d of this.displays) d.refresh(state);
   }
 
