@@ -8,7 +8,9 @@ use crate::a2c::check::{self, Checked};
 use crate::a2c::config::{self, Config, NetworkConfig, MAX_SAFE_INTEGER};
 use crate::a2c::feed::{page_trace_columns, Finished};
 use crate::a2c::metrics::Metrics;
+use crate::a2c::frame::{Bounds, CHART_COLUMNS, EPISODE_COLUMNS, PAGE_BOUNDS};
 use crate::a2c::run::Run;
+use crate::a2c::session::Session as RustSession;
 use crate::a2c::state_map::{state_map, MapSpec};
 use crate::a2c::trainer::{Batch, Trainer as RustTrainer, LOSS_TERMS};
 use crate::autodiff::Tape;
@@ -16,7 +18,7 @@ use crate::env::{CartPole as RustCartPole, MAX_EPISODE_STEPS};
 use crate::error::Error;
 use crate::nn::ActorCritic;
 use crate::rng;
-use js_sys::{Array, Float32Array, Float64Array, Object, Reflect, Uint32Array, Uint8Array};
+use js_sys::{Array, Float32Array, Float64Array, Function, Object, Reflect, Uint32Array, Uint8Array};
 use serde_json::Value;
 use wasm_bindgen::prelude::*;
 
@@ -334,14 +336,6 @@ impl Trainer {
         Float64Array::from(&self.run.metrics_row()[..])
     }
 
-    /// The CSV of every update since the trainer was made, reset or loaded:
-    /// a header of `trainer.metricNames()`, then one line per kept update
-    /// (every update up to 20,000 lines, then evenly thinned).
-    #[wasm_bindgen(js_name = metricsCsv)]
-    pub fn metrics_csv(&self) -> String {
-        self.run.metrics_csv()
-    }
-
     /// The full config in use (every key).
     pub fn config(&self) -> JsValue {
         from_json(&self.run.trainer().config().to_json_value())
@@ -353,36 +347,10 @@ impl Trainer {
         Float32Array::from(self.run.trainer().episode_rewards())
     }
 
-    pub fn forward(&mut self, obs: JsValue) -> JsResult<JsValue> {
-        let obs = f32s(&obs, "obs")?;
-        let (probs, values) = self.run.trainer().network().forward(&mut self.tape, &obs).map_err(js_error)?;
-        Ok(forward_object(&probs, &values))
-    }
-
-    pub fn weights(&self) -> String {
-        self.run.trainer().network().weights_json()
-    }
-
-    /// Loads weights JSON (all or nothing) and resets the optimiser's state.
-    #[wasm_bindgen(js_name = loadWeights)]
-    pub fn load_weights(&mut self, json: JsValue) -> JsResult<()> {
-        let text = json.as_string().ok_or_else(|| err(format!("weights: expected a JSON string, got {}", describe(&json))))?;
-        self.run.load_weights_json(&text).map_err(js_error)
-    }
-
-    /// The whole run as JSON (config, seed, step count and every state needed
-    /// to resume bit for bit), for `Trainer.fromCheckpoint`.
-    pub fn checkpoint(&self) -> String {
-        self.run.trainer().checkpoint_json()
-    }
-
     /// A trainer that resumes a checkpoint exactly; a bad file throws and changes nothing.
     #[wasm_bindgen(js_name = fromCheckpoint)]
     pub fn from_checkpoint(json: JsValue) -> JsResult<Trainer> {
-        let text = json
-            .as_string()
-            .ok_or_else(|| err(format!("checkpoint: expected a JSON string, got {}", describe(&json))))?;
-        Ok(Trainer::of(RustTrainer::from_checkpoint_json(&text).map_err(js_error)?))
+        Ok(Trainer::of(checkpoint_of(&json)?))
     }
 
     /// Starts afresh with the same config.
@@ -473,75 +441,6 @@ impl Trainer {
         obj.into()
     }
 
-    /// The last update's batch and losses, each per-sample column a
-    /// Float32Array step-major (index t·n_envs + e), or in the mc modes
-    /// episode after episode, with `episode_lengths` (a Uint32Array, one per
-    /// env; null for a rollout) and `n_steps` null: `{n_envs, n_steps, episode_lengths, gamma,
-    /// gae_lambda, obs, actions, rewards, terminated, truncated, values,
-    /// next_values, deltas, advantages, normalized_advantages, returns,
-    /// log_probs, entropies, losses: {policy_loss, value_loss, entropy,
-    /// total_loss, value_term, entropy_term, grad_norm, clip_coef},
-    /// value_step_losses}`. Null before the first update, after reset() and
-    /// after updateFromBatch.
-    #[wasm_bindgen(js_name = lastUpdate)]
-    pub fn last_update(&self) -> JsValue {
-        let Some(u) = self.run.trainer().last_update() else {
-            return JsValue::NULL;
-        };
-        let obj = Object::new();
-        for (key, n) in [("n_envs", u.n_envs() as f64), ("gamma", u.gamma), ("gae_lambda", u.gae_lambda)] {
-            set(&obj, key, &JsValue::from(n));
-        }
-        set(&obj, "n_steps", &u.n_steps().map_or(JsValue::NULL, |n| JsValue::from(n as f64)));
-        let lengths = u.episode_lengths().map(|ls| ls.iter().map(|&l| l as u32).collect::<Vec<u32>>());
-        set(&obj, "episode_lengths", &lengths.map_or(JsValue::NULL, |ls| Uint32Array::from(&ls[..]).into()));
-        let columns: [(&str, &[f32]); 13] = [
-            ("obs", u.obs()),
-            ("actions", &u.actions()),
-            ("rewards", u.rewards()),
-            ("terminated", &u.terminated()),
-            ("truncated", &u.truncated()),
-            ("values", u.values()),
-            ("next_values", &u.next_values()),
-            ("deltas", u.deltas()),
-            ("advantages", u.advantages()),
-            ("normalized_advantages", u.normalized_advantages()),
-            ("returns", u.returns()),
-            ("log_probs", &u.log_probs()),
-            ("entropies", &u.entropies()),
-        ];
-        for (key, xs) in columns {
-            set(&obj, key, &Float32Array::from(xs).into());
-        }
-        let losses = Object::new();
-        for (name, x) in LOSS_TERMS.iter().zip(u.losses()) {
-            set(&losses, name, &JsValue::from(x as f64));
-        }
-        set(&obj, "losses", &losses.into());
-        let steps: Array = u.value_step_losses().iter().map(|&x| JsValue::from(x as f64)).collect();
-        set(&obj, "value_step_losses", &steps.into());
-        obj.into()
-    }
-
-    /// V(s) and π(right | s) of the current network over a grid of states:
-    /// `spec = {plane: "theta" | "x", fixed: [a, b], size}` (defaults
-    /// "theta", [0, 0], 64) gives `{plane, size, x_range, y_range, value,
-    /// p_right}`, row-major from the low ends of the ranges. Training is not touched.
-    #[wasm_bindgen(js_name = stateMap)]
-    pub fn state_map(&mut self, spec: JsValue) -> JsResult<JsValue> {
-        let spec = MapSpec::from_json(&to_json(&spec, "spec")?).map_err(js_error)?;
-        let map = state_map(self.run.trainer().network(), &mut self.tape, &spec).map_err(js_error)?;
-        let obj = Object::new();
-        set(&obj, "plane", &JsValue::from_str(spec.plane.name()));
-        set(&obj, "size", &JsValue::from(spec.size as f64));
-        for (key, [lo, hi]) in [("x_range", spec.plane.x_range()), ("y_range", spec.plane.y_range())] {
-            set(&obj, key, &[lo, hi].iter().map(|&x| JsValue::from(x)).collect::<Array>().into());
-        }
-        set(&obj, "value", &Float32Array::from(&map.value[..]).into());
-        set(&obj, "p_right", &Float32Array::from(&map.p_right[..]).into());
-        Ok(obj.into())
-    }
-
     /// The float64 state of env `i` (0 is the one the page draws).
     #[wasm_bindgen(js_name = envState)]
     pub fn env_state(&self, i: JsValue) -> JsResult<Float64Array> {
@@ -557,7 +456,318 @@ impl Trainer {
     fn of(trainer: RustTrainer) -> Trainer {
         Trainer { run: Run::new(trainer), tape: Tape::new() }
     }
+
+    fn run(&self) -> &Run {
+        &self.run
+    }
+
+    fn run_mut(&mut self) -> &mut Run {
+        &mut self.run
+    }
+
+    fn run_and_tape(&mut self) -> (&Run, &mut Tape) {
+        (&self.run, &mut self.tape)
+    }
 }
+
+/// One run as the page trains and draws it, with the companion compared
+/// beside it: the worker advances it a slice at a time and takes one frame
+/// of what is new per animation frame. Time comes from the clock passed in
+/// (`now`: a function returning ms, as `() => performance.now()`).
+#[wasm_bindgen]
+pub struct Session {
+    session: RustSession,
+    tape: Tape,
+}
+
+#[wasm_bindgen]
+impl Session {
+    /// A fresh run of `config`; `compare` is null, or the A3C workers of a
+    /// companion with the same settings as A3C (as plain A2C when `config`
+    /// is itself A3C).
+    #[wasm_bindgen(constructor)]
+    pub fn new(config: JsValue, compare: JsValue) -> JsResult<Session> {
+        let cfg = Config::from_json_value(&to_json(&config, "config")?).map_err(js_error)?;
+        let workers = if compare.is_null() || compare.is_undefined() {
+            None
+        } else {
+            match compare.as_f64() {
+                Some(x) if x.fract() == 0.0 && x >= 1.0 && x <= MAX_SAFE_INTEGER as f64 => Some(x as usize),
+                _ => return Err(err(format!("compare: expected null or a whole number of A3C workers, at least 1, got {}", describe(&compare)))),
+            }
+        };
+        Ok(Session::of(RustSession::new(cfg, workers).map_err(js_error)?))
+    }
+
+    /// A session that resumes a checkpoint (see `Trainer.fromCheckpoint`), with no companion.
+    #[wasm_bindgen(js_name = fromCheckpoint)]
+    pub fn from_checkpoint(json: JsValue) -> JsResult<Session> {
+        Ok(Session::of(RustSession::of(checkpoint_of(&json)?, None, PAGE_BOUNDS)))
+    }
+
+    /// `{config, names, metrics, compare: {config, names, metrics} | null}`:
+    /// each run's full config, its `metricNames()` and its current
+    /// `metricsArray()`.
+    pub fn described(&self) -> JsValue {
+        let describe_run = |run: &Run| {
+            let obj = Object::new();
+            set(&obj, "config", &from_json(&run.trainer().config().to_json_value()));
+            set(&obj, "names", &strings(run.metric_names().iter().map(String::as_str)));
+            set(&obj, "metrics", &Float64Array::from(&run.metrics_row()[..]).into());
+            obj
+        };
+        let obj = describe_run(self.session.main());
+        set(&obj, "compare", &self.session.companion().map_or(JsValue::NULL, |c| describe_run(c).into()));
+        obj.into()
+    }
+
+    /// Env 0's steps per update, which the worker's pacing counts in.
+    #[wasm_bindgen(js_name = env0StepsPerUpdate)]
+    pub fn env0_steps_per_update(&self) -> f64 {
+        self.session.env0_steps_per_update() as f64
+    }
+
+    /// Whole updates, each with the companion's until it has caught up in
+    /// env steps: at most `due` (a number; Infinity: no limit), none begun
+    /// after `budget_ms` have passed on `now`. Returns env 0's steps in all.
+    pub fn advance(&mut self, due: JsValue, budget_ms: JsValue, now: JsValue) -> JsResult<f64> {
+        let due = match due.as_f64() {
+            Some(x) if x > 0.0 => x.min(u64::MAX as f64).ceil() as u64,
+            Some(_) => 0,
+            None => return Err(err(format!("due: expected a number of updates, got {}", describe(&due)))),
+        };
+        let budget = ms_of(&budget_ms, "budget_ms")?;
+        let steps = self.session.advance(due, budget, &mut clock_of(&now)?).map_err(js_error)?;
+        Ok(steps as f64)
+    }
+
+    /// One update (and the companion's), untimed: its `sps` is NaN.
+    pub fn step(&mut self) -> JsResult<()> {
+        self.session.step().map_err(js_error)
+    }
+
+    /// Steps per second are measured afresh from `now_ms`: paused time does not count.
+    #[wasm_bindgen(js_name = restartSpeed)]
+    pub fn restart_speed(&mut self, now_ms: JsValue) -> JsResult<()> {
+        self.session.restart_speed(ms_of(&now_ms, "now_ms")?);
+        Ok(())
+    }
+
+    /// Env-0 rows of `frameLayout().trace` from the policy run on its own, for the next frame.
+    #[wasm_bindgen(js_name = addTrace)]
+    pub fn add_trace(&mut self, rows: JsValue) -> JsResult<()> {
+        self.session.add_trace(&f32s(&rows, "rows")?);
+        Ok(())
+    }
+
+    /// Everything new since the last frame, or null when there is nothing:
+    /// `{metrics, episodes, compare, scatter, trace, latest, compareLatest,
+    /// sps}`, every array fresh (transferable). `metrics`: the columns
+    /// [x, ...frameLayout().metrics] over the whole run, downsampled, each a
+    /// Float64Array; `episodes` and `compare`: [x, ...frameLayout().episodes]
+    /// of the run's and the companion's episodes; `scatter`: the newest
+    /// value-vs-return rows, a Float32Array; `trace`: env 0's rows since the
+    /// last frame, a Float32Array; `latest` and `compareLatest`: each run's
+    /// `metricsArray()` after its last update. Null where nothing changed
+    /// (but `trace`, which is then empty). `sps`: env steps per second of
+    /// wall-clock training at the last update, NaN before a whole window
+    /// or for a single step.
+    pub fn frame(&mut self) -> JsValue {
+        let Some(frame) = self.session.frame() else {
+            return JsValue::NULL;
+        };
+        let columns = |series: Option<Vec<Vec<f64>>>| {
+            series.map_or(JsValue::NULL, |cols| cols.iter().map(|c| JsValue::from(Float64Array::from(&c[..]))).collect::<Array>().into())
+        };
+        let row = |xs: Option<Vec<f64>>| xs.map_or(JsValue::NULL, |xs| Float64Array::from(&xs[..]).into());
+        let obj = Object::new();
+        set(&obj, "metrics", &columns(frame.metrics));
+        set(&obj, "episodes", &columns(frame.episodes));
+        set(&obj, "compare", &columns(frame.compare));
+        set(&obj, "scatter", &frame.scatter.map_or(JsValue::NULL, |s| Float32Array::from(&s[..]).into()));
+        set(&obj, "trace", &Float32Array::from(&frame.trace[..]).into());
+        set(&obj, "latest", &row(frame.latest));
+        set(&obj, "compareLatest", &row(frame.compare_latest));
+        set(&obj, "sps", &JsValue::from(frame.sps));
+        obj.into()
+    }
+
+    /// Whole updates of the run alone, undrawn, until it has `env_steps`
+    /// env steps or `budget_ms` have passed on `now`: `{latest:
+    /// metricsArray(), steps, rewards}`, each episode finished on the way
+    /// with the env step of its update (Float64Arrays). One run of a page's
+    /// several seeds.
+    pub fn train(&mut self, env_steps: JsValue, budget_ms: JsValue, now: JsValue) -> JsResult<JsValue> {
+        let target = match env_steps.as_f64() {
+            Some(x) if x.fract() == 0.0 && (1.0..=MAX_SAFE_INTEGER as f64).contains(&x) => x as u64,
+            _ => return Err(err(format!("train: expected a whole number of env steps, at least 1, got {}", describe(&env_steps)))),
+        };
+        let budget = ms_of(&budget_ms, "budget_ms")?;
+        let trained = self.session.train(target, budget, &mut clock_of(&now)?).map_err(js_error)?;
+        let obj = Object::new();
+        for (key, xs) in [("latest", &trained.latest), ("steps", &trained.steps), ("rewards", &trained.rewards)] {
+            set(&obj, key, &Float64Array::from(&xs[..]).into());
+        }
+        Ok(obj.into())
+    }
+}
+
+impl Session {
+    fn of(session: RustSession) -> Session {
+        Session { session, tape: Tape::new() }
+    }
+
+    fn run(&self) -> &Run {
+        self.session.main()
+    }
+
+    fn run_mut(&mut self) -> &mut Run {
+        self.session.main_mut()
+    }
+
+    fn run_and_tape(&mut self) -> (&Run, &mut Tape) {
+        (self.session.main(), &mut self.tape)
+    }
+}
+
+/// The trainer a checkpoint's JSON text resumes.
+fn checkpoint_of(json: &JsValue) -> JsResult<RustTrainer> {
+    let text = json.as_string().ok_or_else(|| err(format!("checkpoint: expected a JSON string, got {}", describe(json))))?;
+    RustTrainer::from_checkpoint_json(&text).map_err(js_error)
+}
+
+/// A time or a span of it in ms: a number ≥ 0 (Infinity allowed).
+fn ms_of(v: &JsValue, name: &str) -> JsResult<f64> {
+    match v.as_f64() {
+        Some(x) if x >= 0.0 => Ok(x),
+        _ => Err(err(format!("{name}: expected a number of ms, at least 0, got {}", describe(v)))),
+    }
+}
+
+/// The clock a session reads: `now()`, which must return a finite number of ms.
+fn clock_of(now: &JsValue) -> JsResult<impl FnMut() -> Result<f64, Error> + '_> {
+    let now: &Function = now.dyn_ref().ok_or_else(|| err(format!("now: expected a function that returns the time in ms, got {}", describe(now))))?;
+    Ok(move || match now.call0(&JsValue::UNDEFINED).map(|t| t.as_f64()) {
+        Ok(Some(t)) if t.is_finite() => Ok(t),
+        Ok(_) => Err(Error::new("now: expected a function that returns the time in ms as a finite number")),
+        Err(e) => Err(Error::new(format!("now: threw {}", describe(&e)))),
+    })
+}
+
+/// The methods of one run that both `Trainer` (a run on its own) and
+/// `Session` (the page's run, with its companion) offer, written once: each
+/// type gives them its run (`run`, `run_mut`) and its tape (`run_and_tape`).
+macro_rules! run_methods {
+    ($class:ident) => {
+        #[wasm_bindgen]
+        impl $class {
+            /// The CSV of every update since the run was made, reset or loaded:
+            /// a header of `trainer.metricNames()`, then one line per kept update
+            /// (every update up to 20,000 lines, then evenly thinned).
+            #[wasm_bindgen(js_name = metricsCsv)]
+            pub fn metrics_csv(&self) -> String {
+                self.run().metrics_csv()
+            }
+
+            pub fn forward(&mut self, obs: JsValue) -> JsResult<JsValue> {
+                let obs = f32s(&obs, "obs")?;
+                let (run, tape) = self.run_and_tape();
+                let (probs, values) = run.trainer().network().forward(tape, &obs).map_err(js_error)?;
+                Ok(forward_object(&probs, &values))
+            }
+
+            pub fn weights(&self) -> String {
+                self.run().trainer().network().weights_json()
+            }
+
+            /// Loads weights JSON (all or nothing) and resets the optimiser's state.
+            #[wasm_bindgen(js_name = loadWeights)]
+            pub fn load_weights(&mut self, json: JsValue) -> JsResult<()> {
+                let text = json.as_string().ok_or_else(|| err(format!("weights: expected a JSON string, got {}", describe(&json))))?;
+                self.run_mut().load_weights_json(&text).map_err(js_error)
+            }
+
+            /// The whole run as JSON (config, seed, step count and every state needed
+            /// to resume bit for bit), for `Trainer.fromCheckpoint`.
+            pub fn checkpoint(&self) -> String {
+                self.run().trainer().checkpoint_json()
+            }
+
+            /// The last update's batch and losses, each per-sample column a
+            /// Float32Array step-major (index t·n_envs + e), or in the mc modes
+            /// episode after episode, with `episode_lengths` (a Uint32Array, one per
+            /// env; null for a rollout) and `n_steps` null: `{n_envs, n_steps, episode_lengths, gamma,
+            /// gae_lambda, obs, actions, rewards, terminated, truncated, values,
+            /// next_values, deltas, advantages, normalized_advantages, returns,
+            /// log_probs, entropies, losses: {policy_loss, value_loss, entropy,
+            /// total_loss, value_term, entropy_term, grad_norm, clip_coef},
+            /// value_step_losses}`. Null before the first update, after reset() and
+            /// after updateFromBatch.
+            #[wasm_bindgen(js_name = lastUpdate)]
+            pub fn last_update(&self) -> JsValue {
+                let Some(u) = self.run().trainer().last_update() else {
+                    return JsValue::NULL;
+                };
+                let obj = Object::new();
+                for (key, n) in [("n_envs", u.n_envs() as f64), ("gamma", u.gamma), ("gae_lambda", u.gae_lambda)] {
+                    set(&obj, key, &JsValue::from(n));
+                }
+                set(&obj, "n_steps", &u.n_steps().map_or(JsValue::NULL, |n| JsValue::from(n as f64)));
+                let lengths = u.episode_lengths().map(|ls| ls.iter().map(|&l| l as u32).collect::<Vec<u32>>());
+                set(&obj, "episode_lengths", &lengths.map_or(JsValue::NULL, |ls| Uint32Array::from(&ls[..]).into()));
+                let columns: [(&str, &[f32]); 13] = [
+                    ("obs", u.obs()),
+                    ("actions", &u.actions()),
+                    ("rewards", u.rewards()),
+                    ("terminated", &u.terminated()),
+                    ("truncated", &u.truncated()),
+                    ("values", u.values()),
+                    ("next_values", &u.next_values()),
+                    ("deltas", u.deltas()),
+                    ("advantages", u.advantages()),
+                    ("normalized_advantages", u.normalized_advantages()),
+                    ("returns", u.returns()),
+                    ("log_probs", &u.log_probs()),
+                    ("entropies", &u.entropies()),
+                ];
+                for (key, xs) in columns {
+                    set(&obj, key, &Float32Array::from(xs).into());
+                }
+                let losses = Object::new();
+                for (name, x) in LOSS_TERMS.iter().zip(u.losses()) {
+                    set(&losses, name, &JsValue::from(x as f64));
+                }
+                set(&obj, "losses", &losses.into());
+                let steps: Array = u.value_step_losses().iter().map(|&x| JsValue::from(x as f64)).collect();
+                set(&obj, "value_step_losses", &steps.into());
+                obj.into()
+            }
+
+            /// V(s) and π(right | s) of the current network over a grid of states:
+            /// `spec = {plane: "theta" | "x", fixed: [a, b], size}` (defaults
+            /// "theta", [0, 0], 64) gives `{plane, size, x_range, y_range, value,
+            /// p_right}`, row-major from the low ends of the ranges. Training is not touched.
+            #[wasm_bindgen(js_name = stateMap)]
+            pub fn state_map(&mut self, spec: JsValue) -> JsResult<JsValue> {
+                let spec = MapSpec::from_json(&to_json(&spec, "spec")?).map_err(js_error)?;
+                let (run, tape) = self.run_and_tape();
+                let map = state_map(run.trainer().network(), tape, &spec).map_err(js_error)?;
+                let obj = Object::new();
+                set(&obj, "plane", &JsValue::from_str(spec.plane.name()));
+                set(&obj, "size", &JsValue::from(spec.size as f64));
+                for (key, [lo, hi]) in [("x_range", spec.plane.x_range()), ("y_range", spec.plane.y_range())] {
+                    set(&obj, key, &[lo, hi].iter().map(|&x| JsValue::from(x)).collect::<Array>().into());
+                }
+                set(&obj, "value", &Float32Array::from(&map.value[..]).into());
+                set(&obj, "p_right", &Float32Array::from(&map.p_right[..]).into());
+                Ok(obj.into())
+            }
+        }
+    };
+}
+
+run_methods!(Trainer);
+run_methods!(Session);
 
 /// The scalar metrics' names in a fixed order (the CLI's CSV columns).
 #[wasm_bindgen(js_name = metricNames)]
@@ -569,6 +779,26 @@ pub fn metric_names() -> JsValue {
 #[wasm_bindgen(js_name = traceColumns)]
 pub fn trace_columns() -> JsValue {
     strings(page_trace_columns())
+}
+
+/// What a `Session`'s frames hold: `{metrics, episodes, trace, bounds}`, the
+/// names of the metric charts' columns after x, of the episode charts'
+/// columns after x and of a trace row's columns, and `{series, scatter,
+/// trace}`, the most points a series shows (besides its open bucket's two),
+/// scatter rows and trace rows a frame holds.
+#[wasm_bindgen(js_name = frameLayout)]
+pub fn frame_layout() -> JsValue {
+    let Bounds { series, scatter, trace } = PAGE_BOUNDS;
+    let bounds = Object::new();
+    for (key, n) in [("series", series), ("scatter", scatter), ("trace", trace)] {
+        set(&bounds, key, &JsValue::from(n as f64));
+    }
+    let obj = Object::new();
+    set(&obj, "metrics", &strings(CHART_COLUMNS));
+    set(&obj, "episodes", &strings(EPISODE_COLUMNS));
+    set(&obj, "trace", &strings(page_trace_columns()));
+    set(&obj, "bounds", &bounds.into());
+    obj.into()
 }
 
 /// CartPole-v1's time limit: an episode ends after at most this many steps.

@@ -3,9 +3,10 @@
 #![cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+use a2c_playground::a2c::frame::{CHART_COLUMNS, EPISODE_COLUMNS, PAGE_BOUNDS};
 use a2c_playground::wasm::{
-    check_config, config_fields, max_episode_steps, metric_names, preset_config, preset_names, preset_notes, random_seed,
-    trace_columns, validate_config, CartPole, Network, Trainer,
+    check_config, config_fields, frame_layout, max_episode_steps, metric_names, preset_config, preset_names, preset_notes,
+    random_seed, trace_columns, validate_config, CartPole, Network, Session, Trainer,
 };
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect};
 use wasm_bindgen::{JsCast, JsValue};
@@ -356,4 +357,57 @@ fn whole_episodes_through_the_js_api() {
     assert_eq!(get(&gae.last_update(), "n_steps").as_f64(), Some(5.0));
     assert_js_error(Trainer::new(obj(r#"{"advantage": "mc", "n_envs": 33}"#)), "n_envs must be at most 32");
     assert_js_error(Trainer::new(obj(r#"{"advantage": "mc_basline"}"#)), r#"did you mean "mc_baseline"?"#);
+}
+
+#[test]
+fn a_session_hands_over_one_frame_of_typed_arrays() {
+    let layout = frame_layout();
+    assert_eq!(names(get(&layout, "metrics")), CHART_COLUMNS);
+    assert_eq!(names(get(&layout, "episodes")), EPISODE_COLUMNS);
+    assert_eq!(names(get(&layout, "trace")), names(trace_columns()));
+    assert_eq!(get(&get(&layout, "bounds"), "series").as_f64(), Some(PAGE_BOUNDS.series as f64));
+    let mut s = Session::new(obj(r#"{"preset": "fast", "seed": 4}"#), JsValue::from(2)).unwrap();
+    let run = s.described();
+    assert_eq!(get(&get(&run, "compare"), "config").dyn_into::<Object>().map(|c| get(&c, "a3c_workers").as_f64()).unwrap(), Some(2.0));
+    let metric_names = names(get(&run, "names"));
+    assert!(s.frame().is_null(), "nothing before an update");
+    let clock = js_sys::Function::new_no_args("return performance.now()");
+    s.restart_speed(clock.call0(&JsValue::UNDEFINED).unwrap()).unwrap();
+    let steps = s.advance(JsValue::from(3), JsValue::from(1e9), clock.clone().into()).unwrap();
+    assert_eq!(steps, 3.0 * s.env0_steps_per_update());
+    let frame = s.frame();
+    let series = |key: &str| get(&frame, key).dyn_into::<Array>().unwrap().iter().map(|c| c.dyn_into::<Float64Array>().unwrap().to_vec()).collect::<Vec<_>>();
+    let metrics = series("metrics");
+    assert_eq!(metrics.len(), 1 + CHART_COLUMNS.len());
+    assert!(metrics.iter().all(|c| c.len() == 3));
+    let latest = get(&frame, "latest").dyn_into::<Float64Array>().unwrap().to_vec();
+    assert_eq!(latest.len(), metric_names.len());
+    assert_eq!(metrics[0][2], latest[0], "x is global_step");
+    let compare_latest = get(&frame, "compareLatest").dyn_into::<Float64Array>().unwrap().to_vec();
+    assert_eq!(compare_latest[0], latest[0], "the companion caught up");
+    assert!(get(&frame, "trace").dyn_into::<Float32Array>().unwrap().length() > 0);
+    assert!(get(&frame, "sps").as_f64().is_some());
+    for key in ["episodes", "compare", "scatter"] {
+        assert!(get(&frame, key).is_null() || get(&frame, key).is_object(), "{key}");
+    }
+    s.step().unwrap();
+    assert!(get(&s.frame(), "sps").as_f64().unwrap().is_nan(), "a single step is untimed");
+    let trained = s.train(JsValue::from(2000), JsValue::from(1e9), clock.clone().into()).unwrap();
+    assert_eq!(get(&trained, "latest").dyn_into::<Float64Array>().unwrap().length() as usize, metric_names.len());
+    assert!(get(&trained, "steps").dyn_into::<Float64Array>().is_ok() && get(&trained, "rewards").dyn_into::<Float64Array>().is_ok());
+    // The run's own methods, as Trainer's.
+    assert!(s.forward(Float32Array::from(&[0.0f32; 4][..]).into()).is_ok());
+    assert!(s.metrics_csv().lines().count() > 1);
+    assert!(Session::from_checkpoint(JsValue::from_str(&s.checkpoint())).unwrap().described().is_object());
+    // Bad input is named.
+    assert_js_error(Session::new(obj(r#"{"preset": "fast"}"#), JsValue::from(0)), "compare");
+    assert_js_error(Session::new(obj(r#"{"preset": "fast", "critic_updates": 2}"#), JsValue::from(2)), "critic_updates");
+    assert_js_error(s.advance(JsValue::from_str("3"), JsValue::from(10), clock.clone().into()), "due");
+    assert_js_error(s.advance(JsValue::from(3), JsValue::from(-1), clock.clone().into()), "budget_ms");
+    assert_js_error(s.advance(JsValue::from(3), JsValue::from(10), JsValue::from(5)), "now");
+    let broken = js_sys::Function::new_no_args("return 'soon'");
+    assert_js_error(s.advance(JsValue::from(3), JsValue::from(10), broken.into()), "now");
+    assert_js_error(s.train(JsValue::from(0.5), JsValue::from(10), clock.into()), "train: expected a whole number of env steps, at least 1");
+    assert_js_error(s.restart_speed(JsValue::from_str("now")), "now_ms");
+    assert_js_error(s.add_trace(JsValue::from(1)), "rows");
 }

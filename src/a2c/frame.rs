@@ -1,0 +1,210 @@
+//! What the page draws of a run, kept between its animation frames and
+//! handed over as one [`Frame`]. The charts' series cover the whole run, min/max
+//! downsampled here and only here, and the scatter holds the newest points,
+//! so the page draws what a frame brings as it is; the env-0 trace is a
+//! stream of the rows since the last frame, which the page plays back at its
+//! own pace. Every part is bounded, so a page that stops asking (hidden,
+//! busy) never makes the memory grow.
+use super::downsample::MinMaxSeries;
+use super::feed::{Finished, PAGE_TRACE_WIDTH, SCATTER_WIDTH};
+use std::collections::VecDeque;
+
+/// The metric chart's columns after x = global_step, in the learner's names
+/// ([`super::metrics::Metrics::NAMES`]) but for [`SPS`]. The page's
+/// lib/protocol.js lists them again as METRIC_COLUMNS, which its worker
+/// checks against these when it loads.
+pub const CHART_COLUMNS: [&str; 11] = [
+    "policy_loss",
+    "value_loss",
+    "entropy",
+    "grad_norm",
+    "total_loss",
+    SPS,
+    "explained_variance",
+    "grad_cosine",
+    "entropy_coef",
+    "pg_variance",
+    "grad_clip_fraction",
+];
+/// Env steps per second of wall-clock training time, measured by the session.
+pub const SPS: &str = "sps";
+/// The episode charts' columns after x = the global step of the update the
+/// episode ended in (the page's EPISODE_COLUMNS, checked likewise).
+pub const EPISODE_COLUMNS: [&str; 2] = ["reward", "mean100"];
+
+/// How much of each part a [`Frames`] keeps.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bounds {
+    /// Points of a chart series, besides the open bucket's two (a multiple of 4).
+    pub series: usize,
+    /// Scatter rows: the newest.
+    pub scatter: usize,
+    /// Trace rows waiting for the next frame: the newest.
+    pub trace: usize,
+}
+
+/// The page's bounds: a chart over a whole run in a few thousand points, the
+/// scatter's last ~2000, and some seconds of env 0 at the fastest playback.
+pub const PAGE_BOUNDS: Bounds = Bounds { series: 2048, scatter: 2000, trace: 1024 };
+
+/// Everything new since the last frame. A part that has not changed is
+/// `None`: the page keeps what it has.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    /// Columns [x, …[`CHART_COLUMNS`]] over the whole run, downsampled.
+    pub metrics: Option<Vec<Vec<f64>>>,
+    /// Columns [x, …[`EPISODE_COLUMNS`]] of the main run's episodes.
+    pub episodes: Option<Vec<Vec<f64>>>,
+    /// The same of the companion's episodes.
+    pub compare: Option<Vec<Vec<f64>>>,
+    /// The newest scatter rows of [`SCATTER_WIDTH`], oldest first.
+    pub scatter: Option<Vec<f32>>,
+    /// Env 0's rows of [`PAGE_TRACE_WIDTH`] since the last frame (possibly none).
+    pub trace: Vec<f32>,
+    /// The main run's last metrics row (its `metric_names()` order), if it updated.
+    pub latest: Option<Vec<f64>>,
+    /// The companion's, if it updated.
+    pub compare_latest: Option<Vec<f64>>,
+    /// The last update's [`SPS`] (NaN when none was measured).
+    pub sps: f64,
+}
+
+/// What has come since the last [`Frames::take`].
+#[derive(Clone, Debug)]
+pub struct Frames {
+    metrics: MinMaxSeries,
+    episodes: MinMaxSeries,
+    compare: MinMaxSeries,
+    scatter: Rows,
+    trace: Rows,
+    metrics_changed: bool,
+    episodes_changed: bool,
+    compare_changed: bool,
+    scatter_changed: bool,
+    latest: Option<Vec<f64>>,
+    compare_latest: Option<Vec<f64>>,
+    sps: f64,
+}
+
+impl Frames {
+    pub fn new(bounds: Bounds) -> Frames {
+        let series = |columns: usize| MinMaxSeries::new(columns, bounds.series).expect("the series bound is a multiple of 4, at least 8");
+        Frames {
+            metrics: series(CHART_COLUMNS.len()),
+            episodes: series(EPISODE_COLUMNS.len()),
+            compare: series(EPISODE_COLUMNS.len()),
+            scatter: Rows::new(SCATTER_WIDTH, bounds.scatter),
+            trace: Rows::new(PAGE_TRACE_WIDTH, bounds.trace),
+            metrics_changed: false,
+            episodes_changed: false,
+            compare_changed: false,
+            scatter_changed: false,
+            latest: None,
+            compare_latest: None,
+            sps: f64::NAN,
+        }
+    }
+
+    /// One update of the main run: its chart row ([`CHART_COLUMNS`] values),
+    /// its whole metrics row and the steps per second measured so far.
+    pub fn add_metrics(&mut self, global_step: f64, row: &[f64], latest: Vec<f64>, sps: f64) {
+        self.metrics.push(global_step, row);
+        self.metrics_changed = true;
+        self.latest = Some(latest);
+        self.sps = sps;
+    }
+
+    /// The main run's finished episodes and their scatter rows.
+    pub fn add_episodes(&mut self, finished: &Finished) {
+        self.episodes_changed |= push_episodes(&mut self.episodes, finished);
+        if !finished.scatter.is_empty() {
+            self.scatter.push(&finished.scatter);
+            self.scatter_changed = true;
+        }
+    }
+
+    /// One update of the companion: its finished episodes and metrics row.
+    pub fn add_compare(&mut self, finished: &Finished, latest: Vec<f64>) {
+        self.compare_changed |= push_episodes(&mut self.compare, finished);
+        self.compare_latest = Some(latest);
+    }
+
+    /// Env-0 rows of [`PAGE_TRACE_WIDTH`], from training or from the policy alone.
+    pub fn add_trace(&mut self, rows: &[f32]) {
+        self.trace.push(rows);
+    }
+
+    /// The frame of everything new, or `None` when there is none: no new
+    /// metrics and no trace rows (watching the policy learns nothing, so
+    /// its frames are trace rows alone).
+    pub fn take(&mut self) -> Option<Frame> {
+        if self.latest.is_none() && self.trace.is_empty() {
+            return None;
+        }
+        let series = |changed: bool, s: &MinMaxSeries| changed.then(|| s.columns());
+        let frame = Frame {
+            metrics: series(self.metrics_changed, &self.metrics),
+            episodes: series(self.episodes_changed, &self.episodes),
+            compare: series(self.compare_changed, &self.compare),
+            scatter: self.scatter_changed.then(|| self.scatter.to_vec()),
+            trace: self.trace.to_vec(),
+            latest: self.latest.take(),
+            compare_latest: self.compare_latest.take(),
+            sps: self.sps,
+        };
+        self.trace.clear();
+        self.metrics_changed = false;
+        self.episodes_changed = false;
+        self.compare_changed = false;
+        self.scatter_changed = false;
+        Some(frame)
+    }
+}
+
+/// Each episode as a point (x = the global step it ended at, reward,
+/// mean100); whether there was any.
+fn push_episodes(series: &mut MinMaxSeries, finished: &Finished) -> bool {
+    let x = finished.global_step as f64;
+    for (&reward, &mean100) in finished.rewards.iter().zip(&finished.mean100) {
+        series.push(x, &[reward, mean100]);
+    }
+    !finished.rewards.is_empty()
+}
+
+/// Fixed-width rows, the newest `capacity` of them.
+#[derive(Clone, Debug)]
+struct Rows {
+    width: usize,
+    capacity: usize,
+    data: VecDeque<f32>,
+}
+
+impl Rows {
+    fn new(width: usize, capacity: usize) -> Rows {
+        Rows { width, capacity, data: VecDeque::with_capacity(width * capacity) }
+    }
+
+    /// Appends the whole rows of `rows`; the oldest fall out.
+    fn push(&mut self, rows: &[f32]) {
+        let count = rows.len() / self.width;
+        // Rows that would fall out in this same call are never copied.
+        let skip = count.saturating_sub(self.capacity);
+        self.data.extend(&rows[skip * self.width..count * self.width]);
+        let extra = self.data.len().saturating_sub(self.capacity * self.width);
+        self.data.drain(..extra);
+    }
+
+    fn is_empty(&self) -> bool {
+        self.data.is_empty()
+    }
+
+    fn clear(&mut self) {
+        self.data.clear();
+    }
+
+    /// The kept rows, oldest first.
+    fn to_vec(&self) -> Vec<f32> {
+        let (front, back) = self.data.as_slices();
+        [front, back].concat()
+    }
+}

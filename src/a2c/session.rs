@@ -1,0 +1,206 @@
+//! One run as the page trains and draws it: the run, the optional companion
+//! trained beside it for comparison, and the [`Frame`] of what is new since
+//! the page last drew. Time comes in from outside (a clock the caller
+//! passes), so a session given the same clock readings does the same thing.
+use super::config::Config;
+use super::feed::PAGE_TRACE_WIDTH;
+use super::frame::{Bounds, Frame, Frames, CHART_COLUMNS, PAGE_BOUNDS, SPS};
+use super::metrics::Metrics;
+use super::run::Run;
+use super::trainer::Trainer;
+use crate::error::Result;
+
+/// Window over which [`SPS`] is measured, in ms.
+pub const SPS_WINDOW_MS: f64 = 250.0;
+
+/// The companion of a run compared with A3C: the same settings as A3C with
+/// `workers` workers, or as plain A2C when the run is itself A3C.
+pub fn companion_config(config: &Config, workers: usize) -> Result<Config> {
+    let mut json = config.to_json_value();
+    json["a3c_workers"] = (if config.a3c_workers > 0 { 0 } else { workers }).into();
+    // Validated again: some settings (several critic steps per update) have no A3C form.
+    Config::from_json_value(&json)
+}
+
+/// The episodes and metrics of [`Session::train`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Trained {
+    /// The main run's metrics row after the last update.
+    pub latest: Vec<f64>,
+    /// For each finished episode, the global step of the update it ended in.
+    pub steps: Vec<f64>,
+    /// Each finished episode's return.
+    pub rewards: Vec<f64>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Session {
+    main: Run,
+    companion: Option<Run>,
+    frames: Frames,
+    speed: Speed,
+    /// Where each of [`CHART_COLUMNS`] is in the main run's metrics row (`None`: [`SPS`]).
+    chart_sources: [Option<usize>; CHART_COLUMNS.len()],
+    /// Env 0's steps in the last drawn update; `None` before the first.
+    env0_steps: Option<u64>,
+}
+
+impl Session {
+    /// A fresh run of `config`, and with `compare` = Some(workers) its
+    /// A3C companion ([`companion_config`]).
+    pub fn new(config: Config, compare: Option<usize>) -> Result<Session> {
+        let companion = compare.map(|workers| companion_config(&config, workers)).transpose()?;
+        let main = Trainer::new(config)?;
+        let companion = companion.map(Trainer::new).transpose()?;
+        Ok(Session::of(main, companion, PAGE_BOUNDS))
+    }
+
+    /// A session of `main` and `companion` (trainers fresh or resumed) that
+    /// keeps `bounds` of each part of a frame.
+    pub fn of(main: Trainer, companion: Option<Trainer>, bounds: Bounds) -> Session {
+        let chart_sources = CHART_COLUMNS.map(|column| {
+            let metric = Metrics::NAMES.iter().position(|&name| name == column);
+            (column != SPS).then(|| metric.expect("every chart column but sps is a metric"))
+        });
+        Session {
+            main: Run::new(main),
+            companion: companion.map(Run::new),
+            frames: Frames::new(bounds),
+            speed: Speed::default(),
+            chart_sources,
+            env0_steps: None,
+        }
+    }
+
+    pub fn main(&self) -> &Run {
+        &self.main
+    }
+
+    pub fn main_mut(&mut self) -> &mut Run {
+        &mut self.main
+    }
+
+    pub fn companion(&self) -> Option<&Run> {
+        self.companion.as_ref()
+    }
+
+    /// How many steps env 0 takes in an update, which paces training to
+    /// env 0's clock: `n_steps`; in the mc modes a whole episode, whose
+    /// length the last drawn update gives (`n_steps` before the first).
+    pub fn env0_steps_per_update(&self) -> u64 {
+        let config = self.main.trainer().config();
+        match self.env0_steps {
+            Some(steps) if config.advantage.whole_episodes() => steps,
+            _ => config.n_steps as u64,
+        }
+    }
+
+    /// Whole updates of the main run (each with the companion's until it has
+    /// caught up in env steps), at most `due` of them and none begun once
+    /// `budget_ms` have passed on `clock` (ms); env 0's steps in all, for
+    /// the pacing. Each update's [`SPS`] is measured on `clock`.
+    pub fn advance(&mut self, due: u64, budget_ms: f64, clock: &mut dyn FnMut() -> Result<f64>) -> Result<u64> {
+        let start = clock()?;
+        let mut steps = 0;
+        for _ in 0..due {
+            if clock()? - start >= budget_ms {
+                break;
+            }
+            self.update(Some(&mut *clock))?;
+            steps += self.env0_steps_per_update();
+        }
+        Ok(steps)
+    }
+
+    /// One update, as [`Session::advance`] makes them, but untimed: its [`SPS`] is NaN.
+    pub fn step(&mut self) -> Result<()> {
+        self.update(None)
+    }
+
+    /// [`SPS`] is measured afresh from `now_ms` (after a pause, the paused
+    /// time does not count), NaN until a whole window has passed.
+    pub fn restart_speed(&mut self, now_ms: f64) {
+        self.speed = Speed { t: now_ms, steps: self.global_step(), value: f64::NAN };
+    }
+
+    /// Env-0 rows not from training (the policy run on its own), for the next frame.
+    pub fn add_trace(&mut self, rows: &[f32]) {
+        self.frames.add_trace(rows);
+    }
+
+    /// Everything new since the last frame; `None` when there is nothing.
+    pub fn frame(&mut self) -> Option<Frame> {
+        self.frames.take()
+    }
+
+    /// Whole updates of the main run alone, undrawn, until it has `target`
+    /// env steps or `budget_ms` have passed on `clock`: what a page's
+    /// several seeds train. The companion waits.
+    pub fn train(&mut self, target: u64, budget_ms: f64, clock: &mut dyn FnMut() -> Result<f64>) -> Result<Trained> {
+        let start = clock()?;
+        let (mut steps, mut rewards) = (Vec::new(), Vec::new());
+        while self.global_step() < target && clock()? - start < budget_ms {
+            self.main.update()?;
+            let finished = self.main.take_finished();
+            steps.extend(finished.rewards.iter().map(|_| finished.global_step as f64));
+            rewards.extend(finished.rewards);
+        }
+        Ok(Trained { latest: self.main.metrics_row(), steps, rewards })
+    }
+
+    fn global_step(&self) -> u64 {
+        self.main.trainer().metrics().global_step
+    }
+
+    /// One drawn update of the main run, then the companion's until it
+    /// stands at as many env steps, so both curves stand at equal env steps.
+    fn update(&mut self, clock: Option<&mut dyn FnMut() -> Result<f64>>) -> Result<()> {
+        self.main.update()?;
+        let trace = self.main.page_trace();
+        self.env0_steps = Some((trace.len() / PAGE_TRACE_WIDTH) as u64);
+        self.frames.add_trace(trace);
+        self.frames.add_episodes(&self.main.take_finished());
+        let global_step = self.global_step();
+        let sps = match clock {
+            Some(clock) => self.speed.measure(clock()?, global_step),
+            None => f64::NAN,
+        };
+        let latest = self.main.metrics_row();
+        let row = self.chart_sources.map(|source| source.map_or(sps, |i| latest[i]));
+        self.frames.add_metrics(global_step as f64, &row, latest, sps);
+        if let Some(companion) = &mut self.companion {
+            while companion.trainer().metrics().global_step < global_step {
+                companion.update()?;
+                self.frames.add_compare(&companion.take_finished(), companion.metrics_row());
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Env steps per second of wall-clock time, over windows of [`SPS_WINDOW_MS`].
+#[derive(Clone, Copy, Debug)]
+struct Speed {
+    /// When the window began (ms), and the global step then.
+    t: f64,
+    steps: u64,
+    /// NaN until a whole window has been measured: a gap, not a false zero.
+    value: f64,
+}
+
+impl Default for Speed {
+    fn default() -> Speed {
+        Speed { t: 0.0, steps: 0, value: f64::NAN }
+    }
+}
+
+impl Speed {
+    fn measure(&mut self, now: f64, global_step: u64) -> f64 {
+        if now - self.t >= SPS_WINDOW_MS {
+            self.value = (global_step - self.steps) as f64 * 1000.0 / (now - self.t);
+            self.t = now;
+            self.steps = global_step;
+        }
+        self.value
+    }
+}
