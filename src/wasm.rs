@@ -7,8 +7,8 @@
 use crate::a2c::check::{self, Checked};
 use crate::a2c::config::{self, Config, NetworkConfig, MAX_SAFE_INTEGER};
 use crate::a2c::feed::{page_trace_columns, Finished};
-use crate::a2c::metrics::Metrics;
 use crate::a2c::frame::{Bounds, CHART_COLUMNS, EPISODE_COLUMNS, PAGE_BOUNDS};
+use crate::a2c::metrics::Metrics;
 use crate::a2c::run::Run;
 use crate::a2c::session::Session as RustSession;
 use crate::a2c::state_map::{state_map, MapSpec};

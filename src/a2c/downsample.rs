@@ -77,22 +77,28 @@ impl MinMaxSeries {
         }
     }
 
-    /// Merge stored pairs two by two: n points become n/2, same rule as a bucket.
+    /// Merge stored pairs two by two: n points become n/2, same rule as a
+    /// bucket. In place: the merged points are written no later than where
+    /// the four they come from were read.
     fn compact(&mut self) {
-        let (old_x, old_y) = (self.x.clone(), self.y.clone());
-        self.x.clear();
-        self.y.iter_mut().for_each(Vec::clear);
         let mut merged = Bucket::new(self.y.len());
         let mut row = vec![0.0; self.y.len()];
-        for start in (0..old_x.len()).step_by(4) {
+        let mut n = 0;
+        for start in (0..self.x.len()).step_by(4) {
             merged.clear();
             for i in start..start + 4 {
-                row.iter_mut().zip(&old_y).for_each(|(r, col)| *r = col[i]);
-                merged.add(old_x[i], &row);
+                row.iter_mut().zip(&self.y).for_each(|(r, col)| *r = col[i]);
+                merged.add(self.x[i], &row);
             }
             let (x, y) = (&mut self.x, &mut self.y);
-            merged.emit(|px, pys| append(x, y, px, pys));
+            merged.emit(|px, pys| {
+                x[n] = px;
+                y.iter_mut().zip(pys).for_each(|(col, &v)| col[n] = v);
+                n += 1;
+            });
         }
+        self.x.truncate(n);
+        self.y.iter_mut().for_each(|col| col.truncate(n));
         self.span *= 2;
     }
 
