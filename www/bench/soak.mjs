@@ -12,16 +12,18 @@
 import { loadavg, cpus } from 'node:os';
 import { serve } from '../test/browser/serve.mjs';
 import { launch, openPage } from '../test/browser/browser.mjs';
-import { Batcher } from '../src/lib/batch.js';
+import { readFileSync } from 'node:fs';
+import { initSync, frameLayout } from '../pkg/a2c_playground.js';
 
 const STEPS = Number(process.env.SOAK_STEPS ?? 10_000_000);
 const EVERY = Number(process.env.SOAK_EVERY ?? 1_000_000);
 const POLL_MS = 250;
-// The page's bounded buffers, as the worker sizes them: a chart series shows
-// at most its capacity plus the open bucket's two points.
-const { metrics: seriesBound, scatter: scatterBound } = new Batcher();
-const CHART_BOUND = seriesBound.capacity + 2;
-const SCATTER_BOUND = scatterBound.capacity;
+// The page's bounded buffers, as the session sizes them: a chart series
+// shows at most its bound plus the open bucket's two points.
+initSync({ module: readFileSync(new URL('../pkg/a2c_playground_bg.wasm', import.meta.url)) });
+const { bounds } = frameLayout();
+const CHART_BOUND = bounds.series + 2;
+const SCATTER_BOUND = bounds.scatter;
 
 // Counts animation frames from the page's start.
 function countFrames() {

@@ -29,9 +29,10 @@ export const REQUESTS = [
   'stateMap', //     {plane, fixed, size} → the trainer's stateMap(): V(s) and π(right|s) over a grid of states
   'train', //        env steps → {latest: metricsArray(), steps, rewards: Float64Array}: updates towards that many in all, undrawn (one of several seeds' runs)
 ];
-// A run, as reset and importRun answer: {config, names, metrics, compare:
-// {config, names, metrics} | null}, where metrics is a Float64Array in the
-// order of names (the trainer's metricNames(), sent once per run).
+// A run, as reset and importRun answer (the session's described()):
+// {config, names, metrics, compare: {config, names, metrics} | null}, where
+// metrics is a Float64Array in the order of names (the trainer's
+// metricNames(), sent once per run).
 
 export const NOTICES = [
   'pause', //   {}
@@ -46,31 +47,51 @@ export const NOTICES = [
 
 export const PUSHES = [
   'loaded', //  {fields, presets: {name: config}, notes, presetsVersion, solve: solveTest()}, presets in menu order
-  'batch', //   everything new since the last pull (lib/batch.js), at most one per pull
+  'batch', //   a frame (below): everything new since the last pull, at most one per pull
   'running', // {running}
   'policy', //  {mode, greedy, ended}: policy mode changed or one of its episodes ended
   'error', //   {message}: wasm failed to load or trapped; training stopped
 ];
 
+// A frame, the 'batch' push: what the page draws of a run, as the session
+// (src/a2c/session.rs and frame.rs; Session.frame() in src/wasm.rs) hands it
+// over, every typed array transferred rather than copied:
+//   {type: 'batch', metrics, episodes, compare, scatter, trace, latest, compareLatest, sps}
+// - metrics: [x, ...METRIC_COLUMNS], Float64Arrays over the whole run, min/max
+//   downsampled in Rust to a few thousand points; null if no update since the last;
+// - episodes, compare: [x, ...EPISODE_COLUMNS] of the run's and of its
+//   companion's episodes, likewise; null if none finished since the last;
+// - scatter: the newest value-vs-return rows (SCATTER_WIDTH each), a
+//   Float32Array; null if none came since the last;
+// - trace: env 0's rows (TRACE_WIDTH each) since the last frame, from
+//   training or from watch and play, a Float32Array (possibly empty);
+// - latest, compareLatest: each run's metricsArray() after its last update
+//   (in the order of its names), or null if it did not update;
+// - sps: env steps per second of wall-clock training time at the last
+//   update, NaN before a whole window was measured or after a single step.
+// The series and the scatter replace what the page shows; the trace is a
+// stream, which the page plays back at its own pace.
+
 // The charts' metric columns after x = global_step, in the learner's names;
-// `sps` is env steps per second measured by the worker over wall-clock
-// training time.
+// `sps` is env steps per second measured by the session over wall-clock
+// training time. The session's own list is frameLayout().metrics, which the
+// worker checks against this one (checkFrameLayout) when it loads.
 export const METRIC_COLUMNS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'sps', 'explained_variance', 'grad_cosine', 'entropy_coef', 'pg_variance', 'grad_clip_fraction'];
 
-// Episode columns after x = global_step at the update the episode ended in.
+// Episode columns after x = global_step at the update the episode ended in
+// (frameLayout().episodes, checked likewise).
 export const EPISODE_COLUMNS = ['reward', 'mean100'];
 
-// One env-0 row, as the trainer's pageTrace() gives it (the columns of its
-// traceColumns(), which the worker checks against these): s_t, π(·|s_t),
-// V(s_t), the end flag, env 0's episode number and its return so far
-// including this step's reward.
+// One env-0 row of a frame's trace (frameLayout().trace, checked likewise):
+// s_t, π(·|s_t), V(s_t), the end flag, env 0's episode number and its
+// return so far including this step's reward.
 export const TRACE_COLUMNS = ['x', 'x_dot', 'theta', 'theta_dot', 'p_left', 'p_right', 'value', 'flag', 'episode', 'ret'];
 export const TRACE = Object.fromEntries(TRACE_COLUMNS.map((name, i) => [name, i]));
 export const TRACE_WIDTH = TRACE_COLUMNS.length;
 export const FLAG_TERMINATED = 1;
 export const FLAG_TRUNCATED = 2;
 
-// One value-vs-return scatter row, as the trainer's takeFinished() gives it:
+// One value-vs-return scatter row of a frame, as the trainer's takeFinished() gives it:
 // [G_t, V(s_t), completed (0/1), episode number]. Completed: the time limit
 // cut the episode and G_t is its return completed past the limit with the
 // current policy (in Rust, on an env copy training never sees); 0: the pole
@@ -80,6 +101,21 @@ export const SCATTER_RETURN = 0;
 export const SCATTER_VALUE = 1;
 export const SCATTER_COMPLETED = 2;
 export const SCATTER_EPISODE = 3;
+
+// Throws unless the session's frameLayout() names the columns the page draws.
+export function checkFrameLayout(layout) {
+  for (const [part, page] of [['metrics', METRIC_COLUMNS], ['episodes', EPISODE_COLUMNS], ['trace', TRACE_COLUMNS]]) {
+    const columns = layout[part].join(',');
+    if (columns !== page.join(',')) throw new Error(`the trainer's ${part} columns (${columns}) are not the page's (${page.join(',')})`);
+  }
+}
+
+// The buffers of a message's typed arrays, at its top level or in an array
+// there (a frame's series), so that posting it moves them rather than copying.
+export function transferables(message) {
+  const arrays = Object.values(message).flatMap((value) => (Array.isArray(value) ? value : [value]));
+  return arrays.filter((value) => ArrayBuffer.isView(value)).map((array) => array.buffer);
+}
 
 // Env-0 steps per second for each speed setting: real time is 1 / tau with
 // CartPole's tau = 0.02 s. ×5 is the playground page's first pace, at which

@@ -17,3 +17,12 @@ export function checkWasmSupport(wasm = globalThis.WebAssembly) {
     throw new Error(`this browser's WebAssembly has no SIMD (128-bit vector instructions), which the trainer is built with. ${ENGINES}`);
   }
 }
+
+// A page whose Content-Security-Policy forbids compiling wasm gets a
+// CompileError whose text is about eval; say what the host must allow.
+export function explainLoadError(error) {
+  if (typeof WebAssembly === 'object' && error instanceof WebAssembly.CompileError && /unsafe-eval|Content Security Policy|CSP/i.test(error.message)) {
+    return new Error(`this page's Content-Security-Policy does not let WebAssembly run; it needs script-src 'wasm-unsafe-eval' (${error.message})`);
+  }
+  return error;
+}
