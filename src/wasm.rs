@@ -654,9 +654,66 @@ fn clock_of(now: &JsValue) -> JsResult<impl FnMut() -> Result<f64, Error> + '_> 
     })
 }
 
+/// `lastUpdate()` of a run.
+fn last_update_object(run: &Run) -> JsValue {
+    let Some(u) = run.trainer().last_update() else {
+        return JsValue::NULL;
+    };
+    let obj = Object::new();
+    for (key, n) in [("n_envs", u.n_envs() as f64), ("gamma", u.gamma), ("gae_lambda", u.gae_lambda)] {
+        set(&obj, key, &JsValue::from(n));
+    }
+    set(&obj, "n_steps", &u.n_steps().map_or(JsValue::NULL, |n| JsValue::from(n as f64)));
+    let lengths = u.episode_lengths().map(|ls| ls.iter().map(|&l| l as u32).collect::<Vec<u32>>());
+    set(&obj, "episode_lengths", &lengths.map_or(JsValue::NULL, |ls| Uint32Array::from(&ls[..]).into()));
+    let columns: [(&str, &[f32]); 13] = [
+        ("obs", u.obs()),
+        ("actions", &u.actions()),
+        ("rewards", u.rewards()),
+        ("terminated", &u.terminated()),
+        ("truncated", &u.truncated()),
+        ("values", u.values()),
+        ("next_values", &u.next_values()),
+        ("deltas", u.deltas()),
+        ("advantages", u.advantages()),
+        ("normalized_advantages", u.normalized_advantages()),
+        ("returns", u.returns()),
+        ("log_probs", &u.log_probs()),
+        ("entropies", &u.entropies()),
+    ];
+    for (key, xs) in columns {
+        set(&obj, key, &Float32Array::from(xs).into());
+    }
+    let losses = Object::new();
+    for (name, x) in LOSS_TERMS.iter().zip(u.losses()) {
+        set(&losses, name, &JsValue::from(x as f64));
+    }
+    set(&obj, "losses", &losses.into());
+    let steps: Array = u.value_step_losses().iter().map(|&x| JsValue::from(x as f64)).collect();
+    set(&obj, "value_step_losses", &steps.into());
+    obj.into()
+}
+
+/// `stateMap(spec)` of a run's network.
+fn state_map_object(run: &Run, tape: &mut Tape, spec: &JsValue) -> JsResult<JsValue> {
+    let spec = MapSpec::from_json(&to_json(spec, "spec")?).map_err(js_error)?;
+    let map = state_map(run.trainer().network(), tape, &spec).map_err(js_error)?;
+    let obj = Object::new();
+    set(&obj, "plane", &JsValue::from_str(spec.plane.name()));
+    set(&obj, "size", &JsValue::from(spec.size as f64));
+    for (key, [lo, hi]) in [("x_range", spec.plane.x_range()), ("y_range", spec.plane.y_range())] {
+        set(&obj, key, &[lo, hi].iter().map(|&x| JsValue::from(x)).collect::<Array>().into());
+    }
+    set(&obj, "value", &Float32Array::from(&map.value[..]).into());
+    set(&obj, "p_right", &Float32Array::from(&map.p_right[..]).into());
+    Ok(obj.into())
+}
+
 /// The methods of one run that both `Trainer` (a run on its own) and
 /// `Session` (the page's run, with its companion) offer, written once: each
 /// type gives them its run (`run`, `run_mut`) and its tape (`run_and_tape`).
+/// The long ones call a function of the run, so their code is in the
+/// module once rather than once per type.
 macro_rules! run_methods {
     ($class:ident) => {
         #[wasm_bindgen]
@@ -705,42 +762,7 @@ macro_rules! run_methods {
             /// after updateFromBatch.
             #[wasm_bindgen(js_name = lastUpdate)]
             pub fn last_update(&self) -> JsValue {
-                let Some(u) = self.run().trainer().last_update() else {
-                    return JsValue::NULL;
-                };
-                let obj = Object::new();
-                for (key, n) in [("n_envs", u.n_envs() as f64), ("gamma", u.gamma), ("gae_lambda", u.gae_lambda)] {
-                    set(&obj, key, &JsValue::from(n));
-                }
-                set(&obj, "n_steps", &u.n_steps().map_or(JsValue::NULL, |n| JsValue::from(n as f64)));
-                let lengths = u.episode_lengths().map(|ls| ls.iter().map(|&l| l as u32).collect::<Vec<u32>>());
-                set(&obj, "episode_lengths", &lengths.map_or(JsValue::NULL, |ls| Uint32Array::from(&ls[..]).into()));
-                let columns: [(&str, &[f32]); 13] = [
-                    ("obs", u.obs()),
-                    ("actions", &u.actions()),
-                    ("rewards", u.rewards()),
-                    ("terminated", &u.terminated()),
-                    ("truncated", &u.truncated()),
-                    ("values", u.values()),
-                    ("next_values", &u.next_values()),
-                    ("deltas", u.deltas()),
-                    ("advantages", u.advantages()),
-                    ("normalized_advantages", u.normalized_advantages()),
-                    ("returns", u.returns()),
-                    ("log_probs", &u.log_probs()),
-                    ("entropies", &u.entropies()),
-                ];
-                for (key, xs) in columns {
-                    set(&obj, key, &Float32Array::from(xs).into());
-                }
-                let losses = Object::new();
-                for (name, x) in LOSS_TERMS.iter().zip(u.losses()) {
-                    set(&losses, name, &JsValue::from(x as f64));
-                }
-                set(&obj, "losses", &losses.into());
-                let steps: Array = u.value_step_losses().iter().map(|&x| JsValue::from(x as f64)).collect();
-                set(&obj, "value_step_losses", &steps.into());
-                obj.into()
+                last_update_object(self.run())
             }
 
             /// V(s) and π(right | s) of the current network over a grid of states:
@@ -749,18 +771,8 @@ macro_rules! run_methods {
             /// p_right}`, row-major from the low ends of the ranges. Training is not touched.
             #[wasm_bindgen(js_name = stateMap)]
             pub fn state_map(&mut self, spec: JsValue) -> JsResult<JsValue> {
-                let spec = MapSpec::from_json(&to_json(&spec, "spec")?).map_err(js_error)?;
                 let (run, tape) = self.run_and_tape();
-                let map = state_map(run.trainer().network(), tape, &spec).map_err(js_error)?;
-                let obj = Object::new();
-                set(&obj, "plane", &JsValue::from_str(spec.plane.name()));
-                set(&obj, "size", &JsValue::from(spec.size as f64));
-                for (key, [lo, hi]) in [("x_range", spec.plane.x_range()), ("y_range", spec.plane.y_range())] {
-                    set(&obj, key, &[lo, hi].iter().map(|&x| JsValue::from(x)).collect::<Array>().into());
-                }
-                set(&obj, "value", &Float32Array::from(&map.value[..]).into());
-                set(&obj, "p_right", &Float32Array::from(&map.p_right[..]).into());
-                Ok(obj.into())
+                state_map_object(run, tape, &spec)
             }
         }
     };
