@@ -38,7 +38,7 @@ export class RunData {
     return step;
   }
 
-  // A batch from the worker (lib/batch.js); its series and scatter replace
+  // A frame from the worker (lib/protocol.js); its series and scatter replace
   // what is kept, its trace rows queue up for playback.
   take(batch) {
     for (const name of ['metrics', 'episodes', 'compare']) if (batch[name]) this.series[name] = batch[name];
