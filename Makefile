@@ -25,7 +25,7 @@ RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
 
-.PHONY: help play test test-native test-wasm test-example test-fuzz test-web test-package test-browser-stress dist package pictures fuzz bench bench-web soak clean \
+.PHONY: metric-fields help play test test-native test-wasm test-example test-fuzz test-web test-package test-browser-stress dist package pictures fuzz bench bench-web soak clean \
 	tools browser-tools npm-packages
 
 help:
@@ -91,6 +91,10 @@ fuzz: $(PKG_WASM)
 
 test-fuzz:
 	@$(MAKE) --no-print-directory fuzz FUZZ_CASES=$$(( $(FUZZ_CASES) / 10 ))
+
+# The page's copy of the metrics' declaration rows, written from the learner.
+metric-fields: $(PKG_WASM)
+	node www/scripts/metric-fields.mjs
 
 test-web: dist browser-tools
 	$(HEADER) "Web app unit tests (Node's test runner): npm --prefix www test"

@@ -7,25 +7,33 @@
 //! busy) never makes the memory grow.
 use super::downsample::MinMaxSeries;
 use super::feed::{Finished, PAGE_TRACE_WIDTH, SCATTER_WIDTH};
+use super::metrics::METRIC_FIELDS;
 use std::collections::VecDeque;
 
-/// The metric chart's columns after x = global_step, in the learner's names
-/// ([`super::metrics::Metrics::NAMES`]) but for [`SPS`]. The page's
-/// lib/protocol.js lists them again as METRIC_COLUMNS, which its worker
-/// checks against these when it loads.
-pub const CHART_COLUMNS: [&str; 11] = [
-    "policy_loss",
-    "value_loss",
-    "entropy",
-    "grad_norm",
-    "total_loss",
-    SPS,
-    "explained_variance",
-    "grad_cosine",
-    "entropy_coef",
-    "pg_variance",
-    "grad_clip_fraction",
-];
+/// The metric chart's columns after x = global_step: every metric whose
+/// declaration row names a chart ([`METRIC_FIELDS`]), in row order, then
+/// [`SPS`]. The page takes them from `frameLayout()`.
+pub const CHART_COLUMNS: [&str; CHARTED + 1] = {
+    let mut columns = [SPS; CHARTED + 1];
+    let (mut i, mut j) = (0, 0);
+    while i < METRIC_FIELDS.len() {
+        if METRIC_FIELDS[i].chart.is_some() {
+            columns[j] = METRIC_FIELDS[i].name;
+            j += 1;
+        }
+        i += 1;
+    }
+    columns
+};
+/// How many metrics a chart draws.
+const CHARTED: usize = {
+    let (mut i, mut n) = (0, 0);
+    while i < METRIC_FIELDS.len() {
+        n += METRIC_FIELDS[i].chart.is_some() as usize;
+        i += 1;
+    }
+    n
+};
 /// Env steps per second of wall-clock training time, measured by the session.
 pub const SPS: &str = "sps";
 /// The episode charts' columns after x = the global step of the update the

@@ -2,11 +2,15 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { VIEW_NAMES, viewMarkup, unknownView } from '../src/figure/views.js';
 import { TEMPLATE } from '../src/template.js';
+import { CHART_IDS, PLAIN_CHARTS } from '../src/render/chart-specs.js';
 
 const ids = (markup) => [...markup.matchAll(/\sid="([^"]+)"/g)].map((m) => m[1]);
 
-test('a figure shows the views the task names, and no other', () => {
-  assert.deepEqual(VIEW_NAMES, ['cartpole', 'reward', 'losses', 'entropy', 'value', 'grad-norms', 'pg-variance', 'speed', 'scatter', 'inside', 'maps', 'seeds', 'note', 'settings', 'controls']);
+test('a figure shows the views the task names, a view per chart only metric rows name, and no other', () => {
+  const named = ['cartpole', 'reward', 'losses', 'entropy', 'value', 'grad-norms', 'pg-variance', 'speed', 'scatter', 'inside', 'maps', 'seeds', 'note', 'settings', 'controls'];
+  const plain = PLAIN_CHARTS.map((c) => c.id.replaceAll('_', '-'));
+  assert.deepEqual(VIEW_NAMES, [...named.slice(0, 7), ...plain, ...named.slice(7)]);
+  assert.ok(VIEW_NAMES.includes('approx-kl'));
   assert.equal(viewMarkup('compare'), null);
   assert.equal(viewMarkup(null), null);
   assert.equal(viewMarkup('__proto__'), null);
@@ -30,12 +34,13 @@ test('every view of the run\'s data says what it shows ("What am I seeing?")', (
 });
 
 test('the chart views hold their charts, and the playground holds every chart', () => {
-  const charts = { reward: ['reward'], losses: ['losses'], entropy: ['entropy'], value: ['ev_cosine'], 'grad-norms': ['grad_norm'], 'pg-variance': ['pg_variance'], speed: ['sps'] };
+  const charts = { reward: ['reward'], losses: ['losses'], entropy: ['entropy'], value: ['ev_cosine'], 'grad-norms': ['grad_norm'], 'pg-variance': ['pg_variance'], speed: ['sps'], 'approx-kl': ['approx_kl'] };
   for (const [name, slots] of Object.entries(charts)) {
     assert.deepEqual([...viewMarkup(name).matchAll(/data-chart="([^"]+)"/g)].map((m) => m[1]), slots, name);
   }
   const all = [...TEMPLATE.matchAll(/data-chart="([^"]+)"/g)].map((m) => m[1]).sort();
-  assert.deepEqual(all, ['compare', 'coupling', 'entropy', 'entropy_coef', 'ev_cosine', 'grad_norm', 'losses', 'pg_variance', 'reward', 'sps']);
+  assert.deepEqual(all, [...CHART_IDS].sort());
+  assert.deepEqual(all, ['approx_kl', 'compare', 'coupling', 'entropy', 'entropy_coef', 'ev_cosine', 'grad_norm', 'losses', 'pg_variance', 'reward', 'sps']);
 });
 
 test('the settings and the playground mark where the run\'s form goes', () => {

@@ -4,9 +4,10 @@
 // Every view starts with the error box, where a failed worker says so.
 
 import { explainHtml } from '../lib/explain.js';
+import { PLAIN_CHARTS } from '../render/chart-specs.js';
 import {
   TRAIN_BUTTONS, SPEED, STATUS, ERROR, NOTE, STATS, CARTPOLE, MAPS, SCATTER,
-  EV_READOUT, COSINE_READOUT, EV_COSINE, PG_VARIANCE, LAYERS,
+  EV_READOUT, COSINE_READOUT, EV_COSINE, PG_VARIANCE, LAYERS, plainChart,
   CHART_REWARD, CHART_LOSSES, CHART_ENTROPY, CHART_GRAD_NORM, CHART_SPS, SEEDS, COMPARE_MENU, UPDATE,
 } from './markup.js';
 
@@ -21,6 +22,8 @@ const BODIES = {
   value: panel('Explained variance and gradient cosine', `<ul class="stats diag">${EV_READOUT}${COSINE_READOUT}</ul>${EV_COSINE}${explainHtml('diagnostics')}`),
   'grad-norms': panel('Gradient norms', `${CHART_GRAD_NORM}${LAYERS}`),
   'pg-variance': panel('Policy gradient variance', `${PG_VARIANCE}${explainHtml('diagnostics')}`),
+  // A chart only metric rows name is a view of its own: approx_kl's is "approx-kl".
+  ...Object.fromEntries(PLAIN_CHARTS.map((spec) => [spec.id.replaceAll('_', '-'), panel(spec.id, `${plainChart(spec)}${explainHtml('diagnostics')}`)])),
   speed: panel('Training speed', `${STATS}${CHART_SPS}`),
   scatter: SCATTER,
   inside: UPDATE.replace('<details class="panel inside"', '<details open class="panel inside"'),

@@ -8,6 +8,8 @@
 //   or nothing to wait for);
 // - a push, {type: name, ...}: worker → element, unasked.
 
+import { METRIC_FIELDS } from './metric-fields.js';
+
 export const CALL = 'call';
 export const REPLY = 'reply';
 
@@ -72,11 +74,12 @@ export const PUSHES = [
 // The series and the scatter replace what the page shows; the trace is a
 // stream, which the page plays back at its own pace.
 
-// The charts' metric columns after x = global_step, in the learner's names;
-// `sps` is env steps per second measured by the session over wall-clock
+// The charts' metric columns after x = global_step, in the learner's names:
+// every metric whose declaration row names a chart, in row order, then
+// `sps`, env steps per second measured by the session over wall-clock
 // training time. The session's own list is frameLayout().metrics, which the
 // worker checks against this one (checkFrameLayout) when it loads.
-export const METRIC_COLUMNS = ['policy_loss', 'value_loss', 'entropy', 'grad_norm', 'total_loss', 'sps', 'explained_variance', 'grad_cosine', 'entropy_coef', 'pg_variance', 'grad_clip_fraction'];
+export const METRIC_COLUMNS = [...METRIC_FIELDS.filter((f) => f.chart !== null).map((f) => f.name), 'sps'];
 
 // Episode columns after x = global_step at the update the episode ended in
 // (frameLayout().episodes, checked likewise).

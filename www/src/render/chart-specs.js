@@ -1,7 +1,11 @@
 // What each training chart plots, against env steps: its series (columns
 // of lib/protocol.js), reference lines (fixed, or from the run's config) and
 // y ranges. No chart library here, so the element knows its charts even
-// where the library fails to load.
+// where the library fails to load. The charts below are tuned by hand; a
+// chart that a metric's declaration row names (lib/metric-fields.js) and
+// none of them is, is drawn plainly (PLAIN_CHARTS).
+
+import { METRIC_FIELDS } from '../lib/metric-fields.js';
 
 // A policy over two actions has at most ln 2 nats of entropy.
 const MAX_ENTROPY = Math.LN2;
@@ -35,7 +39,7 @@ export function clipRefs(config, maxPlotted) {
   return [{ value: limit, label: `max_grad_norm ${limit}` }];
 }
 
-export const CHARTS = [
+const TUNED_CHARTS = [
   {
     id: 'reward', source: 'episodes', yLabel: 'reward',
     series: [
@@ -123,4 +127,20 @@ export const CHARTS = [
   },
 ];
 
+// A chart only metric rows name: their metrics on one plain axis, gaps
+// bridged (a diagnostic is measured every diagnostics_every updates), the
+// first row's unit on the axis and its doc under the chart.
+function plainChart(id, fields) {
+  const unit = fields[0].unit;
+  return {
+    id, source: 'metrics', yLabel: unit ? `${id} (${unit})` : id, doc: fields[0].doc,
+    series: fields.map((f, i) => ({ col: f.name, label: f.name, color: i === 0 ? 'accent' : 'second', spanGaps: true })),
+  };
+}
+
+const tuned = new Set(TUNED_CHARTS.map((c) => c.id));
+const plainIds = [...new Set(METRIC_FIELDS.map((f) => f.chart).filter((id) => id !== null && !tuned.has(id)))];
+export const PLAIN_CHARTS = plainIds.map((id) => plainChart(id, METRIC_FIELDS.filter((f) => f.chart === id)));
+
+export const CHARTS = [...TUNED_CHARTS, ...PLAIN_CHARTS];
 export const CHART_IDS = CHARTS.map((c) => c.id);
