@@ -93,7 +93,7 @@ export class RunLinks {
     // number, an unknown name) go to the host page as a2c-error.
     let errors;
     try {
-      ({ errors } = await run.client.request('validate', given));
+      ({ errors } = await run.check(given));
     } catch (error) {
       errors = { '': error.message };
     }

@@ -12,6 +12,7 @@
 // Nothing trains or draws while none of the run's figures is on screen, or
 // while the tab is hidden.
 
+import { askOnce } from '../lib/ask-once.js';
 import { WorkerClient } from '../client.js';
 import { FrameLoop } from '../frames.js';
 import { SettingsForm } from '../settings-form.js';
@@ -205,9 +206,10 @@ export class Run {
 
   onLoaded({ fields, presets, notes, presetsVersion, solve }) {
     this.catalog = { fields, presets, notes: new Map(notes.map((n) => [n.name, n])), presetsVersion, solve };
-    const check = (config) => this.client.request('validate', config);
-    this.compare.loaded(check);
-    this.settings = new SettingsForm(this.form.ui, this.catalog, check, {
+    // One request per settings checked, however many parts ask.
+    this.check = askOnce((config) => this.client.request('validate', config));
+    this.compare.loaded(this.check);
+    this.settings = new SettingsForm(this.form.ui, this.catalog, this.check, {
       onVerdict: () => {
         this.refresh();
         this.compare.check();
