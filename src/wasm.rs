@@ -561,12 +561,13 @@ impl Session {
     }
 
     /// Everything new since the last frame, or null when there is nothing:
-    /// `{metrics, episodes, compare, scatter, trace, latest, compareLatest,
-    /// sps}`, every array fresh (transferable). `metrics`: the columns
+    /// `{metrics, episodes, compare, scatter, scatterEv, trace, latest,
+    /// compareLatest, sps}`, every array fresh (transferable). `metrics`: the columns
     /// [x, ...frameLayout().metrics] over the whole run, downsampled, each a
     /// Float64Array; `episodes` and `compare`: [x, ...frameLayout().episodes]
     /// of the run's and the companion's episodes; `scatter`: the newest
-    /// value-vs-return rows, a Float32Array; `trace`: env 0's rows since the
+    /// value-vs-return rows, a Float32Array, and `scatterEv` their explained
+    /// variance (NaN when the returns do not vary); `trace`: env 0's rows since the
     /// last frame, a Float32Array; `latest` and `compareLatest`: each run's
     /// `metricsArray()` after its last update. Null where nothing changed
     /// (but `trace`, which is then empty). `sps`: env steps per second of
@@ -585,6 +586,7 @@ impl Session {
         set(&obj, "episodes", &columns(frame.episodes));
         set(&obj, "compare", &columns(frame.compare));
         set(&obj, "scatter", &frame.scatter.map_or(JsValue::NULL, |s| Float32Array::from(&s[..]).into()));
+        set(&obj, "scatterEv", &frame.scatter_ev.map_or(JsValue::NULL, JsValue::from));
         set(&obj, "trace", &Float32Array::from(&frame.trace[..]).into());
         set(&obj, "latest", &row(frame.latest));
         set(&obj, "compareLatest", &row(frame.compare_latest));

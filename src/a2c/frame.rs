@@ -7,7 +7,7 @@
 //! busy) never makes the memory grow.
 use super::downsample::MinMaxSeries;
 use super::feed::{Finished, PAGE_TRACE_WIDTH, SCATTER_WIDTH};
-use super::metrics::METRIC_FIELDS;
+use super::metrics::{explained_variance, METRIC_FIELDS};
 use std::collections::VecDeque;
 
 /// The metric chart's columns after x = global_step: every metric whose
@@ -67,6 +67,9 @@ pub struct Frame {
     pub compare: Option<Vec<Vec<f64>>>,
     /// The newest scatter rows of [`SCATTER_WIDTH`], oldest first.
     pub scatter: Option<Vec<f32>>,
+    /// The explained variance of those rows' V(s_t) for their G_t (NaN when
+    /// the returns do not vary), with the scatter.
+    pub scatter_ev: Option<f64>,
     /// Env 0's rows of [`PAGE_TRACE_WIDTH`] since the last frame (possibly none).
     pub trace: Vec<f32>,
     /// The main run's last metrics row (its `metric_names()` order), if it updated.
@@ -150,11 +153,13 @@ impl Frames {
             return None;
         }
         let series = |changed: bool, s: &MinMaxSeries| changed.then(|| s.columns());
+        let scatter = self.scatter_changed.then(|| self.scatter.to_vec());
         let frame = Frame {
+            scatter_ev: scatter.as_deref().map(scatter_ev),
+            scatter,
             metrics: series(self.metrics_changed, &self.metrics),
             episodes: series(self.episodes_changed, &self.episodes),
             compare: series(self.compare_changed, &self.compare),
-            scatter: self.scatter_changed.then(|| self.scatter.to_vec()),
             trace: self.trace.to_vec(),
             latest: self.latest.take(),
             compare_latest: self.compare_latest.take(),
@@ -167,6 +172,12 @@ impl Frames {
         self.scatter_changed = false;
         Some(frame)
     }
+}
+
+/// The explained variance of scatter rows [G_t, V(s_t), …], NaN for none.
+fn scatter_ev(rows: &[f32]) -> f64 {
+    let column = |j: usize| rows.chunks_exact(SCATTER_WIDTH).map(|r| r[j]).collect::<Vec<f32>>();
+    explained_variance(&column(0), &column(1)).unwrap_or(f64::NAN)
 }
 
 /// Each episode as a point (x = the global step it ended at, reward,

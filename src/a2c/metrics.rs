@@ -334,6 +334,20 @@ pub fn mean_rewards_since(rewards: &[f32], first: usize) -> Vec<f64> {
         .collect()
 }
 
+/// 1 − Var(R − V)/Var(R), in f64: 1 for a perfect critic, 0 for one no
+/// better than the mean return, negative for a worse one; none when Var(R) is 0.
+/// The batch's `explained_variance`, and the value-vs-return scatter's.
+pub fn explained_variance(returns: &[f32], values: &[f32]) -> Option<f64> {
+    let var = |xs: &mut dyn Iterator<Item = f64>| {
+        let xs: Vec<f64> = xs.collect();
+        let mean = xs.iter().sum::<f64>() / xs.len() as f64;
+        xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / xs.len() as f64
+    };
+    let var_r = var(&mut returns.iter().map(|&r| r as f64));
+    let var_err = var(&mut returns.iter().zip(values).map(|(&r, &v)| r as f64 - v as f64));
+    (var_r > 0.0).then(|| 1.0 - var_err / var_r)
+}
+
 /// The mean of `n` numbers summed in order; none when there are none.
 fn mean(xs: impl Iterator<Item = f64>, n: usize) -> Option<f64> {
     (n > 0).then(|| xs.sum::<f64>() / n as f64)

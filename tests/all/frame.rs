@@ -7,6 +7,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use a2c_playground::a2c::downsample::MinMaxSeries;
 use a2c_playground::a2c::feed::{Finished, PAGE_TRACE_WIDTH, SCATTER_WIDTH};
 use a2c_playground::a2c::frame::{Bounds, Frames, CHART_COLUMNS, PAGE_BOUNDS};
+use a2c_playground::a2c::metrics::explained_variance;
 use serde_json::Value;
 
 /// Written by the JS MinMaxSeries (www/src/lib/downsample.js) before this
@@ -283,4 +284,26 @@ fn trace_rows_alone_watching_the_policy_make_a_frame_without_metrics() {
     assert_eq!(frame.latest, None);
     assert_eq!(frame.trace.len(), PAGE_TRACE_WIDTH);
     assert_eq!(frame.metrics, None);
+}
+
+#[test]
+fn the_scatter_comes_with_its_explained_variance_over_the_rows_kept() {
+    let mut f = Frames::new(Bounds { series: 8, scatter: 3, trace: 2 });
+    // Rows [G_t, V(s_t), completed, episode]: the first is pushed out.
+    let mut scatter = finished(40, &[], &[], 0);
+    scatter.scatter = vec![100.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 1.0, 2.0, 2.5, 0.0, 1.0, 3.0, 3.5, 0.0, 2.0];
+    f.add_episodes(&scatter);
+    f.add_metrics(40.0, &row(40.0), vec![40.0], 1.0);
+    let frame = f.take().unwrap();
+    let ev = frame.scatter_ev.unwrap();
+    assert_eq!(ev.to_bits(), explained_variance(&[1.0, 2.0, 3.0], &[1.0, 2.5, 3.5]).unwrap().to_bits());
+    assert!(ev < 1.0 && ev > 0.0, "{ev}");
+    // Returns that do not vary explain nothing: NaN, not a number that looks like one.
+    let mut flat = finished(80, &[], &[], 0);
+    flat.scatter = vec![5.0, 1.0, 0.0, 3.0, 5.0, 2.0, 0.0, 3.0, 5.0, 3.0, 0.0, 4.0];
+    f.add_episodes(&flat);
+    f.add_metrics(80.0, &row(80.0), vec![80.0], 1.0);
+    assert!(f.take().unwrap().scatter_ev.unwrap().is_nan());
+    f.add_metrics(120.0, &row(120.0), vec![120.0], 1.0);
+    assert_eq!(f.take().unwrap().scatter_ev, None, "no new rows, no new value");
 }

@@ -4,7 +4,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use a2c_playground::a2c::config::Config;
-use a2c_playground::a2c::metrics::{fields_json, Metrics, METRIC_FIELDS};
+use a2c_playground::a2c::metrics::{explained_variance, fields_json, Metrics, METRIC_FIELDS};
 use a2c_playground::a2c::trainer::{Batch, Trainer};
 
 const V3_CHECKPOINT: &str = include_str!("../fixtures/checkpoint_v3.json");
@@ -91,4 +91,17 @@ fn a_version_3_checkpoint_resumes_as_its_build_would_have() {
     // Saved again, it is the current version and resumes the same.
     let again = Trainer::from_checkpoint_json(&t.checkpoint_json()).unwrap();
     assert_eq!(again.metrics().deterministic_part(), Metrics { pg_variance: None, approx_kl: None, ..t.metrics().deterministic_part() });
+}
+
+#[test]
+fn explained_variance_is_1_for_a_perfect_critic_0_for_the_mean_and_negative_for_worse() {
+    let g = [1.0f32, 2.0, 3.0, 4.0];
+    assert_eq!(explained_variance(&g, &g), Some(1.0));
+    assert_eq!(explained_variance(&g, &[2.5; 4]), Some(0.0));
+    assert!(explained_variance(&g, &[4.0, 3.0, 2.0, 1.0]).unwrap() < 0.0);
+    // A constant offset is invisible to it, as in the tutorial's diagnostic.
+    assert_eq!(explained_variance(&g, &g.map(|v| v + 10.0)), Some(1.0));
+    // Without variance in the returns there is nothing to explain.
+    assert_eq!(explained_variance(&[3.0, 3.0, 3.0], &[1.0, 2.0, 3.0]), None);
+    assert_eq!(explained_variance(&[1.0], &[1.0]), None);
 }

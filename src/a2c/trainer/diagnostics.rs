@@ -14,18 +14,6 @@ use crate::optim::sum_of_squares;
 /// How many parts `pg_variance` splits a batch into.
 const PG_PARTS: usize = 4;
 
-/// 1 − Var(R − V)/Var(R), in f64; none when Var(R) is 0.
-pub(super) fn explained_variance(returns: &[f32], values: &[f32]) -> Option<f64> {
-    let var = |xs: &mut dyn Iterator<Item = f64>| {
-        let xs: Vec<f64> = xs.collect();
-        let mean = xs.iter().sum::<f64>() / xs.len() as f64;
-        xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / xs.len() as f64
-    };
-    let var_r = var(&mut returns.iter().map(|&r| r as f64));
-    let var_err = var(&mut returns.iter().zip(values).map(|(&r, &v)| r as f64 - v as f64));
-    (var_r > 0.0).then(|| 1.0 - var_err / var_r)
-}
-
 /// The cosine, over the shared parameters, between the gradients of the
 /// policy part (L_π − c2·H) and of the value part (c1·L_V) of the loss
 /// recorded on `tape`: two extra backward passes.

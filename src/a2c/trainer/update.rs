@@ -2,7 +2,8 @@
 //! gradient steps, with the remedies the tutorial names: per-part learning
 //! rates, several critic steps before the actor's, an entropy schedule.
 use super::batch::Batch;
-use super::diagnostics::{approx_kl, explained_variance, grad_cosine, layer_grad_norms, pg_parts, pg_variance};
+use super::diagnostics::{approx_kl, grad_cosine, layer_grad_norms, pg_parts, pg_variance};
+use crate::a2c::metrics::explained_variance;
 use super::{a3c, Trainer};
 use crate::a2c::config::{AdvantageKind, Config};
 use crate::a2c::gae::normalize_advantages;

@@ -113,8 +113,8 @@ export class Display {
     const { run } = this;
     try {
       if (id === 'scatter') {
-        const drawn = this.scatter.draw(run.data.scatterRows, this.colors);
-        setText(this.ui.ev, fixed(drawn.explainedVariance, 2));
+        this.scatter.draw(run.data.scatterRows, this.colors);
+        setText(this.ui.ev, fixed(run.data.scatterEv, 2));
         this.scatterText.show(['episode', 'G_t', 'V(s_t)'], run.data.scatterTable(TABLE_ROWS), run.data.scatterPoints);
         return;
       }

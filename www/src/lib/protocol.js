@@ -58,13 +58,15 @@ export const PUSHES = [
 // A frame, the 'batch' push: what the page draws of a run, as the session
 // (src/a2c/session.rs and frame.rs; Session.frame() in src/wasm.rs) hands it
 // over, every typed array transferred rather than copied:
-//   {type: 'batch', metrics, episodes, compare, scatter, trace, latest, compareLatest, sps}
+//   {type: 'batch', metrics, episodes, compare, scatter, scatterEv, trace, latest, compareLatest, sps}
 // - metrics: [x, ...METRIC_COLUMNS], Float64Arrays over the whole run, min/max
 //   downsampled in Rust to a few thousand points; null if no update since the last;
 // - episodes, compare: [x, ...EPISODE_COLUMNS] of the run's and of its
 //   companion's episodes, likewise; null if none finished since the last;
 // - scatter: the newest value-vs-return rows (SCATTER_WIDTH each), a
 //   Float32Array; null if none came since the last;
+// - scatterEv: those rows' explained variance (NaN when the returns do not
+//   vary), with the scatter; null when it is;
 // - trace: env 0's rows (TRACE_WIDTH each) since the last frame, from
 //   training or from watch and play, a Float32Array (possibly empty);
 // - latest, compareLatest: each run's metricsArray() after its last update

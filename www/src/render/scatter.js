@@ -7,7 +7,6 @@
 
 import { fitCanvas } from './canvas.js';
 import { niceTicks } from '../lib/ticks.js';
-import { explainedVariance } from '../lib/stats.js';
 import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../lib/protocol.js';
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 34 };
@@ -25,7 +24,7 @@ export class ScatterView {
   }
 
   // rows: flat scatter rows, oldest first. Returns what it drew: the number
-  // of points and the explained variance over all of them.
+  // of points (their explained variance comes with them, from the learner).
   draw(rows, colors) {
     this.rows = rows;
     this.colors = colors;
@@ -85,10 +84,7 @@ export class ScatterView {
       }
     }
     if (this.hover) this.drawHover();
-    return {
-      points: n,
-      explainedVariance: explainedVariance(g, v),
-    };
+    return { points: n };
   }
 
   drawAxes(plot, lo, hi, px, py) {

@@ -24,6 +24,7 @@ export class RunData {
   clear() {
     this.series = { metrics: null, episodes: null, compare: null };
     this.scatterRows = new Float32Array(0);
+    this.scatterEv = NaN;
     this.player.clear();
     this.sps = NaN;
     this.shownRow = null;
@@ -42,7 +43,10 @@ export class RunData {
   // what is kept, its trace rows queue up for playback.
   take(batch) {
     for (const name of ['metrics', 'episodes', 'compare']) if (batch[name]) this.series[name] = batch[name];
-    if (batch.scatter) this.scatterRows = batch.scatter;
+    if (batch.scatter) {
+      this.scatterRows = batch.scatter;
+      this.scatterEv = batch.scatterEv;
+    }
     if (batch.latest) this.sps = batch.sps;
     this.player.push(batch.trace);
   }
