@@ -207,6 +207,23 @@ impl ActorCritic {
         }
     }
 
+    /// Records the policy's forward pass alone: the logits (2×N), without
+    /// the critic's own layers.
+    pub fn record_policy(&self, g: &mut Graph, obs: Var) -> Var {
+        let identity = autodiff::Activation::Identity;
+        match &self.body {
+            Body::Shared { trunk, actor_head, .. } => {
+                let features = self.stack(g, trunk, obs, true);
+                actor_head.record(g, features, identity)
+            }
+            Body::Separate { actor, .. } => self.stack(g, actor, obs, false),
+            Body::Hybrid { encoder, actor, .. } => {
+                let features = self.stack(g, std::slice::from_ref(encoder), obs, true);
+                self.stack(g, actor, features, false)
+            }
+        }
+    }
+
     /// π(·|s) and V(s) for `obs`, N×4 values sample after sample.
     pub fn forward(&self, tape: &mut Tape, obs: &[f32]) -> Result<(Vec<f32>, Vec<f32>)> {
         check_obs(obs)?;

@@ -44,12 +44,12 @@ pub(super) fn grad_cosine(tape: &mut Tape, net: &mut ActorCritic, policy_part: V
 /// KL(π_before ‖ π_after) = Σ_a π_before(a|s)·(log π_before(a|s) − log π_after(a|s)),
 /// with π_after the policy `net` holds now; `log_before` holds
 /// log π_before(·|s) of the batch's observations `obs`, as the loss recorded
-/// it. One forward pass; the sum runs in f64, in sample order.
+/// it. One forward pass of the policy; the sum runs in f64, in sample order.
 pub(super) fn approx_kl(tape: &mut Tape, net: &ActorCritic, obs: &[f32], log_before: &[f32]) -> f64 {
     let b = obs.len() / OBS_DIM;
     let mut g = tape.graph(&net.params);
     let x = g.input(OBS_DIM, b, obs);
-    let (logits, _) = net.record(&mut g, x);
+    let logits = net.record_policy(&mut g, x);
     let log_after = g.log_softmax(logits);
     let log_after = g.value(log_after).as_slice();
     let kl = log_before.iter().zip(log_after).fold(-0.0f64, |s, (&p, &q)| s + exp_f32(p) as f64 * (p as f64 - q as f64));
