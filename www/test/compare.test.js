@@ -1,6 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { CompareGate, COMPARISONS, parseCompare, compareText, comparisonSides, A3C_WORKERS } from '../src/lib/compare.js';
+import { askOnce } from '../src/lib/ask-once.js';
 
 // The validator's rule that ties A3C to one critic step, as the trainer words it.
 function check(config) {
@@ -77,7 +78,8 @@ test('REINFORCE, with baseline, and A2C: the same settings with each advantage, 
 });
 
 test("the validator's reason stops a comparison, and only where it applies", async () => {
-  const gate = new CompareGate(check);
+  // As the run makes it: the validator asked once per config.
+  const gate = new CompareGate(askOnce(check));
   const a3c = { name: 'a3c', workers: 4 };
   assert.equal((await gate.sides(a3c, { preset: 'fast', critic_updates: 1, a3c_workers: 0 }, CONTEXT)).sides.length, 2);
   assert.deepEqual(await gate.sides(a3c, { preset: 'x', critic_updates: 5, a3c_workers: 0 }, CONTEXT), { reason: 'critic_updates must be 1 when a3c_workers > 0, got 5' });

@@ -86,14 +86,13 @@ export function comparisonSides(choice, current, context) {
 // last word (some settings, such as several critic steps per update, have no
 // A3C form), so the reason it gives is the one the page shows.
 export class CompareGate {
-  // check(config) → Promise<{errors: {field | "": message}}>: the validator.
+  // check(config) → Promise<{errors: {field | "": message}}>: the validator,
+  // which answers each config once (lib/ask-once.js), so asking again costs nothing.
   constructor(check) {
     this.check = check;
-    this.answers = new Map();
   }
 
   // Resolves to {sides} when every side is valid, else to {reason}.
-  // Answers are kept for the latest settings, so asking again costs nothing.
   async sides(choice, current, context) {
     const found = comparisonSides(choice, current, context);
     if (found.reason) return found;
@@ -103,14 +102,9 @@ export class CompareGate {
   }
 
   reason(settings) {
-    const key = JSON.stringify(settings);
-    if (!this.answers.has(key)) {
-      if (this.answers.size > 16) this.answers.clear();
-      this.answers.set(key, this.check(settings).then(
-        ({ errors }) => (Object.keys(errors).length === 0 ? null : [...new Set(Object.values(errors))].join('; ')),
-        (error) => error.message,
-      ));
-    }
-    return this.answers.get(key);
+    return this.check(settings).then(
+      ({ errors }) => (Object.keys(errors).length === 0 ? null : [...new Set(Object.values(errors))].join('; ')),
+      (error) => error.message,
+    );
   }
 }
