@@ -159,12 +159,9 @@ macro_rules! metrics {
                 }
             }
 
-            /// The metric of this name, to be written to a checkpoint.
-            fn reading(&self, name: &str) -> Option<&dyn Reading> {
-                match name {
-                    $(stringify!($name) => Some(&self.$name),)*
-                    _ => None,
-                }
+            /// Every metric, in the order of [`METRIC_FIELDS`], to be written to a checkpoint.
+            fn readings(&self) -> [&dyn Reading; METRIC_FIELDS.len()] {
+                [$(&self.$name),*]
             }
         }
     };
@@ -218,11 +215,12 @@ impl Metrics {
     /// Into a checkpoint's state: each kept metric by name, so a metric
     /// added later needs no new format; then the layer norms.
     pub fn save(&self, w: &mut Writer) {
-        let kept: Vec<&MetricField> = METRIC_FIELDS.iter().filter(|f| f.kept).collect();
-        w.u64(kept.len() as u64);
-        for field in kept {
-            w.str(field.name);
-            self.reading(field.name).expect("every field is a metric").save(w);
+        w.u64(METRIC_FIELDS.iter().filter(|f| f.kept).count() as u64);
+        for (field, reading) in METRIC_FIELDS.iter().zip(self.readings()) {
+            if field.kept {
+                w.str(field.name);
+                reading.save(w);
+            }
         }
         self.save_layer_norms(w);
     }
