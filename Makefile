@@ -36,7 +36,7 @@ help:
 	@echo "make pictures   the README's screenshots in docs/, from the built site"
 	@echo "make fuzz       every entry point that takes data, on seeded random and broken inputs"
 	@echo "make bench      native and wasm throughput and learning benchmarks"
-	@echo "make metric-fields  the page's copy of the metrics' rows (www/src/lib/metric-fields.js), from the learner"
+	@echo "make metric-fields  the page's copy of the metrics' rows (www/src/worker/metric-fields.js), from the learner"
 	@echo "make bench-web  the playground's targets in headless Chromium"
 	@echo "make soak       10M env steps at max speed in headless Chromium: throughput, memory, fps"
 	@echo "make test-browser-stress  the browser suite 3 times in a row beside two busy processes"

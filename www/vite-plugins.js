@@ -120,7 +120,7 @@ function singlePage(script, style) {
 }
 
 // `virtual:a2c-wasm-base64`: the trainer's wasm as base64 text, for the
-// single file's worker (src/single/wasm-source.js).
+// single file's worker (src/single/inline-wasm.js).
 const WASM_MODULE = 'virtual:a2c-wasm-base64';
 
 export function inlineWasm(wasmPath) {

@@ -1,4 +1,4 @@
-// Writes src/lib/metric-fields.js from the learner's metricFields(): each
+// Writes src/worker/metric-fields.js from the learner's metricFields(): each
 // metric's declaration row (src/a2c/metrics.rs), so the page's charts come
 // from the same rows as the learner's names, CSV and checkpoint.
 // `make metric-fields` runs it; test/metric-fields.test.js fails while the
@@ -6,7 +6,7 @@
 import { readFileSync, writeFileSync } from 'node:fs';
 import { initSync, metricFields } from '../pkg/a2c_playground.js';
 
-export const TARGET = new URL('../src/lib/metric-fields.js', import.meta.url);
+export const TARGET = new URL('../src/worker/metric-fields.js', import.meta.url);
 
 export function metricFieldsModule() {
   initSync({ module: readFileSync(new URL('../pkg/a2c_playground_bg.wasm', import.meta.url)) });

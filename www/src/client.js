@@ -1,8 +1,8 @@
 // The element's end of the conversation with its training worker (the
-// messages are listed in lib/protocol.js): request() is a promise of the
+// messages are listed in worker/protocol.js): request() is a promise of the
 // worker's reply, notice() expects none, and pushes go to onPush.
 
-import { CALL, REPLY, REQUESTS, NOTICES, PUSHES } from './lib/protocol.js';
+import { CALL, REPLY, REQUESTS, NOTICES, PUSHES } from './worker/protocol.js';
 import { createWorker } from './worker-source.js';
 
 export class WorkerClient {

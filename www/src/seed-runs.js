@@ -1,7 +1,7 @@
 // Several seeds (seed, seed + 1, …) of one or more settings, each trained
 // to the same env-step budget in a worker of its own, at most as many at a
 // time as the machine has cores, apart from the element's own run. Each
-// worker is the page's usual one (worker.js through client.js), asked only
+// worker is the page's usual one (worker/worker.js through client.js), asked only
 // to reset and train; this gathers what they answer.
 
 import { WorkerClient } from './client.js';

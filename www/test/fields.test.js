@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { parseFieldValue, changedFields, formatFieldValue, normalizeField } from '../src/lib/fields.js';
+import { parseFieldValue, changedFields, formatFieldValue } from '../src/lib/fields.js';
 
 test('parses each field type and names the field on bad input', () => {
   assert.deepEqual(parseFieldValue({ name: 'n_envs', type: 'int' }, ' 8 '), { value: 8 });
@@ -27,15 +27,6 @@ test('a float shown in the form reads back as the same double', () => {
   }
   assert.equal(formatFieldValue(field, 0.99), '0.99');
   assert.equal(formatFieldValue({ type: 'int' }, 8), '8');
-});
-
-test('field types spelled as JSON Schema map to the four short names', () => {
-  assert.equal(normalizeField({ name: 'n_envs', type: 'integer' }).type, 'int');
-  assert.equal(normalizeField({ name: 'lr', type: 'number' }).type, 'float');
-  assert.equal(normalizeField({ name: 'x', type: 'boolean' }).type, 'bool');
-  assert.equal(normalizeField({ name: 'optimizer', type: 'string', choices: ['adam'] }).type, 'choice');
-  assert.equal(normalizeField({ name: 'lr', type: 'float' }).type, 'float');
-  assert.throws(() => normalizeField({ name: 'label', type: 'string' }), /label.*choices/);
 });
 
 test('a nullable field is off (null) when empty, and null is not 0', () => {

@@ -2,9 +2,9 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { TARGET, metricFieldsModule } from '../scripts/metric-fields.mjs';
-import { METRIC_COLUMNS } from '../src/lib/protocol.js';
+import { METRIC_COLUMNS } from '../src/worker/protocol.js';
 import { CHARTS } from '../src/render/chart-specs.js';
-import { METRIC_FIELDS } from '../src/lib/metric-fields.js';
+import { METRIC_FIELDS } from '../src/worker/metric-fields.js';
 
 test("the page's metric rows are the learner's (make metric-fields writes them)", () => {
   assert.equal(readFileSync(TARGET, 'utf8'), metricFieldsModule());

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { originProblem } from '../src/lib/origin.js';
-import { checkWasmSupport } from '../src/lib/wasm-support.js';
+import { checkWasmSupport } from '../src/worker/wasm-support.js';
 
 test('a page from disk or with an opaque origin is told to use the single file', () => {
   assert.equal(originProblem({ origin: 'https://course.example', protocol: 'https:' }), null);

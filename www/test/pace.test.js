@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Pacer } from '../src/lib/pace.js';
+import { Pacer } from '../src/worker/pace.js';
 
 test('real time: one 5-step update every 100 ms at 50 steps/s', () => {
   const p = new Pacer(50);

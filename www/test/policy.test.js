@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { PolicyPlayer, POKE_THETA_DOT } from '../src/policy.js';
-import { TRACE, FLAG_TERMINATED, FLAG_TRUNCATED } from '../src/lib/protocol.js';
+import { PolicyPlayer, POKE_THETA_DOT } from '../src/worker/policy.js';
+import { TRACE, FLAG_TERMINATED, FLAG_TRUNCATED } from '../src/worker/protocol.js';
 
 // A toy pole: as in CartPole, pushing the cart right swings the pole left
 // (theta_dot down by 0.1) and left swings it right; it falls past ±0.2 rad.

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { checkFrameLayout, transferables, METRIC_COLUMNS, EPISODE_COLUMNS, TRACE_COLUMNS, TRACE_WIDTH, SCATTER_WIDTH } from '../src/lib/protocol.js';
+import { checkFrameLayout, transferables, METRIC_COLUMNS, EPISODE_COLUMNS, TRACE_COLUMNS, TRACE_WIDTH, SCATTER_WIDTH } from '../src/worker/protocol.js';
 
 // A frame as the session hands it over: series of columns, rows, numbers.
 function frame() {

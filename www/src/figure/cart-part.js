@@ -6,7 +6,7 @@ import { showFallback } from '../render/fallback.js';
 import { setText, setMeter } from '../render/text.js';
 import { PushPad } from '../push-pad.js';
 import { fixed } from '../lib/format.js';
-import { TRACE, FLAG_TERMINATED } from '../lib/protocol.js';
+import { TRACE, FLAG_TERMINATED } from '../worker/protocol.js';
 
 // How long the "pole fell" / "time limit" marker stays up.
 const MARKER_MS = 1200;

@@ -12,7 +12,7 @@ export const A3C_WORKERS = 4;
 // name: the attribute's value; menu: the control's option; sides(current,
 // context) → [{label, settings}] or {reason} when these settings have no such
 // comparison. context: {workers, presets: {name: config}, notes: Map of
-// lib/notes.js's shapes}.
+// worker/catalog.js's shapes}.
 export const COMPARISONS = [
   {
     name: 'a3c',

@@ -6,7 +6,7 @@
 
 import { CHARTS, PANELS, CONTROLS, MAX_SEEDS } from './attributes.js';
 import { VIEW_NAMES } from '../figure/views.js';
-import { SPEEDS } from './protocol.js';
+import { SPEEDS } from '../worker/protocol.js';
 import { COMPARISONS } from './compare.js';
 
 // values: the words accepted (a comma list of them where `list`), or null for

@@ -1,17 +1,7 @@
-// Turning the settings form into a config object. The trainer's
-// configFields() describes each field as {name, type, default, min?, max?,
-// choices?, nullable, accepts, doc}.
-
-// configFields() spells types as JSON Schema does (integer, number, boolean,
-// string with choices); the page works with four short names: int, float,
-// bool and choice.
-const TYPE_NAMES = { integer: 'int', number: 'float', boolean: 'bool', string: 'choice' };
-
-export function normalizeField(field) {
-  const type = TYPE_NAMES[field.type] ?? field.type;
-  if (type === 'choice' && !Array.isArray(field.choices)) throw new Error(`config field ${field.name}: type "${field.type}" needs a list of choices`);
-  return { ...field, type };
-}
+// Turning the settings form into a config object. A field is a
+// configFields() entry as the worker hands it over (worker/catalog.js):
+// {name, type, default, min?, max?, choices?, nullable, accepts, doc}, its
+// type one of int, float, bool and choice.
 
 // Parses what the user typed for one field. Returns {value} or {error}; the
 // ranges are left to validateConfig so there is one source of truth for them.

@@ -1,11 +1,11 @@
 // What each training chart plots, against env steps: its series (columns
-// of lib/protocol.js), reference lines (fixed, or from the run's config) and
+// of worker/protocol.js), reference lines (fixed, or from the run's config) and
 // y ranges. No chart library here, so the element knows its charts even
 // where the library fails to load. The charts below are tuned by hand; a
-// chart that a metric's declaration row names (lib/metric-fields.js) and
+// chart that a metric's declaration row names (worker/metric-fields.js) and
 // none of them is, is drawn plainly (PLAIN_CHARTS).
 
-import { METRIC_FIELDS } from '../lib/metric-fields.js';
+import { METRIC_FIELDS } from '../worker/metric-fields.js';
 
 // A policy over two actions has at most ln 2 nats of entropy.
 const MAX_ENTROPY = Math.LN2;

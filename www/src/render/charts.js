@@ -3,7 +3,7 @@
 // values under the cursor, or the latest ones when the cursor is elsewhere.
 
 import uPlot from 'uplot';
-import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../lib/protocol.js';
+import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../worker/protocol.js';
 import { formatNumber } from '../lib/format.js';
 import { CHARTS } from './chart-specs.js';
 import { ChartText, lastRows } from './chart-text.js';

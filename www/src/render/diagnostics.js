@@ -54,7 +54,7 @@ export class DiagnosticsView {
       : 'A3C\'s workers each compute a gradient on parameters copied when they started, so each gradient is up to workers − 1 updates stale; A2C\'s are always fresh.');
   }
 
-  // note: lib/notes.js's shape, or undefined; remedy: the preset the button
+  // note: worker/catalog.js's shape, or undefined; remedy: the preset the button
   // applies, or null; failure: the config of the preset that shows the
   // note's failure, or undefined. A failure on parameters the actor and critic
   // share is theirs interfering there, which grad_cosine measures: the note

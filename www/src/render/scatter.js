@@ -7,7 +7,7 @@
 
 import { fitCanvas } from './canvas.js';
 import { niceTicks } from '../lib/ticks.js';
-import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../lib/protocol.js';
+import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../worker/protocol.js';
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 34 };
 const AGE_SHADES = 12;

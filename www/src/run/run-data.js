@@ -5,7 +5,7 @@
 
 import { CHART_IDS } from '../render/chart-specs.js';
 import { TracePlayer } from '../lib/playback.js';
-import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../lib/protocol.js';
+import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../worker/protocol.js';
 
 // The views that take turns to redraw, one per frame: the charts and the scatter.
 export const VIEWS = [...CHART_IDS, 'scatter'];
@@ -39,7 +39,7 @@ export class RunData {
     return step;
   }
 
-  // A frame from the worker (lib/protocol.js); its series and scatter replace
+  // A frame from the worker (worker/protocol.js); its series and scatter replace
   // what is kept, its trace rows queue up for playback.
   take(batch) {
     for (const name of ['metrics', 'episodes', 'compare']) if (batch[name]) this.series[name] = batch[name];

@@ -23,7 +23,7 @@ import { RunCompare } from './run-compare.js';
 import { refsOf } from '../figure/refs.js';
 import { setText } from '../render/text.js';
 import { metricsObject } from '../lib/metrics.js';
-import { speedRate } from '../lib/protocol.js';
+import { speedRate } from '../worker/protocol.js';
 
 // Watch and play are drawn in real time whatever the training speed.
 const POLICY_SPEED = '1';
@@ -284,7 +284,7 @@ export class Run {
     return this.links.shareLink;
   }
 
-  // A promise of the worker's answer (lib/protocol.js's requests).
+  // A promise of the worker's answer (worker/protocol.js's requests).
   request(method, arg) {
     return this.client.request(method, arg);
   }

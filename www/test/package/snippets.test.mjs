@@ -13,8 +13,8 @@ import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { ELEMENT_ATTRIBUTES, RUN_ATTRIBUTES, FIGURE_ATTRIBUTES } from '../../src/lib/element-attributes.js';
 import { configFromPairs, layoutFrom } from '../../src/lib/attributes.js';
-import { normalizeField } from '../../src/lib/fields.js';
-import { speedRate } from '../../src/lib/protocol.js';
+import { normalizeField } from '../../src/worker/catalog.js';
+import { speedRate } from '../../src/worker/protocol.js';
 import { PACKAGE_DIR } from './project.mjs';
 
 const ROOT = fileURLToPath(new URL('../../../', import.meta.url));

@@ -2,10 +2,10 @@
 // CartPoles of its own (policy.js), with no learning; its env-0 rows go to
 // the session's frame, so the page draws them as it draws training.
 
-import * as wasm from '../pkg/a2c_playground.js';
+import * as wasm from '../../pkg/a2c_playground.js';
 import { PolicyPlayer } from './policy.js';
-import { Pacer } from './lib/pace.js';
-import { speedRate } from './lib/protocol.js';
+import { Pacer } from './pace.js';
+import { speedRate } from './protocol.js';
 
 // Watch and play run in real time: CartPole's tau = 0.02 s.
 const POLICY_RATE = speedRate('1');

@@ -1,6 +1,15 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { normalizeNote } from '../src/lib/notes.js';
+import { normalizeField, normalizeNote } from '../src/worker/catalog.js';
+
+test('field types spelled as JSON Schema map to the four short names', () => {
+  assert.equal(normalizeField({ name: 'n_envs', type: 'integer' }).type, 'int');
+  assert.equal(normalizeField({ name: 'lr', type: 'number' }).type, 'float');
+  assert.equal(normalizeField({ name: 'x', type: 'boolean' }).type, 'bool');
+  assert.equal(normalizeField({ name: 'optimizer', type: 'string', choices: ['adam'] }).type, 'choice');
+  assert.equal(normalizeField({ name: 'lr', type: 'float' }).type, 'float');
+  assert.throws(() => normalizeField({ name: 'label', type: 'string' }), /label.*choices/);
+});
 
 test("a nested lesson: only the failure preset offers its remedy", () => {
   const lesson = { symptom: 's', cause: 'c', remedy: 'r', remedy_shows: 'shows', failure_preset: 'critic-too-slow', remedy_preset: 'critic-too-slow-fixed' };

@@ -3,7 +3,7 @@
 // wrong MIME type (which breaks instantiateStreaming) still works. (The
 // single-file build has them inline: single/inline-wasm.js.)
 
-const WASM_URL = new URL('../pkg/a2c_playground_bg.wasm', import.meta.url);
+const WASM_URL = new URL('../../pkg/a2c_playground_bg.wasm', import.meta.url);
 
 export async function wasmBytes() {
   const response = await fetch(WASM_URL);

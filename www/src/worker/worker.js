@@ -1,17 +1,16 @@
 // The training worker: owns the wasm Session (the run, the companion it is
 // compared with, and the frame of what the page draws), so the page's main
 // thread only draws. It paces the session and passes on what it computes;
-// the messages it takes and sends are listed in lib/protocol.js. It answers
+// the messages it takes and sends are listed in protocol.js. It answers
 // at most one 'pull' (sent once per animation frame) with one 'batch', the
 // session's frame, so messages never outnumber frames.
 
-import init, * as wasm from '../pkg/a2c_playground.js';
-import { Pacer } from './lib/pace.js';
-import { normalizeField } from './lib/fields.js';
-import { normalizeNote } from './lib/notes.js';
-import { CALL, REPLY, checkFrameLayout, speedRate, transferables } from './lib/protocol.js';
+import init, * as wasm from '../../pkg/a2c_playground.js';
+import { Pacer } from './pace.js';
+import { normalizeField, normalizeNote } from './catalog.js';
+import { CALL, REPLY, checkFrameLayout, speedRate, transferables } from './protocol.js';
 import { PolicyRunner } from './policy-runner.js';
-import { checkWasmSupport, explainLoadError } from './lib/wasm-support.js';
+import { checkWasmSupport, explainLoadError } from './wasm-support.js';
 import { wasmBytes } from './wasm-source.js';
 // Updates run in slices this long before the worker yields to read messages
 // (a pause must take effect promptly) and to post a batch.

@@ -2,9 +2,9 @@
 // learning: "watch" lets the agent act (greedy or sampled), "play" lets the
 // arrow keys act, and a poke pushes the pole mid-episode in either. The
 // worker calls step() 50 times a second; each step gives one env-0 trace row
-// (lib/protocol.js's TRACE layout), so the page draws it like training.
+// (protocol.js's TRACE layout), so the page draws it like training.
 
-import { TRACE, TRACE_WIDTH, FLAG_TERMINATED, FLAG_TRUNCATED } from './lib/protocol.js';
+import { TRACE, TRACE_WIDTH, FLAG_TERMINATED, FLAG_TRUNCATED } from './protocol.js';
 
 // How hard a poke pushes the pole, in rad/s added to theta_dot: about what a
 // pushed cart gives it in a few steps, enough to see the agent catch it.

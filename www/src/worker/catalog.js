@@ -1,3 +1,18 @@
+// What the trainer tells the page once it has loaded (the 'loaded' push),
+// in the shapes the page works with: its config fields and its presets' notes.
+
+// configFields() describes each field as {name, type, default, min?, max?,
+// choices?, nullable, accepts, doc}, spelling types as JSON Schema does
+// (integer, number, boolean, string with choices); the page works with four
+// short names: int, float, bool and choice.
+const TYPE_NAMES = { integer: 'int', number: 'float', boolean: 'bool', string: 'choice' };
+
+export function normalizeField(field) {
+  const type = TYPE_NAMES[field.type] ?? field.type;
+  if (type === 'choice' && !Array.isArray(field.choices)) throw new Error(`config field ${field.name}: type "${field.type}" needs a list of choices`);
+  return { ...field, type };
+}
+
 // What the page says about a preset, from the trainer's presetNotes(): each
 // preset's {name, title, summary, lesson}, where lesson is null or the
 // failure mode it shows or cures ({symptom, cause, remedy, remedy_shows,
