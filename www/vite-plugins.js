@@ -3,7 +3,7 @@
 // single-file page.
 
 import { readFile } from 'node:fs/promises';
-import { originProblem } from './src/lib/origin.js';
+import { originProblem } from './src/run/origin.js';
 
 // uPlot builds a number formatter for navigator.language when its module
 // loads; where that is no language tag Intl accepts (WebKitGTK under the C
@@ -27,7 +27,7 @@ export function uplotLocaleGuard() {
 // A page opened from disk or in an opaque origin cannot load its module
 // scripts, so the element never runs to say why. A classic script can (it is
 // fetched without CORS): origin-check.js, loaded first by index.html and
-// embed.html, puts lib/origin.js's explanation at the top of the page. A
+// embed.html, puts src/run/origin.js's explanation at the top of the page. A
 // file, not inline, so a strict CSP (script-src 'self') allows it.
 const ORIGIN_CHECK = 'origin-check.js';
 const ORIGIN_CHECK_SOURCE = `// Says why the figure cannot load here, where its module scripts are blocked.

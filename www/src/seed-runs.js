@@ -1,12 +1,12 @@
 // Several seeds (seed, seed + 1, …) of one or more settings, each trained
 // to the same env-step budget in a worker of its own, at most as many at a
 // time as the machine has cores, apart from the element's own run. Each
-// worker is the page's usual one (worker/worker.js through client.js), asked only
+// worker is the page's usual one (worker/worker.js through run/client.js), asked only
 // to reset and train; this gathers what they answer.
 
-import { WorkerClient } from './client.js';
+import { WorkerClient } from './run/client.js';
 import { SeedCurve } from './lib/seed-stats.js';
-import { metricsObject } from './lib/metrics.js';
+import { metricsObject } from './run/metrics.js';
 
 export class SeedRuns {
   // sides: [{label, settings}], valid settings whose seed is the first (all

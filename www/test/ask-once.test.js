@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { askOnce } from '../src/lib/ask-once.js';
+import { askOnce } from '../src/run/ask-once.js';
 
 test('the same argument is asked once, another one again', async () => {
   const asked = [];

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { WorkerClient } from '../src/client.js';
+import { WorkerClient } from '../src/run/client.js';
 
 // A stand-in for the module worker: records what is posted, and lets the
 // test answer as the worker would.

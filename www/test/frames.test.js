@@ -1,6 +1,6 @@
 import { test, beforeEach } from 'node:test';
 import assert from 'node:assert/strict';
-import { FrameLoop } from '../src/frames.js';
+import { FrameLoop } from '../src/run/frames.js';
 
 // A hand-cranked requestAnimationFrame: frame(now) runs the callback queued.
 let queued = null;

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { metricsObject } from '../src/lib/metrics.js';
+import { metricsObject } from '../src/run/metrics.js';
 
 test('a metrics array becomes the object update() returns, NaN as null', () => {
   const names = ['global_step', 'updates', 'mean_reward', 'entropy', 'layer_grad_norms.shared.0', 'layer_grad_norms.actor_head', 'value_layer_grad_norms.shared.0', 'value_layer_grad_norms.actor_head'];

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { originProblem } from '../src/lib/origin.js';
+import { originProblem } from '../src/run/origin.js';
 import { checkWasmSupport } from '../src/worker/wasm-support.js';
 
 test('a page from disk or with an opaque origin is told to use the single file', () => {

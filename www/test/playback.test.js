@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { TracePlayer } from '../src/lib/playback.js';
+import { TracePlayer } from '../src/run/playback.js';
 
 // Rows of width 2: [step number, flag].
 function rows(from, to, endAt = -1) {

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { RowRing } from '../src/lib/ring.js';
+import { RowRing } from '../src/run/ring.js';
 
 test('keeps the newest rows in order', () => {
   const r = new RowRing(2, 3);

@@ -87,7 +87,7 @@ export function comparisonSides(choice, current, context) {
 // A3C form), so the reason it gives is the one the page shows.
 export class CompareGate {
   // check(config) → Promise<{errors: {field | "": message}}>: the validator,
-  // which answers each config once (lib/ask-once.js), so asking again costs nothing.
+  // which answers each config once (run/ask-once.js), so asking again costs nothing.
   constructor(check) {
     this.check = check;
   }

@@ -4,7 +4,7 @@
 // so Node tests it.
 
 import { CHART_IDS } from '../render/chart-specs.js';
-import { TracePlayer } from '../lib/playback.js';
+import { TracePlayer } from './playback.js';
 import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../worker/protocol.js';
 
 // The views that take turns to redraw, one per frame: the charts and the scatter.

@@ -12,9 +12,9 @@
 // Nothing trains or draws while none of the run's figures is on screen, or
 // while the tab is hidden.
 
-import { askOnce } from '../lib/ask-once.js';
-import { WorkerClient } from '../client.js';
-import { FrameLoop } from '../frames.js';
+import { askOnce } from './ask-once.js';
+import { WorkerClient } from './client.js';
+import { FrameLoop } from './frames.js';
 import { SettingsForm } from '../settings-form.js';
 import { SEED, PRESET, SEED_ERR, SETTINGS } from '../figure/markup.js';
 import { RunData, VIEWS, VIEW_REDRAW_MS } from './run-data.js';
@@ -22,7 +22,7 @@ import { RunLinks } from './run-links.js';
 import { RunCompare } from './run-compare.js';
 import { refsOf } from '../figure/refs.js';
 import { setText } from '../render/text.js';
-import { metricsObject } from '../lib/metrics.js';
+import { metricsObject } from './metrics.js';
 import { speedRate } from '../worker/protocol.js';
 
 // Watch and play are drawn in real time whatever the training speed.

@@ -15,7 +15,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 import { serve, DIST } from './serve.mjs';
 import { launch, waitFor, enginesToRun } from './engines/index.mjs';
 import { exact } from './site.mjs';
-import { metricsObject } from '../../src/lib/metrics.js';
+import { metricsObject } from '../../src/run/metrics.js';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 120_000 };

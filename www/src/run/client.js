@@ -2,7 +2,7 @@
 // messages are listed in worker/protocol.js): request() is a promise of the
 // worker's reply, notice() expects none, and pushes go to onPush.
 
-import { CALL, REPLY, REQUESTS, NOTICES, PUSHES } from './worker/protocol.js';
+import { CALL, REPLY, REQUESTS, NOTICES, PUSHES } from '../worker/protocol.js';
 import { createWorker } from './worker-source.js';
 
 export class WorkerClient {

@@ -3,10 +3,10 @@
 // SecurityError; this says what the author can do instead. (The single-file
 // build starts it from a blob instead: single/inline-worker.js.)
 
-import { originProblem } from './lib/origin.js';
+import { originProblem } from './origin.js';
 
 export function createWorker() {
   const problem = originProblem({ origin: globalThis.origin, protocol: globalThis.location?.protocol });
   if (problem) throw new Error(problem);
-  return new Worker(new URL('./worker/worker.js', import.meta.url), { type: 'module' });
+  return new Worker(new URL('../worker/worker.js', import.meta.url), { type: 'module' });
 }
