@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { parseFieldValue, changedFields, formatFieldValue } from '../src/lib/fields.js';
+import { parseFieldValue, changedFields, formatFieldValue } from '../src/settings/fields.js';
 
 test('parses each field type and names the field on bad input', () => {
   assert.deepEqual(parseFieldValue({ name: 'n_envs', type: 'int' }, ' 8 '), { value: 8 });

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { FormState } from '../src/lib/form.js';
+import { FormState } from '../src/settings/form-state.js';
 
 const FIELDS = [{ name: 'seed', type: 'int' }, { name: 'n_envs', type: 'int' }, { name: 'lr', type: 'float' }];
 const RUN = { seed: 1, n_envs: 8, lr: 0.001 };

@@ -3,7 +3,7 @@
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
-import { mootFields } from '../src/lib/moot.js';
+import { mootFields } from '../src/settings/moot.js';
 import { initSync, configFields } from '../pkg/a2c_playground.js';
 
 initSync({ module: readFileSync(new URL('../pkg/a2c_playground_bg.wasm', import.meta.url)) });

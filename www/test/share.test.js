@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { encodeRun, decodePairs, staleLink, DIFF_LINKS_PRESETS_VERSION } from '../src/lib/share.js';
-import { configFromPairs } from '../src/lib/attributes.js';
+import { configFromPairs } from '../src/settings/pairs.js';
 
 const FIELDS = [
   { name: 'gamma', type: 'float' },

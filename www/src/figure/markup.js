@@ -1,9 +1,10 @@
 // The markup of every part of a figure, one fragment each: the playground
-// (template.js) lays them all out, a figure (views.js) shows one view's.
-// Ids are unique within a shadow root, so several figures on a page never
-// clash. data-panel names what the charts and hide attributes can hide
-// (lib/attributes.js); the texts of the "What am I seeing?" disclosures are
-// in lib/explain.js.
+// (template.js) lays them all out, a figure (views.js) shows one view's. The
+// settings form's is settings/settings-markup.js: its nodes are the run's,
+// put where a layout marks their places (data-mount). Ids are unique within
+// a shadow root, so several figures on a page never clash. data-panel names
+// what the charts and hide attributes can hide (lib/attributes.js); the texts
+// of the "What am I seeing?" disclosures are in lib/explain.js.
 
 import { explainHtml, differencesHtml } from '../lib/explain.js';
 import { COMPARISONS } from '../lib/compare.js';
@@ -30,27 +31,6 @@ export const SPEED = `
   </select>
   <button type="button" data-ref="speedMax" title="Train flat out">max</button>
 </div>`;
-
-// The seed field (the form's, owned by the run).
-export const SEED = `
-<div class="group full-only">
-  <label for="seed">Seed</label>
-  <input id="seed" data-ref="seed" type="text" inputmode="numeric" autocomplete="off" spellcheck="false" aria-describedby="seed-err">
-  <button type="button" data-ref="random" disabled title="Draw a fresh random seed">random</button>
-</div>`;
-
-// The preset menu (the form's).
-export const PRESET = `
-<div class="group full-only">
-  <label for="preset">Preset</label>
-  <select id="preset" data-ref="preset" aria-describedby="status" title="A named set of settings: fast (quick to learn), seed (the tutorial's), sb3 (Stable-Baselines3's A2C defaults), and the tutorial's failure modes with their remedies">
-    <option value="fast">fast</option>
-  </select>
-</div>`;
-
-// What is wrong with the seed (the form's).
-export const SEED_ERR = `
-<span class="err form-error" id="seed-err" data-ref="seedErr" aria-live="polite"></span>`;
 
 // What stops training, or waits for Reset.
 export const STATUS = `
@@ -293,14 +273,6 @@ export const SHARE = `
   <label class="sr-only" for="link">Link to this run</label>
   <input type="text" id="link" class="link" data-ref="link" readonly hidden>
   <p class="hint" data-ref="shareStatus" role="status"></p>
-</details>`;
-
-// One control per config field (the form's).
-export const SETTINGS = `
-<details class="settings" data-ref="settings" data-panel="settings">
-  <summary>Settings <span class="hint" data-ref="settingsHint">(apply on Reset)</span></summary>
-  <div class="fields" data-ref="fields"></div>
-  <p class="form-error" data-ref="formErr" aria-live="polite"></p>
 </details>`;
 
 // Where this playground departs from the tutorial.

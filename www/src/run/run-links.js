@@ -1,8 +1,8 @@
 // A run's settings as text: the host's attributes, a link's hash (with
 // sync-hash, the page's own) and the link that replays the run. All go into
-// the settings form (settings-form.js) as the user's edits would.
+// the settings form (settings/settings-form.js) as the user's edits would.
 
-import { isConfigName } from '../lib/attributes.js';
+import { isConfigName } from '../settings/pairs.js';
 import { encodeRun, decodePairs, staleLink } from '../lib/share.js';
 import { compareText } from '../lib/compare.js';
 

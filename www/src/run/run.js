@@ -15,8 +15,8 @@
 import { askOnce } from './ask-once.js';
 import { WorkerClient } from './client.js';
 import { FrameLoop } from './frames.js';
-import { SettingsForm } from '../settings-form.js';
-import { SEED, PRESET, SEED_ERR, SETTINGS } from '../figure/markup.js';
+import { SettingsForm } from '../settings/settings-form.js';
+import { SEED, PRESET, SEED_ERR, SETTINGS } from '../settings/settings-markup.js';
 import { RunData, VIEWS, VIEW_REDRAW_MS } from './run-data.js';
 import { RunLinks } from './run-links.js';
 import { RunCompare } from './run-compare.js';
@@ -62,7 +62,7 @@ export class Run {
     this.run = null;
     // What the worker last said of itself.
     this.trainer = { running: false, policy: null, error: null };
-    // The settings form (settings-form.js), once the fields are known.
+    // The settings form (settings/settings-form.js), once the fields are known.
     this.settings = null;
     // Train, Step, Reset and the like run one after another (act()).
     this.actions = Promise.resolve();

@@ -7,11 +7,12 @@
 // Object.prototype. Run: node www/test/fuzz/parsers.mjs [--cases 100000] [--seed 0]
 import { readFileSync } from 'node:fs';
 import { initSync, configFields, checkConfig, presetNames, presetsVersion } from '../../pkg/a2c_playground.js';
-import { configFromPairs, isConfigName, layoutFrom, parseList, CHARTS, PANELS, CONTROLS } from '../../src/lib/attributes.js';
+import { configFromPairs, isConfigName } from '../../src/settings/pairs.js';
+import { layoutFrom, parseList, CHARTS, PANELS, CONTROLS } from '../../src/lib/attributes.js';
 import { encodeRun, decodePairs, staleLink } from '../../src/lib/share.js';
-import { parseFieldValue, formatFieldValue } from '../../src/lib/fields.js';
+import { parseFieldValue, formatFieldValue } from '../../src/settings/fields.js';
 import { normalizeField } from '../../src/worker/catalog.js';
-import { FormState } from '../../src/lib/form.js';
+import { FormState } from '../../src/settings/form-state.js';
 import { parseCompare, compareText, COMPARISONS } from '../../src/lib/compare.js';
 import { PROTOTYPE_KEYS, setOwn } from './gen.js';
 import { Broken, clip, fuzz, options } from './run.js';

@@ -2,7 +2,7 @@
 // configFields(), its doc behind a "?" button (tap, click or keyboard; a
 // tooltip too), its error next to it.
 
-import { parseFieldValue, formatFieldValue } from '../lib/fields.js';
+import { parseFieldValue, formatFieldValue } from './fields.js';
 
 // Fields the bar above the panel already controls.
 const OWN_CONTROLS = new Set(['seed', 'preset']);

@@ -1,13 +1,13 @@
 // The settings as the page shows them: the seed and the preset in the bar,
 // one control per config field in the settings panel, and their error
-// messages. What they say goes to the form's state machine (lib/form.js);
+// messages. What they say goes to the form's state machine (form-state.js);
 // its verdict is shown here when the validator has spoken.
 
-import { SettingsPanel } from './render/settings.js';
-import { FormState } from './lib/form.js';
-import { parseFieldValue } from './lib/fields.js';
-import { configFromPairs } from './lib/attributes.js';
-import { mootFields } from './lib/moot.js';
+import { SettingsPanel } from './settings-panel.js';
+import { FormState } from './form-state.js';
+import { parseFieldValue } from './fields.js';
+import { configFromPairs } from './pairs.js';
+import { mootFields } from './moot.js';
 
 // The preset a figure starts from when its settings name none.
 const DEFAULT_PRESET = 'fast';
@@ -55,7 +55,7 @@ export class SettingsForm {
     const names = this.panel.names;
     this.panel.showErrors(errors);
     ui.seedErr.textContent = errors.seed ?? '';
-    // The status line says what is wrong with the preset (lib/form.js).
+    // The status line says what is wrong with the preset (form-state.js).
     ui.preset.setAttribute('aria-invalid', String('preset' in errors));
     const shown = new Set([...names, 'seed', 'preset']);
     ui.formErr.textContent = Object.entries(errors).filter(([k]) => !shown.has(k)).map(([, v]) => v).join('\n');
