@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { LOG_FLOOR, logRange } from '../src/render/chart-specs.js';
+import { LOG_FLOOR, logRange } from '../src/charts/chart-specs.js';
 
 const decades = ([lo, hi]) => [Math.log10(lo), Math.log10(hi)];
 

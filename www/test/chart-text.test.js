@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { summaryOf, lastRows, TABLE_ROWS } from '../src/render/chart-text.js';
+import { summaryOf, lastRows, TABLE_ROWS } from '../src/charts/chart-text.js';
 
 test('a chart summary names its latest values and how many points it has', () => {
   const columns = ['env steps', 'episode', '100-episode mean'];

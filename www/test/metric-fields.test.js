@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { readFileSync } from 'node:fs';
 import { TARGET, metricFieldsModule } from '../scripts/metric-fields.mjs';
 import { METRIC_COLUMNS } from '../src/worker/protocol.js';
-import { CHARTS } from '../src/render/chart-specs.js';
+import { CHARTS } from '../src/charts/chart-specs.js';
 import { METRIC_FIELDS } from '../src/worker/metric-fields.js';
 
 test("the page's metric rows are the learner's (make metric-fields writes them)", () => {

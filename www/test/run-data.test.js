@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { RunData, VIEWS } from '../src/run/run-data.js';
-import { CHART_IDS } from '../src/render/chart-specs.js';
+import { CHART_IDS } from '../src/charts/chart-specs.js';
 import { TRACE, TRACE_WIDTH, SCATTER_WIDTH } from '../src/worker/protocol.js';
 
 // One trace row of env 0: x, theta and episode set, the rest 0.

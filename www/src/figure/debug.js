@@ -1,7 +1,7 @@
 // What the tests read of a playground: a snapshot of its run and of what
 // its parts show.
 
-import { CHART_IDS } from '../render/chart-specs.js';
+import { CHART_IDS } from '../charts/chart-specs.js';
 import { compareText } from '../lib/compare.js';
 
 // session: the run (run/run.js); display: the parts (display.js); panels: the [data-panel] elements.

@@ -5,9 +5,9 @@
 // (loaded, a new run, new metrics, the policy, a failure) and each shows
 // what it has of it.
 
-import { LazyCharts } from '../render/lazy-charts.js';
+import { LazyCharts } from '../charts/lazy-charts.js';
 import { ScatterView } from '../render/scatter.js';
-import { ChartText, TABLE_ROWS } from '../render/chart-text.js';
+import { ChartText, TABLE_ROWS } from '../charts/chart-text.js';
 import { DiagnosticsView } from '../render/diagnostics.js';
 import { showFallback } from '../render/fallback.js';
 import { showFailure } from '../render/failure.js';

@@ -8,7 +8,7 @@
 
 import { explainHtml, differencesHtml } from '../lib/explain.js';
 import { COMPARISONS } from '../lib/compare.js';
-import { PLAIN_CHARTS } from '../render/chart-specs.js';
+import { PLAIN_CHARTS } from '../charts/chart-specs.js';
 
 // Train (or Pause), Step and Reset.
 export const TRAIN_BUTTONS = `
@@ -164,7 +164,7 @@ export const ENTROPY_COEF = `
 export const PG_VARIANCE = `
 <div class="chart"><h3>Policy gradient variance (log scale)</h3><div data-chart="pg_variance"></div></div>
 <p class="hint">pg_variance: the batch split by env into 4 equal parts, the policy-loss gradient g_k of each, (1/3)·Σ‖g_k − ḡ‖², every diagnostics_every updates (none when n_envs is not a multiple of 4). The spread of the gradient estimate: REINFORCE's raw returns make it large, a critic's baseline shrinks it.</p>`;
-// A chart that only metric rows name (render/chart-specs.js), with its doc.
+// A chart that only metric rows name (charts/chart-specs.js), with its doc.
 export const plainChart = (spec) => `
 <div class="chart"><h3>${spec.yLabel}</h3><div data-chart="${spec.id}"></div></div>
 <p class="hint">${spec.id}: ${spec.doc}</p>`;

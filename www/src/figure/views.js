@@ -4,7 +4,7 @@
 // Every view starts with the error box, where a failed worker says so.
 
 import { explainHtml } from '../lib/explain.js';
-import { PLAIN_CHARTS } from '../render/chart-specs.js';
+import { PLAIN_CHARTS } from '../charts/chart-specs.js';
 import {
   TRAIN_BUTTONS, SPEED, STATUS, ERROR, NOTE, STATS, CARTPOLE, MAPS, SCATTER,
   EV_READOUT, COSINE_READOUT, EV_COSINE, PG_VARIANCE, LAYERS, plainChart,

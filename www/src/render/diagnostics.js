@@ -5,7 +5,7 @@
 import { LayerNorms } from './layers.js';
 import { setText } from './text.js';
 import { formatNumber, fixed } from '../lib/format.js';
-import { CLIP_LINE_REACH } from './chart-specs.js';
+import { CLIP_LINE_REACH } from '../charts/chart-specs.js';
 
 const fixed2 = (v) => fixed(v, 2);
 

@@ -3,7 +3,7 @@
 // was simulated. Every figure of the run draws from this one copy. DOM-free,
 // so Node tests it.
 
-import { CHART_IDS } from '../render/chart-specs.js';
+import { CHART_IDS } from '../charts/chart-specs.js';
 import { TracePlayer } from './playback.js';
 import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../worker/protocol.js';
 
