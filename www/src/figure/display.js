@@ -14,7 +14,7 @@ import { showFailure } from '../render/failure.js';
 import { setText } from '../render/text.js';
 import { Inspector } from '../inspect.js';
 import { SeedsPanel } from '../seeds-panel.js';
-import { CartPart } from './cart-part.js';
+import { CartPart } from '../cartpole/cart-part.js';
 import { ControlsPart } from './controls-part.js';
 import { CompareMenu } from './compare-menu.js';
 import { SharePanel } from './share-panel.js';

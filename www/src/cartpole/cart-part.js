@@ -1,10 +1,10 @@
 // The cart's view: env 0's cart and pole drawn from the run's playback, the
 // episode's readouts and π's bars, and Watch and Play with their push pad.
 
-import { CartPoleView } from '../render/cartpole.js';
+import { CartPoleView } from './cartpole.js';
 import { showFallback } from '../render/fallback.js';
 import { setText, setMeter } from '../render/text.js';
-import { PushPad } from '../push-pad.js';
+import { PushPad } from './push-pad.js';
 import { fixed } from '../lib/format.js';
 import { TRACE, FLAG_TERMINATED } from '../worker/protocol.js';
 
