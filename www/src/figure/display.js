@@ -6,7 +6,7 @@
 // what it has of it.
 
 import { LazyCharts } from '../charts/lazy-charts.js';
-import { ScatterView } from '../render/scatter.js';
+import { ScatterView } from '../scatter/scatter.js';
 import { ChartText, TABLE_ROWS } from '../charts/chart-text.js';
 import { DiagnosticsView } from '../render/diagnostics.js';
 import { showFallback } from '../render/fallback.js';

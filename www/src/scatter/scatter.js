@@ -5,7 +5,7 @@
 // clock), so a solved agent's points still say how good its critic is. Drawn by hand: uPlot's scatter mode
 // cannot colour each point by its own age.
 
-import { fitCanvas } from './canvas.js';
+import { fitCanvas } from '../render/canvas.js';
 import { niceTicks } from '../lib/ticks.js';
 import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../worker/protocol.js';
 
