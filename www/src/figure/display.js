@@ -8,7 +8,7 @@
 import { LazyCharts } from '../charts/lazy-charts.js';
 import { ScatterView } from '../scatter/scatter.js';
 import { ChartText, TABLE_ROWS } from '../charts/chart-text.js';
-import { DiagnosticsView } from '../render/diagnostics.js';
+import { DiagnosticsView } from '../diagnostics/diagnostics.js';
 import { showFallback } from '../render/fallback.js';
 import { showFailure } from '../render/failure.js';
 import { setText } from '../render/text.js';

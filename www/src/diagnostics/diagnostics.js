@@ -3,7 +3,7 @@
 // run's config, the A2C vs A3C comparison, and the chosen preset's note.
 
 import { LayerNorms } from './layers.js';
-import { setText } from './text.js';
+import { setText } from '../render/text.js';
 import { formatNumber, fixed } from '../lib/format.js';
 import { CLIP_LINE_REACH } from '../charts/chart-specs.js';
 
