@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { lossText, lossNumber } from '../src/render/update-table.js';
-import { rampAt } from '../src/render/maps.js';
+import { lossText, lossNumber } from '../src/inside/update-table.js';
+import { rampAt } from '../src/maps/maps.js';
 
 // The losses as the trainer's lastUpdate() reports them (a made-up update).
 const losses = { policy_loss: -0.0123, value_loss: 2.5, entropy: 0.69, total_loss: 1.2315, value_term: 1.25, entropy_term: -0.0069, grad_norm: 0.8, clip_coef: 0.625 };

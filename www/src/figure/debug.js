@@ -23,7 +23,7 @@ export function debugState(session, display, panels) {
     compareEpisodes: data.compareEpisodes,
     scatterPoints: data.scatterPoints,
     scatterCompleted: data.scatterCompleted,
-    mapDraws: display.inspect.mapDraws,
+    mapDraws: display.maps.draws,
     seeds: display.seeds.debugState,
     formErrors: { ...form?.errors },
     changed: [...(form?.changed ?? [])],

@@ -12,7 +12,8 @@ import { DiagnosticsView } from '../diagnostics/diagnostics.js';
 import { showFallback } from '../render/fallback.js';
 import { showFailure } from '../render/failure.js';
 import { setText } from '../render/text.js';
-import { Inspector } from '../inspect.js';
+import { InsidePart } from '../inside/inside-part.js';
+import { MapsPart } from '../maps/maps-part.js';
 import { SeedsPanel } from '../seeds-panel.js';
 import { CartPart } from '../cartpole/cart-part.js';
 import { ControlsPart } from './controls-part.js';
@@ -43,7 +44,9 @@ export class Display {
     this.scatter = ui.scatter ? new ScatterView(ui.scatter) : null;
     this.scatterText = ui.scatter ? new ChartText(ui.scatter, 'Critic: predicted value vs return obtained') : null;
     this.diagnostics = new DiagnosticsView(ui);
-    this.inspect = ui.mapsPanel || ui.updatePanel ? new Inspector(ui, (method, arg) => run.client.request(method, arg)) : null;
+    const request = (method, arg) => run.client.request(method, arg);
+    this.inside = ui.updatePanel ? new InsidePart(ui, request) : null;
+    this.maps = ui.mapsPanel ? new MapsPart(ui, request) : null;
     this.seeds = ui.seedsCanvas ? new SeedsPanel(ui, {
       settings: async () => {
         if (!run.settings) return null;
@@ -66,7 +69,7 @@ export class Display {
     this.onScheme = () => {
       this.colors = readColors(this.host);
       this.charts.setColors(this.colors);
-      this.inspect?.recolor();
+      this.maps?.recolor();
       this.seeds?.redraw();
       run.frames?.invalidate();
     };
@@ -133,7 +136,8 @@ export class Display {
   frame(now, step) {
     const { run } = this;
     this.cart?.frame(now, step, this.colors);
-    this.inspect?.frame(now, run.run, run.trainer.running, run.data.shownRow, this.colors);
+    this.inside?.frame(now, run.run, run.trainer.running);
+    this.maps?.frame(now, run.run, run.trainer.running, run.data.shownRow, this.colors);
   }
 
   loaded() {
@@ -144,7 +148,8 @@ export class Display {
   // A new run (or none yet): nothing of the last one stays.
   runChanged() {
     this.cart?.clear();
-    this.inspect?.clear();
+    this.inside?.clear();
+    this.maps?.clear();
     this.update();
   }
 

@@ -34,3 +34,9 @@ export class Feed {
     return true;
   }
 }
+
+// Whether a panel (a <details>) is open and not hidden: only then does it
+// ask for data.
+export function isOpen(panel) {
+  return panel.open && !panel.hidden;
+}

@@ -8,12 +8,12 @@ import assert from 'node:assert/strict';
 import { mkdir } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { launch, openPage, stateOf, until } from './browser.mjs';
-import { lossNumber } from '../../src/render/update-table.js';
+import { lossNumber } from '../../src/inside/update-table.js';
 import { siteAndBrowser } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 120_000 };
-// The table prints 3 decimals (render/update-table.js DIGITS).
+// The table prints 3 decimals (inside/update-table.js DIGITS).
 const PRINTED = 0.0005 + 1e-6;
 
 const site = siteAndBrowser({ width: 1280, height: 1400 });
@@ -49,7 +49,7 @@ function tableAndBatch(page) {
   });
 }
 
-// Columns of the table (render/update-table.js COLUMNS) and the arrays they print.
+// Columns of the table (inside/update-table.js COLUMNS) and the arrays they print.
 const NUMERIC = { 4: 'rewards', 5: 'values', 6: 'deltas', 7: 'advantages', 8: 'normalized_advantages', 9: 'returns', 10: 'log_probs' };
 
 function checkTable({ batch, rows }, envShown) {

@@ -2,7 +2,7 @@
 // gives it, one row per step of one env (or of every env), and the loss
 // L = L_π + c1·L_V − c2·H with this update's numbers put in.
 
-import { setText } from './text.js';
+import { setText } from '../render/text.js';
 import { fixed, formatNumber } from '../lib/format.js';
 
 // Digits the table prints; the tests read the cells back with them.

@@ -5,8 +5,8 @@
 // next to nothing; the ring of env 0's state is a positioned element, moved
 // every frame without redrawing the map.
 
-import { fitCanvas } from './canvas.js';
-import { setText } from './text.js';
+import { fitCanvas } from '../render/canvas.js';
+import { setText } from '../render/text.js';
 import { fixed } from '../lib/format.js';
 
 // The two slices: the axes drawn and the two state variables the sliders hold.

@@ -1,78 +1,63 @@
-// The two panels that look inside the networks, "Inside one update" and the
-// value and policy maps: each asks the worker for its data only while it is
-// open and shown, at most one request at a time, after each new update (so
-// Step shows exactly the update it made) and, while training, at most at
-// its own pace, so they never hold training up. A figure may show only one
-// of the two.
+// The value and policy maps' part of a figure: V(s) and π(right|s) over a
+// slice of states, asked of the worker only while the panel is open and
+// shown, at most one request at a time, after each new update (so Step
+// shows exactly the update it made) and, while training, at most at its own
+// pace, so it never holds training up; and env 0's state marked on them.
 
-import { UpdateTable } from './render/update-table.js';
-import { MapsView, PLANES } from './render/maps.js';
-import { setText } from './render/text.js';
-import { fixed } from './lib/format.js';
-import { Feed } from './lib/feed.js';
+import { MapsView, PLANES } from './maps.js';
+import { setText } from '../render/text.js';
+import { fixed } from '../lib/format.js';
+import { Feed, isOpen } from '../lib/feed.js';
 
-// While training, the table refreshes twice a second; the maps, a batched
-// forward pass of 64 × 64 states each, a little more than once a second.
-const REFRESH_MS = { update: 500, maps: 900 };
-// The grid of the maps: one batched forward pass of 64 × 64 states.
+// While training, a little more than once a second: each map is a batched
+// forward pass of MAP_SIZE × MAP_SIZE states.
+const REFRESH_MS = 900;
 const MAP_SIZE = 64;
 
-export class Inspector {
-  // ui: the element's refs; request(method, arg): a promise of the worker's answer.
+export class MapsPart {
+  // ui: the figure's refs; request(method, arg): a promise of the worker's answer.
   constructor(ui, request) {
     this.ui = ui;
     this.request = request;
-    this.table = ui.updatePanel ? new UpdateTable(ui) : null;
-    this.maps = ui.mapsPanel ? new MapsView(ui) : null;
+    this.view = new MapsView(ui);
     // The sliders' ranges per plane, from the trainer's own stateMap() answers.
     this.ranges = null;
     this.learning = false;
-    this.feeds = { update: new Feed(REFRESH_MS.update), maps: new Feed(REFRESH_MS.maps) };
-    if (this.maps) {
-      this.mapsHint = ui.mapsNote.textContent;
-      ui.mapPlane.addEventListener('change', () => this.showSliders());
-      for (const slider of [ui.mapFixedA, ui.mapFixedB]) slider.addEventListener('input', () => this.showSliders());
-    }
+    this.feed = new Feed(REFRESH_MS);
+    this.hint = ui.mapsNote.textContent;
+    ui.mapPlane.addEventListener('change', () => this.showSliders());
+    for (const slider of [ui.mapFixedA, ui.mapFixedB]) slider.addEventListener('input', () => this.showSliders());
     this.clear();
   }
 
   // A new run: nothing fetched for it yet.
   clear() {
-    for (const f of Object.values(this.feeds)) f.forget();
+    this.feed.forget();
     this.learning = false;
-    this.table?.clear();
-    this.maps?.clear();
+    this.view.clear();
   }
 
   // The colour scheme changed: the maps are drawn again (their axes' colours).
   recolor() {
-    this.feeds.maps.forget();
+    this.feed.forget();
   }
 
   // Once per frame. run: the element's run (null before the first);
   // running: whether it trains; env: env 0's state shown now, or null.
   frame(now, run, running, env, colors) {
-    this.maps?.mark(env);
+    this.view.mark(env);
     if (!run) return;
     const ui = this.ui;
-    const updates = run.metrics?.updates ?? 0;
-    if (this.table) {
-      this.feeds.update.poll({ now, key: `${updates}`, running, open: isOpen(ui.updatePanel) },
-        () => this.request('lastUpdate'),
-        (batch) => this.table.show(batch, run.config),
-        (error) => setText(ui.updateSummary, error.message));
-    }
-    if (!this.maps) return;
     if (!this.ranges) {
       if (isOpen(ui.mapsPanel)) this.learnRanges();
       return;
     }
     const spec = this.mapSpec();
-    this.feeds.maps.poll({ now, key: `${updates}|${JSON.stringify(spec)}`, running, open: isOpen(ui.mapsPanel) },
+    this.feed.poll({ now, key: `${run.metrics?.updates ?? 0}|${JSON.stringify(spec)}`, running, open: isOpen(ui.mapsPanel) },
       () => this.request('stateMap', spec),
       (map) => {
-        this.maps.draw(map, colors);
-        setText(ui.mapsNote, this.mapsHint);
+        this.view.draw(map, colors);
+        setText(ui.mapsNote, this.hint);
       },
       (error) => setText(ui.mapsNote, error.message));
   }
@@ -114,11 +99,8 @@ export class Inspector {
     return { plane: ui.mapPlane.value, fixed: [Number(ui.mapFixedA.value), Number(ui.mapFixedB.value)], size: MAP_SIZE };
   }
 
-  get mapDraws() {
-    return this.maps?.draws ?? 0;
+  // How many times the maps have been drawn (the tests count them).
+  get draws() {
+    return this.view.draws;
   }
-}
-
-function isOpen(panel) {
-  return panel.open && !panel.hidden;
 }
