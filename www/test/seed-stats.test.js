@@ -2,8 +2,8 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { SeedCurve, bands, quantile, solveSummary } from '../src/lib/seed-stats.js';
-import { parseSeedCount, parseSeedBudget } from '../src/lib/attributes.js';
+import { SeedCurve, bands, quantile, solveSummary } from '../src/seeds/seed-stats.js';
+import { parseSeedCount, parseSeedBudget } from '../src/seeds/seed-counts.js';
 
 const SOLVE = { window: 2, reward: 475 };
 

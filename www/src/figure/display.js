@@ -14,7 +14,7 @@ import { showFailure } from '../render/failure.js';
 import { setText } from '../render/text.js';
 import { InsidePart } from '../inside/inside-part.js';
 import { MapsPart } from '../maps/maps-part.js';
-import { SeedsPanel } from '../seeds-panel.js';
+import { SeedsPanel } from '../seeds/seeds-panel.js';
 import { CartPart } from '../cartpole/cart-part.js';
 import { ControlsPart } from './controls-part.js';
 import { CompareMenu } from './compare-menu.js';

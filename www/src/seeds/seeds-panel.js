@@ -1,14 +1,14 @@
 // The element's "Seeds" panel: how many seeds and how many env steps each,
-// the "Run N seeds" button, the bands chart (render/bands.js), one set of
+// the "Run N seeds" button, the bands chart (bands.js), one set of
 // bands per setting compared, and the solve summary under it, a line per
 // setting. The runs themselves are seed-runs.js's.
 
 import { SeedRuns } from './seed-runs.js';
-import { drawBands } from './render/bands.js';
-import { setText } from './render/text.js';
-import { bands, solveSummary } from './lib/seed-stats.js';
-import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './lib/attributes.js';
-import { thousands, andList } from './lib/format.js';
+import { drawBands } from './bands.js';
+import { setText } from '../render/text.js';
+import { bands, solveSummary } from './seed-stats.js';
+import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './seed-counts.js';
+import { thousands, andList } from '../lib/format.js';
 
 const REDRAW_MS = 200;
 

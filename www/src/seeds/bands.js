@@ -5,7 +5,7 @@
 // settings are compared, a legend naming each. Drawn by hand, since uPlot
 // has no bands over a varying number of series.
 
-import { fitCanvas } from './canvas.js';
+import { fitCanvas } from '../render/canvas.js';
 import { niceTicks } from '../lib/ticks.js';
 import { formatNumber } from '../lib/format.js';
 

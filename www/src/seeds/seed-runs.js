@@ -4,9 +4,9 @@
 // worker is the page's usual one (worker/worker.js through run/client.js), asked only
 // to reset and train; this gathers what they answer.
 
-import { WorkerClient } from './run/client.js';
-import { SeedCurve } from './lib/seed-stats.js';
-import { metricsObject } from './run/metrics.js';
+import { WorkerClient } from '../run/client.js';
+import { SeedCurve } from './seed-stats.js';
+import { metricsObject } from '../run/metrics.js';
 
 export class SeedRuns {
   // sides: [{label, settings}], valid settings whose seed is the first (all
