@@ -12,7 +12,7 @@
 //   controls            "full" (default) | "minimal" (Train/Pause and Reset, nothing else) | "none"
 //   hide                comma list of config fields or panels (lib/attributes.js PANELS)
 //   charts              comma list of the views to show (lib/attributes.js CHARTS)
-//   compare             the comparison (lib/compare.js): "a3c" or a number of A3C
+//   compare             the comparison (compare/comparisons.js): "a3c" or a number of A3C
 //                       workers (a second run trained beside this one, at equal env
 //                       steps; starts both afresh), "remedy" (the preset against its
 //                       remedy, in "Run N seeds"); absent, "none" or 0: none

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { CompareGate, COMPARISONS, parseCompare, compareText, comparisonSides, A3C_WORKERS } from '../src/lib/compare.js';
+import { CompareGate, COMPARISONS, parseCompare, compareText, comparisonSides, A3C_WORKERS } from '../src/compare/comparisons.js';
 import { askOnce } from '../src/run/ask-once.js';
 
 // The validator's rule that ties A3C to one critic step, as the trainer words it.

@@ -2,7 +2,7 @@
 // its parts show.
 
 import { CHART_IDS } from '../charts/chart-specs.js';
-import { compareText } from '../lib/compare.js';
+import { compareText } from '../compare/comparisons.js';
 
 // session: the run (run/run.js); display: the parts (display.js); panels: the [data-panel] elements.
 export function debugState(session, display, panels) {

@@ -17,7 +17,7 @@ import { MapsPart } from '../maps/maps-part.js';
 import { SeedsPanel } from '../seeds/seeds-panel.js';
 import { CartPart } from '../cartpole/cart-part.js';
 import { ControlsPart } from './controls-part.js';
-import { CompareMenu } from './compare-menu.js';
+import { CompareMenu } from '../compare/compare-menu.js';
 import { SharePanel } from './share-panel.js';
 import { refsOf } from './refs.js';
 import { formatNumber, fixed } from '../lib/format.js';

@@ -7,7 +7,7 @@
 // of the "What am I seeing?" disclosures are in lib/explain.js.
 
 import { explainHtml, differencesHtml } from '../lib/explain.js';
-import { COMPARISONS } from '../lib/compare.js';
+import { COMPARISONS } from '../compare/comparisons.js';
 import { PLAIN_CHARTS } from '../charts/chart-specs.js';
 
 // Train (or Pause), Step and Reset.

@@ -8,7 +8,7 @@ import { CHARTS, PANELS, CONTROLS } from './attributes.js';
 import { MAX_SEEDS } from '../seeds/seed-counts.js';
 import { VIEW_NAMES } from '../figure/views.js';
 import { SPEEDS } from '../worker/protocol.js';
-import { COMPARISONS } from './compare.js';
+import { COMPARISONS } from '../compare/comparisons.js';
 
 // values: the words accepted (a comma list of them where `list`), or null for
 // free text; flag: present or absent.

@@ -4,7 +4,7 @@
 
 import { isConfigName } from '../settings/pairs.js';
 import { encodeRun, decodePairs, staleLink } from '../lib/share.js';
-import { compareText } from '../lib/compare.js';
+import { compareText } from '../compare/comparisons.js';
 
 // The playground page, which reads a run from its hash: index.html next to
 // the element's module once built, the site's root in the dev server.

@@ -19,7 +19,7 @@ import { SettingsForm } from '../settings/settings-form.js';
 import { SEED, PRESET, SEED_ERR, SETTINGS } from '../settings/settings-markup.js';
 import { RunData, VIEWS, VIEW_REDRAW_MS } from './run-data.js';
 import { RunLinks } from './run-links.js';
-import { RunCompare } from './run-compare.js';
+import { RunCompare } from '../compare/run-compare.js';
 import { refsOf } from '../figure/refs.js';
 import { setText } from '../render/text.js';
 import { metricsObject } from './metrics.js';

@@ -13,7 +13,7 @@ import { encodeRun, decodePairs, staleLink } from '../../src/lib/share.js';
 import { parseFieldValue, formatFieldValue } from '../../src/settings/fields.js';
 import { normalizeField } from '../../src/worker/catalog.js';
 import { FormState } from '../../src/settings/form-state.js';
-import { parseCompare, compareText, COMPARISONS } from '../../src/lib/compare.js';
+import { parseCompare, compareText, COMPARISONS } from '../../src/compare/comparisons.js';
 import { PROTOTYPE_KEYS, setOwn } from './gen.js';
 import { Broken, clip, fuzz, options } from './run.js';
 

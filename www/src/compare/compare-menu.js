@@ -1,4 +1,4 @@
-// The Compare menu: the run's comparison (run/run-compare.js) as a choice, its
+// The Compare menu: the run's comparison (run-compare.js) as a choice, its
 // A3C workers, and why a choice is off limits for these settings.
 
 export class CompareMenu {

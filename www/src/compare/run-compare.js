@@ -1,9 +1,9 @@
-// A run's comparison (lib/compare.js): the choice, from the `compare`
+// A run's comparison (comparisons.js): the choice, from the `compare`
 // attribute, a link or the Compare menu; whether these settings have it;
 // and the A3C run trained beside this one. Every figure with a Compare menu
-// shows the same choice and verdict (figure/compare-menu.js).
+// shows the same choice and verdict (compare-menu.js).
 
-import { CompareGate, COMPARISONS, A3C_WORKERS, parseCompare } from '../lib/compare.js';
+import { CompareGate, COMPARISONS, A3C_WORKERS, parseCompare } from './comparisons.js';
 import { andList } from '../lib/format.js';
 
 export class RunCompare {
@@ -22,7 +22,7 @@ export class RunCompare {
     this.gate = new CompareGate(check);
   }
 
-  // `compare` (lib/compare.js's parseCompare) as text; null: none. A wrong
+  // `compare` (comparisons.js's parseCompare) as text; null: none. A wrong
   // one is shown and reported, and the comparison stays. Only a change to
   // or from A3C, which trains beside the run, starts the run afresh.
   set(text, restart) {
