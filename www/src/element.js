@@ -48,6 +48,7 @@ import { RunHost } from './run/run-host.js';
 import { VIEWS } from './run/run-data.js';
 import { debugState } from './figure/debug.js';
 import { layoutFrom } from './lib/attributes.js';
+import { companionWorkers } from './compare/comparisons.js';
 import './run/run-element.js';
 import './figure/figure-element.js';
 
@@ -200,9 +201,9 @@ export class A2cPlayground extends RunHost {
       if (report !== this.layoutErrors) for (const message of layout.errors) this.session.emitError(message);
       this.layoutErrors = report;
     }
-    // An empty comparison chart is clutter unless its menu is at hand; only A3C trains beside the run.
+    // The comparison chart draws the companion; without one it is clutter, unless its menu is at hand.
     const controls = this.getAttribute('controls') ?? 'full';
-    if (compare.choice?.name !== 'a3c' && controls !== 'full') layout.panels.add('compare');
+    if (companionWorkers(compare.choice) === null && controls !== 'full') layout.panels.add('compare');
     const panels = this.panels();
     for (const panel of panels) panel.hidden = layout.panels.has(panel.dataset.panel);
     // A column goes when its panels do (a panel inside another, such as the

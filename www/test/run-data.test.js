@@ -37,8 +37,8 @@ test('the compare chart takes the A3C side from whichever run is A3C', () => {
   const beside = [Float64Array.of(2)];
   data.take({ episodes: own, compare: beside, trace: new Float32Array(0) });
   const config = { seed: 1 };
-  assert.deepEqual(data.chartData({ config, compare: { a3cIsMain: false } }).compare, { a2c: own, a3c: beside });
-  assert.deepEqual(data.chartData({ config, compare: { a3cIsMain: true } }).compare, { a2c: beside, a3c: own });
+  assert.deepEqual(data.chartData({ config, compare: {} }).compare, { a2c: own, a3c: beside });
+  assert.deepEqual(data.chartData({ config: { ...config, a3c_workers: 4 }, compare: {} }).compare, { a2c: beside, a3c: own });
   assert.equal(data.chartData(null).compare, null);
   assert.equal(data.chartData(null).config, null);
   assert.equal(data.compareEpisodes, 1);

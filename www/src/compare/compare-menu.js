@@ -1,6 +1,8 @@
 // The Compare menu: the run's comparison (run-compare.js) as a choice, its
 // A3C workers, and why a choice is off limits for these settings.
 
+import { companionWorkers } from './comparisons.js';
+
 export class CompareMenu {
   constructor(ui, run) {
     this.ui = ui;
@@ -16,8 +18,10 @@ export class CompareMenu {
     ui.compareErr.textContent = error;
     if (!error) {
       ui.compareChoice.value = choice?.name ?? 'none';
-      if (choice?.name === 'a3c') ui.compareWorkers.value = String(choice.workers);
-      ui.compareWorkers.disabled = choice !== null && choice.name !== 'a3c';
+      // The workers are the companion's: a choice that trains none has none to set.
+      const workers = companionWorkers(choice);
+      if (workers !== null) ui.compareWorkers.value = String(workers);
+      ui.compareWorkers.disabled = choice !== null && workers === null;
     }
     for (const option of ui.compareChoice.options) option.disabled = verdict.disabled.has(option.value);
     ui.compareBlocked.textContent = verdict.text;

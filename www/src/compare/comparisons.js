@@ -17,10 +17,9 @@ export const COMPARISONS = [
   {
     name: 'a3c',
     menu: 'A2C against A3C',
-    // A run that is itself A3C is compared with plain A2C.
-    sides: (current, { workers }) => ((current.a3c_workers ?? 0) > 0
-      ? [side(`A3C, ${current.a3c_workers} workers`, current), side('A2C', { ...current, a3c_workers: 0 })]
-      : [side('A2C', current), side(`A3C, ${workers} workers`, { ...current, a3c_workers: workers })]),
+    // The run and its companion.
+    sides: (current, { workers }) => [current, companionSettings(current, workers)]
+      .map((settings) => side(isA3c(settings) ? `A3C, ${settings.a3c_workers} workers` : 'A2C', settings)),
   },
   {
     name: 'remedy',
@@ -52,6 +51,31 @@ const ADVANTAGES = { mc: 'REINFORCE', mc_baseline: 'REINFORCE with baseline', ga
 
 function side(label, settings) {
   return { label, settings };
+}
+
+// Only the A3C comparison trains a companion: a second run beside the run
+// itself, at equal env steps; every other comparison trains its sides in
+// "Run N seeds". A run that is itself A3C has plain A2C for its companion,
+// any other A3C with the chosen workers, as the session makes it
+// (companion_config in src/a2c/session.rs).
+
+// The A3C workers of the companion a choice trains beside the run, or null for none.
+export function companionWorkers(choice) {
+  return choice?.name === 'a3c' ? choice.workers : null;
+}
+
+function companionSettings(current, workers) {
+  return isA3c(current) ? { ...current, a3c_workers: 0 } : { ...current, a3c_workers: workers };
+}
+
+// A run's and its companion's (configs, episodes, metrics) as [A2C's, A3C's],
+// for a run of `config`.
+export function a2cThenA3c(config, own, companion) {
+  return isA3c(config) ? [companion, own] : [own, companion];
+}
+
+function isA3c(settings) {
+  return (settings.a3c_workers ?? 0) > 0;
 }
 
 const NONE = ['', '0', 'none'];

@@ -3,7 +3,7 @@
 // and the A3C run trained beside this one. Every figure with a Compare menu
 // shows the same choice and verdict (compare-menu.js).
 
-import { CompareGate, COMPARISONS, A3C_WORKERS, parseCompare } from './comparisons.js';
+import { CompareGate, COMPARISONS, A3C_WORKERS, parseCompare, companionWorkers } from './comparisons.js';
 import { andList } from '../lib/format.js';
 
 export class RunCompare {
@@ -23,8 +23,8 @@ export class RunCompare {
   }
 
   // `compare` (comparisons.js's parseCompare) as text; null: none. A wrong
-  // one is shown and reported, and the comparison stays. Only a change to
-  // or from A3C, which trains beside the run, starts the run afresh.
+  // one is shown and reported, and the comparison stays. Only a change of
+  // the companion trained beside the run starts the run afresh.
   set(text, restart) {
     const { run } = this;
     const max = run.catalog?.fields.find((f) => f.name === 'a3c_workers')?.max ?? 64;
@@ -35,8 +35,7 @@ export class RunCompare {
       run.emitError(parsed.error);
       return;
     }
-    const beside = (c) => (c?.name === 'a3c' ? c.workers : null);
-    const changed = beside(parsed.value) !== beside(this.choice);
+    const changed = companionWorkers(parsed.value) !== companionWorkers(this.choice);
     this.error = '';
     this.choice = parsed.value;
     this.show();
@@ -53,13 +52,14 @@ export class RunCompare {
     display.compareChanged(this);
   }
 
-  // The A3C workers to train beside a run of these settings (null: none),
-  // and why the chosen A3C comparison is left out, if it is.
-  async beside(settings) {
+  // The A3C workers of the companion to train beside a run of these
+  // settings (null: none), and why the chosen one is left out, if it is.
+  async companion(settings) {
     const { choice } = this;
-    if (choice?.name !== 'a3c') return { workers: null, alone: null };
+    const workers = companionWorkers(choice);
+    if (workers === null) return { workers: null, alone: null };
     const alone = (await this.gate.sides(choice, settings, this.run.catalog)).reason ?? null;
-    if (!alone) return { workers: choice.workers, alone: null };
+    if (!alone) return { workers, alone: null };
     this.set(null, false);
     return { workers: null, alone };
   }
@@ -96,7 +96,7 @@ export class RunCompare {
       if (reason !== null && !isChosen) disabled.add(option.name);
       if (reason !== null) lines.push(`${isChosen ? 'The next run goes without the comparison' : 'Not for these settings'} "${option.menu}": ${reason}.`);
       else if (isChosen && found) compared = found.sides.map((s) => s.label);
-      if (isChosen && compared && choice.name !== 'a3c') lines.push(`"Run N seeds" in the Seeds panel trains ${andList(compared)} on the same seeds.`);
+      if (isChosen && compared && companionWorkers(choice) === null) lines.push(`"Run N seeds" in the Seeds panel trains ${andList(compared)} on the same seeds.`);
     }
     this.verdict = { disabled, text: lines.join(' ') };
     this.show();

@@ -21,6 +21,7 @@ import { CompareMenu } from '../compare/compare-menu.js';
 import { SharePanel } from './share-panel.js';
 import { refsOf } from './refs.js';
 import { formatNumber, fixed } from '../lib/format.js';
+import { a2cThenA3c } from '../compare/comparisons.js';
 
 const COLOR_NAMES = ['bg', 'fg', 'muted', 'grid', 'accent', 'second', 'third', 'pole', 'ref', 'old', 'new'];
 
@@ -171,8 +172,8 @@ export class Display {
       this.diagnostics.showComparison(null, null, null);
       return;
     }
-    const [a2c, a3c] = compare.a3cIsMain ? [compare.metrics, run.metrics] : [run.metrics, compare.metrics];
-    this.diagnostics.showComparison(a2c, a3c, compare.a3cIsMain ? run.config.a3c_workers : compare.workers);
+    const [a2c, a3c] = a2cThenA3c(run.config, run, compare);
+    this.diagnostics.showComparison(a2c.metrics, a3c.metrics, a3c.config.a3c_workers);
   }
 
   // state: the run's controlState.

@@ -5,6 +5,7 @@
 
 import { CHART_IDS } from '../charts/chart-specs.js';
 import { TracePlayer } from './playback.js';
+import { a2cThenA3c } from '../compare/comparisons.js';
 import { TRACE, TRACE_WIDTH, SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../worker/protocol.js';
 
 // The views that take turns to redraw, one per frame: the charts and the scatter.
@@ -52,16 +53,11 @@ export class RunData {
   }
 
   // The chart data for a run (the element's, null before the first): for
-  // the compare chart, which of the two runs is the A3C one.
+  // the compare chart, its episodes and its companion's as A2C's and A3C's.
   chartData(run) {
     const { metrics, episodes, compare } = this.series;
-    const a3cIsMain = run?.compare?.a3cIsMain;
-    return {
-      config: run?.config ?? null,
-      metrics,
-      episodes,
-      compare: run?.compare ? { a2c: a3cIsMain ? compare : episodes, a3c: a3cIsMain ? episodes : compare } : null,
-    };
+    const [a2c, a3c] = run?.compare ? a2cThenA3c(run.config, episodes, compare) : [];
+    return { config: run?.config ?? null, metrics, episodes, compare: run?.compare ? { a2c, a3c } : null };
   }
 
   get scatterPoints() {

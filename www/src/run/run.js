@@ -57,8 +57,9 @@ export class Run {
   connection() {
     // From the worker's 'loaded': {fields, presets, notes: Map, presetsVersion, solve}.
     this.catalog = null;
-    // The run in place: {config, preset, names, metrics, fresh, compare:
-    // {workers, a3cIsMain, names, metrics} | null}, or null before the first.
+    // The run in place: {config, preset, names, metrics, fresh, compare}, or
+    // null before the first; compare: its companion's {workers (as asked
+    // for), config, names, metrics}, or null.
     this.run = null;
     // What the worker last said of itself.
     this.trainer = { running: false, policy: null, error: null };
@@ -252,7 +253,7 @@ export class Run {
       names,
       metrics: metricsObject(names, metrics),
       fresh: true,
-      compare: compare && { workers, a3cIsMain: config.a3c_workers > 0, names: compare.names, metrics: null },
+      compare: compare && { workers, config: compare.config, names: compare.names, metrics: null },
     };
     this.own.linkWarning = null;
     this.own.runNotice = null;
@@ -363,7 +364,7 @@ export class Run {
   // nothing. Settings that have no A3C form start alone, and the page says
   // so where the run was asked for (the status line, or beside the remedy).
   async startRun(settings, action) {
-    const { workers, alone } = await this.compare.beside(settings);
+    const { workers, alone } = await this.compare.companion(settings);
     let run;
     try {
       run = await this.client.request('reset', { config: settings, compare: workers });
