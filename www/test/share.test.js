@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { encodeRun, decodePairs, staleLink, DIFF_LINKS_PRESETS_VERSION } from '../src/lib/share.js';
+import { encodeRun, decodePairs, staleLink, DIFF_LINKS_PRESETS_VERSION } from '../src/share/link-hash.js';
 import { configFromPairs } from '../src/settings/pairs.js';
 
 const FIELDS = [

@@ -18,7 +18,7 @@ import { SeedsPanel } from '../seeds/seeds-panel.js';
 import { CartPart } from '../cartpole/cart-part.js';
 import { ControlsPart } from './controls-part.js';
 import { CompareMenu } from '../compare/compare-menu.js';
-import { SharePanel } from './share-panel.js';
+import { SharePanel } from '../share/share-panel.js';
 import { refsOf } from './refs.js';
 import { formatNumber, fixed } from '../lib/format.js';
 import { a2cThenA3c } from '../compare/comparisons.js';

@@ -3,7 +3,7 @@
 // the settings form (settings/settings-form.js) as the user's edits would.
 
 import { isConfigName } from '../settings/pairs.js';
-import { encodeRun, decodePairs, staleLink } from '../lib/share.js';
+import { encodeRun, decodePairs, staleLink } from '../share/link-hash.js';
 import { compareText } from '../compare/comparisons.js';
 
 // The playground page, which reads a run from its hash: index.html next to

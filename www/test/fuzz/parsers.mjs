@@ -9,7 +9,7 @@ import { readFileSync } from 'node:fs';
 import { initSync, configFields, checkConfig, presetNames, presetsVersion } from '../../pkg/a2c_playground.js';
 import { configFromPairs, isConfigName } from '../../src/settings/pairs.js';
 import { layoutFrom, parseList, CHARTS, PANELS, CONTROLS } from '../../src/lib/attributes.js';
-import { encodeRun, decodePairs, staleLink } from '../../src/lib/share.js';
+import { encodeRun, decodePairs, staleLink } from '../../src/share/link-hash.js';
 import { parseFieldValue, formatFieldValue } from '../../src/settings/fields.js';
 import { normalizeField } from '../../src/worker/catalog.js';
 import { FormState } from '../../src/settings/form-state.js';
