@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { Feed } from '../src/lib/feed.js';
+import { Feed } from '../src/ui/feed.js';
 
 // A worker that answers when told to, as the panels' requests meet it.
 function worker() {

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { formatNumber, fixed, andList } from '../src/lib/format.js';
+import { formatNumber, fixed, andList } from '../src/ui/format.js';
 
 test('numbers are short enough for an axis', () => {
   assert.equal(formatNumber(0), '0');

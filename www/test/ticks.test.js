@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { niceTicks } from '../src/lib/ticks.js';
+import { niceTicks } from '../src/ui/ticks.js';
 
 test('ticks are round and inside the range', () => {
   assert.deepEqual(niceTicks(0, 100, 5), [0, 20, 40, 60, 80, 100]);

@@ -2,10 +2,10 @@
 // episode's readouts and π's bars, and Watch and Play with their push pad.
 
 import { CartPoleView } from './cartpole.js';
-import { showFallback } from '../render/fallback.js';
-import { setText, setMeter } from '../render/text.js';
+import { showFallback } from '../ui/fallback.js';
+import { setText, setMeter } from '../ui/text.js';
 import { PushPad } from './push-pad.js';
-import { fixed } from '../lib/format.js';
+import { fixed } from '../ui/format.js';
 import { TRACE, FLAG_TERMINATED } from '../worker/protocol.js';
 
 // How long the "pole fell" / "time limit" marker stays up.

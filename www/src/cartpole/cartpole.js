@@ -1,6 +1,6 @@
 // Env 0's cart and pole, drawn from its true state at true proportions.
 
-import { fitCanvas } from '../render/canvas.js';
+import { fitCanvas } from '../ui/canvas.js';
 
 // CartPole-v1's track ends at x = ±2.4 m and its pole is 2 × 0.5 m long. The
 // cart (0.4 × 0.24 m), the pole's width (0.08 m) and the axle offset are

@@ -3,7 +3,7 @@
 // button that shows the last values as a table. Both sit right under the
 // chart, so reading the page in order reaches them after its title.
 
-import { formatNumber } from '../lib/format.js';
+import { formatNumber } from '../ui/format.js';
 
 // Rows the table shows, newest last.
 export const TABLE_ROWS = 10;

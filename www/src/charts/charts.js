@@ -4,7 +4,7 @@
 
 import uPlot from 'uplot';
 import { METRIC_COLUMNS, EPISODE_COLUMNS } from '../worker/protocol.js';
-import { formatNumber } from '../lib/format.js';
+import { formatNumber } from '../ui/format.js';
 import { CHARTS } from './chart-specs.js';
 import { ChartText, lastRows } from './chart-text.js';
 

@@ -4,7 +4,7 @@
 // slot then says so in one line. Until the library is there, the data is
 // kept and drawn once it is.
 
-import { showFallback } from '../render/fallback.js';
+import { showFallback } from '../ui/fallback.js';
 
 export class LazyCharts {
   // slots: {id: element} where each chart goes; onReady(): the charts can draw.

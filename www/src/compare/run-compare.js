@@ -4,7 +4,7 @@
 // shows the same choice and verdict (compare-menu.js).
 
 import { CompareGate, COMPARISONS, A3C_WORKERS, parseCompare, companionWorkers } from './comparisons.js';
-import { andList } from '../lib/format.js';
+import { andList } from '../ui/format.js';
 
 export class RunCompare {
   constructor(run) {

@@ -3,8 +3,8 @@
 // run's config, the A2C vs A3C comparison, and the chosen preset's note.
 
 import { LayerNorms } from './layers.js';
-import { setText } from '../render/text.js';
-import { formatNumber, fixed } from '../lib/format.js';
+import { setText } from '../ui/text.js';
+import { formatNumber, fixed } from '../ui/format.js';
 import { CLIP_LINE_REACH } from '../charts/chart-specs.js';
 
 const fixed2 = (v) => fixed(v, 2);

@@ -4,7 +4,7 @@
 // gradient steps per update (critic_updates > 1) each layer has two bars,
 // the policy step's and the last value step's, on one scale.
 
-import { formatNumber } from '../lib/format.js';
+import { formatNumber } from '../ui/format.js';
 
 // Decades shown below the largest norm; smaller norms get the shortest bar.
 const DECADES = 4;

@@ -1,7 +1,7 @@
 // The bar of controls: Train (Pause while training), Step, Reset and the
 // speed, and the status line under it.
 
-import { setText } from '../render/text.js';
+import { setText } from '../ui/text.js';
 
 export class ControlsPart {
   constructor(ui, run) {

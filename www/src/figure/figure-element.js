@@ -13,7 +13,7 @@ import { Display } from './display.js';
 import { styleSheet } from './styles.js';
 import { viewMarkup, unknownView } from './views.js';
 import { ERROR } from './markup.js';
-import { showFailure } from '../render/failure.js';
+import { showFailure } from './failure.js';
 
 export class A2cFigure extends RunHost {
   constructor() {

@@ -4,9 +4,9 @@
 // put where a layout marks their places (data-mount). Ids are unique within
 // a shadow root, so several figures on a page never clash. data-panel names
 // what the charts and hide attributes can hide (lib/attributes.js); the texts
-// of the "What am I seeing?" disclosures are in lib/explain.js.
+// of the "What am I seeing?" disclosures are in explain.js.
 
-import { explainHtml, differencesHtml } from '../lib/explain.js';
+import { explainHtml, differencesHtml } from './explain.js';
 import { COMPARISONS } from '../compare/comparisons.js';
 import { PLAIN_CHARTS } from '../charts/chart-specs.js';
 

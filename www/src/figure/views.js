@@ -3,7 +3,7 @@
 // readouts, text alternatives and "What am I seeing?" as its panel there.
 // Every view starts with the error box, where a failed worker says so.
 
-import { explainHtml } from '../lib/explain.js';
+import { explainHtml } from './explain.js';
 import { PLAIN_CHARTS } from '../charts/chart-specs.js';
 import {
   TRAIN_BUTTONS, SPEED, STATUS, ERROR, NOTE, STATS, CARTPOLE, MAPS, SCATTER,

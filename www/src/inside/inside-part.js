@@ -4,8 +4,8 @@
 // and, while training, at most twice a second, so it never holds training up.
 
 import { UpdateTable } from './update-table.js';
-import { setText } from '../render/text.js';
-import { Feed, isOpen } from '../lib/feed.js';
+import { setText } from '../ui/text.js';
+import { Feed, isOpen } from '../ui/feed.js';
 
 const REFRESH_MS = 500;
 

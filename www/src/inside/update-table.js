@@ -2,8 +2,8 @@
 // gives it, one row per step of one env (or of every env), and the loss
 // L = L_π + c1·L_V − c2·H with this update's numbers put in.
 
-import { setText } from '../render/text.js';
-import { fixed, formatNumber } from '../lib/format.js';
+import { setText } from '../ui/text.js';
+import { fixed, formatNumber } from '../ui/format.js';
 
 // Digits the table prints; the tests read the cells back with them.
 export const DIGITS = 3;

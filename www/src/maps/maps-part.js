@@ -5,9 +5,9 @@
 // pace, so it never holds training up; and env 0's state marked on them.
 
 import { MapsView, PLANES } from './maps.js';
-import { setText } from '../render/text.js';
-import { fixed } from '../lib/format.js';
-import { Feed, isOpen } from '../lib/feed.js';
+import { setText } from '../ui/text.js';
+import { fixed } from '../ui/format.js';
+import { Feed, isOpen } from '../ui/feed.js';
 
 // While training, a little more than once a second: each map is a batched
 // forward pass of MAP_SIZE × MAP_SIZE states.

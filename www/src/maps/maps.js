@@ -5,9 +5,9 @@
 // next to nothing; the ring of env 0's state is a positioned element, moved
 // every frame without redrawing the map.
 
-import { fitCanvas } from '../render/canvas.js';
-import { setText } from '../render/text.js';
-import { fixed } from '../lib/format.js';
+import { fitCanvas } from '../ui/canvas.js';
+import { setText } from '../ui/text.js';
+import { fixed } from '../ui/format.js';
 
 // The two slices: the axes drawn and the two state variables the sliders hold.
 export const PLANES = {

@@ -20,8 +20,8 @@ import { SEED, PRESET, SEED_ERR, SETTINGS } from '../settings/settings-markup.js
 import { RunData, VIEWS, VIEW_REDRAW_MS } from './run-data.js';
 import { RunLinks } from './run-links.js';
 import { RunCompare } from '../compare/run-compare.js';
-import { refsOf } from '../figure/refs.js';
-import { setText } from '../render/text.js';
+import { refsOf } from '../ui/refs.js';
+import { setText } from '../ui/text.js';
 import { metricsObject } from './metrics.js';
 import { speedRate } from '../worker/protocol.js';
 

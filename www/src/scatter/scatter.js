@@ -5,8 +5,8 @@
 // clock), so a solved agent's points still say how good its critic is. Drawn by hand: uPlot's scatter mode
 // cannot colour each point by its own age.
 
-import { fitCanvas } from '../render/canvas.js';
-import { niceTicks } from '../lib/ticks.js';
+import { fitCanvas } from '../ui/canvas.js';
+import { niceTicks } from '../ui/ticks.js';
 import { SCATTER_WIDTH, SCATTER_RETURN, SCATTER_VALUE, SCATTER_COMPLETED, SCATTER_EPISODE } from '../worker/protocol.js';
 
 const PAD = { left: 46, right: 10, top: 10, bottom: 34 };

@@ -5,9 +5,9 @@
 // settings are compared, a legend naming each. Drawn by hand, since uPlot
 // has no bands over a varying number of series.
 
-import { fitCanvas } from '../render/canvas.js';
-import { niceTicks } from '../lib/ticks.js';
-import { formatNumber } from '../lib/format.js';
+import { fitCanvas } from '../ui/canvas.js';
+import { niceTicks } from '../ui/ticks.js';
+import { formatNumber } from '../ui/format.js';
 
 const PAD = { left: 40, right: 22, top: 8, bottom: 30 };
 // CartPole-v1's most reward in an episode.

@@ -5,10 +5,10 @@
 
 import { SeedRuns } from './seed-runs.js';
 import { drawBands } from './bands.js';
-import { setText } from '../render/text.js';
+import { setText } from '../ui/text.js';
 import { bands, solveSummary } from './seed-stats.js';
 import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './seed-counts.js';
-import { thousands, andList } from '../lib/format.js';
+import { thousands, andList } from '../ui/format.js';
 
 const REDRAW_MS = 200;
 

@@ -2,7 +2,7 @@
 // the whole run and the metrics as files; files loaded back are checked by
 // the trainer, and one it refuses changes nothing.
 
-import { setText } from '../render/text.js';
+import { setText } from '../ui/text.js';
 
 // Files larger than this are refused before they are read: no weights or run
 // of this playground comes near it, and a huge file would stall the tab.
