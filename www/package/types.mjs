@@ -1,8 +1,9 @@
 // Writes the npm package's type declarations from what the learner itself
 // reports, so they cannot drift from it: the config object from
 // configFields(), the metrics object from metricNames(), the element's
-// attributes from lib/element-attributes.js and the config fields, and the
-// core API from wasm-bindgen's own declarations with its `any`s refined.
+// attributes from src/elements/element-attributes.js and the config fields,
+// and the core API from wasm-bindgen's own declarations with its `any`s
+// refined.
 //
 // writeTypes(pkgDir, outDir): pkgDir is wasm-pack's output (www/pkg); outDir
 // gets a2c-playground.d.ts (the element) and core/a2c_playground.d.ts (the
@@ -11,7 +12,7 @@
 import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
-import { ELEMENT_ATTRIBUTES, RUN_ATTRIBUTES, FIGURE_ATTRIBUTES } from '../src/lib/element-attributes.js';
+import { ELEMENT_ATTRIBUTES, RUN_ATTRIBUTES, FIGURE_ATTRIBUTES } from '../src/elements/element-attributes.js';
 import { REFINE, SHAPES, shapeDocs } from './shapes.mjs';
 
 // The learner as loaded by writeTypes, which the writers below read.
@@ -159,7 +160,7 @@ ${configTypes()}${metricsTypes()}${shapeTypes()}${refinedCore()}`;
 
 // --- the element -------------------------------------------------------------
 
-// An element's attributes (a table of lib/element-attributes.js), then every config field by its name.
+// An element's attributes (a table of src/elements/element-attributes.js), then every config field by its name.
 function attributes(table) {
   let attrs = '';
   for (const a of table) {

@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { configFromPairs, isConfigName } from '../src/settings/pairs.js';
-import { parseList, layoutFrom, CHARTS } from '../src/lib/attributes.js';
+import { parseList, layoutFrom, CHARTS } from '../src/elements/layout.js';
 
 const FIELDS = [
   { name: 'n_envs', type: 'int' },

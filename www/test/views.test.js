@@ -1,7 +1,7 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import { VIEW_NAMES, viewMarkup, unknownView } from '../src/figure/views.js';
-import { TEMPLATE } from '../src/template.js';
+import { TEMPLATE } from '../src/elements/template.js';
 import { CHART_IDS, PLAIN_CHARTS } from '../src/charts/chart-specs.js';
 
 const ids = (markup) => [...markup.matchAll(/\sid="([^"]+)"/g)].map((m) => m[1]);

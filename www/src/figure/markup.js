@@ -1,10 +1,11 @@
 // The markup of every part of a figure, one fragment each: the playground
-// (template.js) lays them all out, a figure (views.js) shows one view's. The
-// settings form's is settings/settings-markup.js: its nodes are the run's,
-// put where a layout marks their places (data-mount). Ids are unique within
-// a shadow root, so several figures on a page never clash. data-panel names
-// what the charts and hide attributes can hide (lib/attributes.js); the texts
-// of the "What am I seeing?" disclosures are in explain.js.
+// (elements/template.js) lays them all out, a figure (views.js) shows one
+// view's. The settings form's is settings/settings-markup.js: its nodes are
+// the run's, put where a layout marks their places (data-mount). Ids are
+// unique within a shadow root, so several figures on a page never clash.
+// data-panel names what the charts and hide attributes can hide
+// (elements/layout.js); the texts of the "What am I seeing?" disclosures are
+// in explain.js.
 
 import { explainHtml, differencesHtml } from './explain.js';
 import { COMPARISONS } from '../compare/comparisons.js';

@@ -1,14 +1,15 @@
 // Fuzzes the page's pure parsers in Node: URL hashes and share links
-// (share.js), element attributes (attributes.js), the form's field text
-// (fields.js) and its state machine (form.js), the compare attribute
-// (compare.js), on the real configFields()
-// and checked by the real validator. None may throw on any text; what they
-// reject is named; what they accept comes back exactly; nothing touches
-// Object.prototype. Run: node www/test/fuzz/parsers.mjs [--cases 100000] [--seed 0]
+// (share/link-hash.js), element attributes (settings/pairs.js,
+// elements/layout.js), the form's field text (settings/fields.js) and its
+// state machine (settings/form-state.js), the compare attribute
+// (compare/comparisons.js), on the real configFields() and checked by the real
+// validator. None may throw on any text; what they reject is named; what they
+// accept comes back exactly; nothing touches Object.prototype.
+// Run: node www/test/fuzz/parsers.mjs [--cases 100000] [--seed 0]
 import { readFileSync } from 'node:fs';
 import { initSync, configFields, checkConfig, presetNames, presetsVersion } from '../../pkg/a2c_playground.js';
 import { configFromPairs, isConfigName } from '../../src/settings/pairs.js';
-import { layoutFrom, parseList, CHARTS, PANELS, CONTROLS } from '../../src/lib/attributes.js';
+import { layoutFrom, parseList, CHARTS, PANELS, CONTROLS } from '../../src/elements/layout.js';
 import { encodeRun, decodePairs, staleLink } from '../../src/share/link-hash.js';
 import { parseFieldValue, formatFieldValue } from '../../src/settings/fields.js';
 import { normalizeField } from '../../src/worker/catalog.js';

@@ -4,7 +4,7 @@
 // document them from these tables, and the course snippets in the READMEs
 // are checked against them.
 
-import { CHARTS, PANELS, CONTROLS } from './attributes.js';
+import { CHARTS, PANELS, CONTROLS } from './layout.js';
 import { MAX_SEEDS } from '../seeds/seed-counts.js';
 import { VIEW_NAMES } from '../figure/views.js';
 import { SPEEDS } from '../worker/protocol.js';

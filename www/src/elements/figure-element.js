@@ -1,19 +1,19 @@
-// <a2c-figure run="ID" show="VIEW">: one view (views.js) of the run of the
-// <a2c-run id="ID"> on the page, anywhere on it; any number of figures
-// follow one run. Without `run` the figure makes a run of its own from its
+// <a2c-figure run="ID" show="VIEW">: one view (figure/views.js) of the run
+// of the <a2c-run id="ID"> on the page, anywhere on it; any number of
+// figures follow one run. Without `run` the figure makes a run of its own from its
 // own attributes, those of <a2c-run>, so one line embeds it:
 // <a2c-figure show="reward" preset="seed" autoplay></a2c-figure>.
 // `show` and `run` are read when the figure first connects; `controls`
 // ("minimal": none but Train/Pause and Reset) trims its own controls.
 
-import { A2cRun } from '../run/run-element.js';
+import { A2cRun } from './run-element.js';
 import { Run } from '../run/run.js';
-import { RunHost } from '../run/run-host.js';
-import { Display } from './display.js';
+import { RunHost } from './run-host.js';
+import { Display } from '../figure/display.js';
 import { styleSheet } from './styles.js';
-import { viewMarkup, unknownView } from './views.js';
-import { ERROR } from './markup.js';
-import { showFailure } from './failure.js';
+import { viewMarkup, unknownView } from '../figure/views.js';
+import { ERROR } from '../figure/markup.js';
+import { showFailure } from '../figure/failure.js';
 
 export class A2cFigure extends RunHost {
   constructor() {

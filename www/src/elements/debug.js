@@ -4,7 +4,7 @@
 import { CHART_IDS } from '../charts/chart-specs.js';
 import { compareText } from '../compare/comparisons.js';
 
-// session: the run (run/run.js); display: the parts (display.js); panels: the [data-panel] elements.
+// session: the run (run/run.js); display: the parts (figure/display.js); panels: the [data-panel] elements.
 export function debugState(session, display, panels) {
   const { run, catalog, trainer, data } = session;
   const form = session.settings?.state;

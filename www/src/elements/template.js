@@ -5,7 +5,7 @@
 import {
   TRAIN_BUTTONS, SPEED, STATUS, ERROR, NOTE, STATS, CARTPOLE, MAPS, SCATTER, DIAGNOSTICS,
   CHART_REWARD, SEEDS, CHART_LOSSES, CHART_ENTROPY, CHART_GRAD_NORM, CHART_SPS, COMPARE, UPDATE, SHARE, DIFFERENCES,
-} from './figure/markup.js';
+} from '../figure/markup.js';
 
 export const TEMPLATE = `
 <div class="bar" role="toolbar" aria-label="Training controls" data-panel="controls">

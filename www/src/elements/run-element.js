@@ -11,10 +11,10 @@
 // It trains only while one of its figures (or its bar) is on screen in a
 // visible tab.
 
-import { Run } from './run.js';
+import { Run } from '../run/run.js';
 import { RunHost } from './run-host.js';
 import { Display } from '../figure/display.js';
-import { styleSheet } from '../figure/styles.js';
+import { styleSheet } from './styles.js';
 import { viewMarkup } from '../figure/views.js';
 
 export class A2cRun extends RunHost {
