@@ -55,3 +55,16 @@ fn bad_checkpoints_are_refused() {
         assert!(err.contains(want), "expected «{want}» in «{err}»");
     }
 }
+
+#[test]
+fn base64_round_trips() {
+    use a2c_playground::snapshot::{base64_decode, base64_encode};
+    for len in 0..20 {
+        let bytes: Vec<u8> = (0..len).map(|i| (i * 37 + 11) as u8).collect();
+        assert_eq!(base64_decode(&base64_encode(&bytes)).unwrap(), bytes);
+    }
+    assert_eq!(base64_encode(b"Man"), "TWFu");
+    assert_eq!(base64_encode(b"Ma"), "TWE=");
+    assert!(base64_decode("TW=u").is_none());
+    assert!(base64_decode("TWF").is_none());
+}

@@ -24,6 +24,7 @@ mod optim;
 mod presets;
 mod reinforce;
 mod remedies;
+mod seeds;
 mod session;
 mod state_map;
 mod trainer;
