@@ -6,11 +6,11 @@
 // screenshot of each, light and dark, at its size and on a phone, goes to
 // www/test-results/course-*.png.
 
-import { test } from 'node:test';
+import { describe, test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import { mkdir, readFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
-import { siteAndBrowser } from './site.mjs';
+import { serve } from './serve.mjs';
 import { launch, openPage } from './browser.mjs';
 
 const TIMEOUT = { timeout: 180_000 };
@@ -22,7 +22,10 @@ const PHONE = { width: 390, height: 844 };
 // a server's root, a notebook's server.
 const SITE_URLS = /https:\/\/your\.site\/a2c\/|http:\/\/localhost:8000\/|(?<=")(?:_static\/)?a2c\//g;
 
-const site = siteAndBrowser();
+// The built site; each render opens a browser of its own at its size.
+const site = { server: null };
+before(async () => { site.server = await serve(); });
+after(async () => { await site.server?.close(); });
 
 // The snippets of a README's course section: {name, size: {width, height},
 // code}; a snippet whose paragraph states no size is {name, size: null}.
@@ -119,26 +122,28 @@ test('every course snippet states the size it is for, but the notebook\'s srcdoc
   assert.deepEqual(unsized, ['www-README-md-4']);
 });
 
-for (const snippet of all.filter((s) => s.size)) {
-  test(`${snippet.name}: every view lies inside its ${snippet.size.width} × ${snippet.size.height} area, light and dark`, TIMEOUT, async () => {
-    await mkdir(RESULTS, { recursive: true });
-    const light = await launch({ width: snippet.size.width + 40, height: snippet.size.height + 40 });
-    const dark = await launch({ width: snippet.size.width + 40, height: snippet.size.height + 40, colorScheme: 'dark' });
-    try {
-      await render(light.context, snippet, 'desktop', true);
-      await render(dark.context, snippet, 'dark', true);
-    } finally {
-      await light.close();
-      await dark.close();
-    }
-  });
+// Layout only, nothing timed: the snippets render side by side.
+describe('the course snippets at their sizes', { concurrency: 3 }, () => {
+  for (const snippet of all.filter((s) => s.size)) {
+    test(`${snippet.name}: every view lies inside its ${snippet.size.width} × ${snippet.size.height} area, light and dark`, TIMEOUT, async () => {
+      await mkdir(RESULTS, { recursive: true });
+      const light = await launch({ width: snippet.size.width + 40, height: snippet.size.height + 40 });
+      const dark = await launch({ width: snippet.size.width + 40, height: snippet.size.height + 40, colorScheme: 'dark' });
+      try {
+        await Promise.all([render(light.context, snippet, 'desktop', true), render(dark.context, snippet, 'dark', true)]);
+      } finally {
+        await light.close();
+        await dark.close();
+      }
+    });
 
-  test(`${snippet.name}: on a phone, no view is wider than the screen`, TIMEOUT, async () => {
-    const phone = await launch(PHONE);
-    try {
-      await render(phone.context, { ...snippet, size: { width: PHONE.width, height: PHONE.height } }, 'phone', false);
-    } finally {
-      await phone.close();
-    }
-  });
-}
+    test(`${snippet.name}: on a phone, no view is wider than the screen`, TIMEOUT, async () => {
+      const phone = await launch(PHONE);
+      try {
+        await render(phone.context, { ...snippet, size: { width: PHONE.width, height: PHONE.height } }, 'phone', false);
+      } finally {
+        await phone.close();
+      }
+    });
+  }
+});
