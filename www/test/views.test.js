@@ -7,9 +7,9 @@ import { CHART_IDS, PLAIN_CHARTS } from '../src/render/chart-specs.js';
 const ids = (markup) => [...markup.matchAll(/\sid="([^"]+)"/g)].map((m) => m[1]);
 
 test('a figure shows the views the task names, a view per chart only metric rows name, and no other', () => {
-  const named = ['cartpole', 'reward', 'losses', 'entropy', 'value', 'grad-norms', 'pg-variance', 'speed', 'scatter', 'inside', 'maps', 'seeds', 'note', 'settings', 'controls'];
+  const named = ['cartpole', 'reward', 'losses', 'entropy', 'entropy-coef', 'value', 'grad-norms', 'pg-variance', 'speed', 'scatter', 'inside', 'maps', 'seeds', 'note', 'settings', 'controls'];
   const plain = PLAIN_CHARTS.map((c) => c.id.replaceAll('_', '-'));
-  assert.deepEqual(VIEW_NAMES, [...named.slice(0, 7), ...plain, ...named.slice(7)]);
+  assert.deepEqual(VIEW_NAMES, [...named.slice(0, 8), ...plain, ...named.slice(8)]);
   assert.ok(VIEW_NAMES.includes('approx-kl'));
   assert.equal(viewMarkup('compare'), null);
   assert.equal(viewMarkup(null), null);
@@ -34,7 +34,7 @@ test('every view of the run\'s data says what it shows ("What am I seeing?")', (
 });
 
 test('the chart views hold their charts, and the playground holds every chart', () => {
-  const charts = { reward: ['reward'], losses: ['losses'], entropy: ['entropy'], value: ['ev_cosine'], 'grad-norms': ['grad_norm'], 'pg-variance': ['pg_variance'], speed: ['sps'], 'approx-kl': ['approx_kl'] };
+  const charts = { reward: ['reward'], losses: ['losses'], entropy: ['entropy'], 'entropy-coef': ['entropy_coef'], value: ['ev_cosine'], 'grad-norms': ['grad_norm'], 'pg-variance': ['pg_variance'], speed: ['sps'], 'approx-kl': ['approx_kl'] };
   for (const [name, slots] of Object.entries(charts)) {
     assert.deepEqual([...viewMarkup(name).matchAll(/data-chart="([^"]+)"/g)].map((m) => m[1]), slots, name);
   }

@@ -7,7 +7,7 @@ import { explainHtml } from '../lib/explain.js';
 import { PLAIN_CHARTS } from '../render/chart-specs.js';
 import {
   TRAIN_BUTTONS, SPEED, STATUS, ERROR, NOTE, STATS, CARTPOLE, MAPS, SCATTER,
-  EV_READOUT, COSINE_READOUT, EV_COSINE, PG_VARIANCE, LAYERS, plainChart,
+  EV_READOUT, COSINE_READOUT, EV_COSINE, ENTROPY_COEF, PG_VARIANCE, LAYERS, plainChart,
   CHART_REWARD, CHART_LOSSES, CHART_ENTROPY, CHART_GRAD_NORM, CHART_SPS, SEEDS, COMPARE_MENU, UPDATE,
 } from './markup.js';
 
@@ -19,6 +19,7 @@ const BODIES = {
   reward: panel('Episode reward', CHART_REWARD),
   losses: panel('Losses', CHART_LOSSES),
   entropy: panel('Policy entropy', CHART_ENTROPY),
+  'entropy-coef': panel('Entropy coefficient', `${ENTROPY_COEF}${explainHtml('entropy_coef')}`),
   value: panel('Explained variance and gradient cosine', `<ul class="stats diag">${EV_READOUT}${COSINE_READOUT}</ul>${EV_COSINE}${explainHtml('diagnostics')}`),
   'grad-norms': panel('Gradient norms', `${CHART_GRAD_NORM}${LAYERS}`),
   'pg-variance': panel('Policy gradient variance', `${PG_VARIANCE}${explainHtml('diagnostics')}`),

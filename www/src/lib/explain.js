@@ -28,6 +28,10 @@ export const EXPLAIN = {
     "The policy's entropy H = mean over the batch of −Σ_a π(a|s)·log π(a|s), at most ln 2 ≈ 0.69 nats for two actions " +
     '(a coin flip) and 0 for a policy that always does the same thing. Healthy: it starts near ln 2 and drifts down as the reward rises. ' +
     'Entropy collapse is a fall to near 0 while the reward is still low: the actor stopped exploring before it learned.',
+  entropy_coef:
+    'entropy_coef is c2, the weight of the entropy bonus in L = L_π + c1·L_V − c2·H: the larger it is, the more each update pays the ' +
+    'actor for keeping both actions likely. With entropy_coef_final and entropy_decay_steps set, it falls linearly from entropy_coef to ' +
+    'entropy_coef_final over that many env steps and then stays there; without them it is the same at every update.',
   grad_norm:
     'The norm ‖∇L‖ of the whole gradient of L, measured before clipping to max_grad_norm. Healthy: it stays within a ' +
     'factor of ten or so of its usual size. Spikes of hundreds or thousands, unclipped, are what rewrites a shared trunk in the coupling ' +

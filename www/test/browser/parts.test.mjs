@@ -151,7 +151,7 @@ test('a run pauses only when none of its figures is seen', TIMEOUT, async () => 
 });
 
 test('each figure is compact at 700 px wide: a chart at most 360 px tall, the cart at most 320 px', TIMEOUT, async () => {
-  const views = ['cartpole', 'reward', 'losses', 'entropy', 'value', 'grad-norms', 'pg-variance', 'speed', 'scatter', 'inside', 'maps', 'seeds', 'note', 'controls'];
+  const views = ['cartpole', 'reward', 'losses', 'entropy', 'entropy-coef', 'value', 'grad-norms', 'pg-variance', 'speed', 'scatter', 'inside', 'maps', 'seeds', 'note', 'controls'];
   const { page, problems } = await partsPage(`<div style="width: 700px">
     <a2c-run id="r" preset="coupling-instability" seed="1"></a2c-run>
     ${views.map((v) => `<a2c-figure run="r" show="${v}"></a2c-figure>`).join('\n')}</div>`);
