@@ -1,17 +1,25 @@
 // The lesson's captions quote their figures' settings: each <span
 // data-field="name"> in a figure's caption shows that field of the run the
-// figure trains (its <a2c-playground>, or the <a2c-run> it holds), so a
-// caption stays true when a preset changes.
+// figure shows (the <a2c-run>, <a2c-playground> or runless <a2c-figure> it
+// holds, else the run its first <a2c-figure run="…"> names), so a caption
+// stays true when a preset changes.
 
 for (const figure of document.querySelectorAll('figure')) {
-  const el = figure.querySelector('a2c-playground, a2c-run');
+  const slots = figure.querySelectorAll('figcaption [data-field]');
+  const el = slots.length > 0 ? runOf(figure) : null;
   if (!el) continue;
-  const caption = figure.querySelector('figcaption');
   const fill = (config) => {
-    for (const slot of caption.querySelectorAll('[data-field]')) slot.textContent = quoted(config[slot.dataset.field]);
+    for (const slot of slots) slot.textContent = quoted(config[slot.dataset.field]);
   };
   el.addEventListener('a2c-run', (e) => fill(e.detail));
   if (el.config) fill(el.config);
+}
+
+function runOf(figure) {
+  const own = figure.querySelector('a2c-run, a2c-playground, a2c-figure:not([run])');
+  if (own) return own;
+  const id = figure.querySelector('a2c-figure[run]')?.getAttribute('run');
+  return id ? document.getElementById(id) : null;
 }
 
 // 200000 → "200,000", 0.015 → "0.015", "tanh" → "tanh".

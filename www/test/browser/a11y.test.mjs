@@ -52,12 +52,13 @@ async function audit(page, key) {
 }
 
 // The end-of-episode markers show for a moment only; copies of both stand
-// beside the readouts while the page is audited, so their colours are checked.
+// beside the readouts of every cart shown while the page is audited, so
+// their colours are checked.
 function showMarkers(page) {
   return page.evaluate(() => {
-    for (const el of document.querySelectorAll('a2c-playground')) {
+    for (const el of document.querySelectorAll('a2c-playground, a2c-figure')) {
       const line = el.shadowRoot.querySelector('.env-line');
-      line.insertAdjacentHTML('beforeend', '<span class="marker fell">pole fell (return 20)</span><span class="marker time">time limit (return 500)</span>');
+      line?.insertAdjacentHTML('beforeend', '<span class="marker fell">pole fell (return 20)</span><span class="marker time">time limit (return 500)</span>');
     }
   });
 }

@@ -12,7 +12,11 @@ import { exact } from './site.mjs';
 const TIMEOUT = { timeout: 90_000 };
 const STRICT_CSP = "default-src 'self'; script-src 'self' 'wasm-unsafe-eval'; style-src 'self'";
 const LESSON = 'examples/lesson.html';
-const FIGURES = ['#fig1', '#fig2', '#fig3'];
+// The lesson's runs (<a2c-run id>), in page order: the tutorial's, the failure, the remedy.
+const RUNS = ['tutorial', 'collapse', 'remedy'];
+// A run's state, as its first figure's debugState has it: what the figure
+// shows of the run (running, suspended, the run's metrics).
+const shownBy = (run) => `a2c-figure[run="${run}"]`;
 
 // The validator itself, in Node: the messages the page must pass on unchanged.
 const pkg = await import('../../pkg/a2c_playground.js');
@@ -43,27 +47,31 @@ after(async () => {
   await server?.close();
 });
 
-// Every <a2c-playground> on the page gets an id (#fig1, #fig2, ...) so the
-// tests can name them; a2c-error details are collected in window.a2cErrors,
+// a2c-error details are collected in window.a2cErrors,
 // Content-Security-Policy violations in window.violations.
-function tagFigures() {
+function collectProblems() {
   window.a2cErrors = [];
   window.violations = [];
   document.addEventListener('a2c-error', (e) => window.a2cErrors.push(e.detail));
   document.addEventListener('securitypolicyviolation', (e) => window.violations.push(`${e.violatedDirective} ${e.blockedURI}`));
-  document.addEventListener('DOMContentLoaded', () => {
-    document.querySelectorAll('a2c-playground').forEach((el, i) => { el.id ||= `fig${i + 1}`; });
-  });
 }
 
-// The timeouts are generous bounds on conditions, not waits: three figures
+// The page's playground, once it has loaded and made its first run.
+async function open(url, context = browser.context) {
+  const opened = await openPage(context, url, { init: collectProblems });
+  await opened.page.waitForFunction(() => {
+    const el = document.querySelector('a2c-playground');
+    return el?.debugState.loaded && el.debugState.config;
+  }, null, { timeout: 60_000 });
+  return opened;
+}
+
+// The lesson, once each of its runs has its first run in place. The
+// timeout is a generous bound on a condition, not a wait: three runs
 // loading their wasm at once on a loaded machine can take a while.
-async function open(url, context = browser.context, count = 1) {
-  const opened = await openPage(context, url, { init: tagFigures });
-  await opened.page.waitForFunction((n) => {
-    const els = [...document.querySelectorAll('a2c-playground')];
-    return els.length >= n && els.every((el) => el.debugState.loaded && el.debugState.config);
-  }, count, { timeout: 60_000 });
+async function openLesson(url, context) {
+  const opened = await openPage(context, url, { init: collectProblems });
+  await opened.page.waitForFunction((ids) => ids.every((id) => document.getElementById(id)?.config), RUNS, { timeout: 60_000 });
   return opened;
 }
 
@@ -84,50 +92,64 @@ async function stepN(page, n, selector = 'a2c-playground') {
   return until(page, (s) => s.metrics.updates === start + n, 20_000, `expected ${n} more updates`, selector);
 }
 
-test('the lesson page: three figures train independently, and nothing leaves the origin', TIMEOUT, async () => {
-  const { page, problems } = await open(server.url + LESSON, tall.context, 3);
-  const started = await Promise.all(FIGURES.map((sel) => until(page, (s) => s.running && steps(s) > 0, 20_000, `expected ${sel} to train by itself`, sel)));
-  // Each figure runs its own settings: the tutorial's, the failure, the remedy.
-  assert.deepEqual(started.map((s) => s.config.seed), [3, 1, 1]);
-  assert.equal(started[0].config.architecture, 'shared');
-  assert.notDeepEqual(started[1].config, started[2].config);
+test('the lesson page: three runs train independently, and nothing leaves the origin', TIMEOUT, async () => {
+  const { page, problems } = await openLesson(server.url + LESSON, tall.context);
+  assert.deepEqual(await page.evaluate(() => [...document.querySelectorAll('a2c-run')].map((run) => run.id)), RUNS);
+  await Promise.all(RUNS.map((id) => until(page, (s) => s.running && steps(s) > 0, 20_000, `expected ${id} to train by itself`, shownBy(id))));
+  // Each run trains its own settings: the tutorial's, the failure, the remedy.
+  const configs = await page.evaluate((ids) => ids.map((id) => document.getElementById(id).config), RUNS);
+  assert.deepEqual(configs.map((c) => c.seed), [3, 1, 1]);
+  assert.equal(configs[0].architecture, 'shared');
+  assert.notDeepEqual(configs[1], configs[2]);
+  // Every figure shows its own run's metrics, and the three runs' differ.
+  const followed = await page.evaluate((ids) => ids.map((id) => {
+    const run = document.getElementById(id);
+    const figures = [...document.querySelectorAll(`a2c-figure[run="${id}"]`)];
+    return figures.length > 0 && figures.every((fig) => fig.metrics === run.metrics);
+  }), RUNS);
+  assert.deepEqual(followed, [true, true, true]);
+  const metrics = await page.evaluate((ids) => ids.map((id) => document.getElementById(id).metrics), RUNS);
+  assert.equal(new Set(metrics.map((m) => JSON.stringify(exact(m)))).size, 3, 'three runs, three sets of metrics');
   // Pausing one leaves the other two training.
-  await page.evaluate(() => document.querySelector('#fig1').pause());
-  await until(page, (s) => !s.running, 5_000, 'expected #fig1 to pause', '#fig1');
-  await trainOn(page, '#fig2', 2000);
-  const paused = await Promise.all(FIGURES.map((sel) => stateOf(page, sel)));
-  await trainOn(page, '#fig2', 2000);
-  await trainOn(page, '#fig3', 2000);
-  const later = await Promise.all(FIGURES.map((sel) => stateOf(page, sel)));
-  assert.equal(steps(later[0]), steps(paused[0]), 'the paused figure stays put');
+  await page.evaluate(() => document.getElementById('tutorial').pause());
+  await until(page, (s) => !s.running, 5_000, 'expected the tutorial\'s run to pause', shownBy('tutorial'));
+  await trainOn(page, shownBy('collapse'), 2000);
+  const paused = await Promise.all(RUNS.map((id) => stateOf(page, shownBy(id))));
+  await trainOn(page, shownBy('collapse'), 2000);
+  await trainOn(page, shownBy('remedy'), 2000);
+  const later = await Promise.all(RUNS.map((id) => stateOf(page, shownBy(id))));
+  assert.equal(steps(later[0]), steps(paused[0]), 'the paused run stays put');
   assert.ok(steps(later[1]) > steps(paused[1]) && steps(later[2]) > steps(paused[2]), 'the others go on');
   assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
   assert.deepEqual(problems, []);
   await page.close();
 });
 
-test('a figure scrolled out of view pauses, and resumes when seen again', TIMEOUT, async () => {
-  const { page } = await open(server.url + LESSON, browser.context, 3);
-  await until(page, (s) => steps(s) > 0 && !s.suspended, 20_000, 'expected the first figure to train', '#fig1');
-  await page.evaluate(() => document.querySelector('#fig3').scrollIntoView());
-  await until(page, (s) => s.suspended, 5_000, 'expected the first figure to be suspended off screen', '#fig1');
-  await until(page, (s) => steps(s) > 0, 20_000, 'expected the figure scrolled to to train', '#fig3');
-  await trainOn(page, '#fig3', 2000);
-  const hidden = steps(await stateOf(page, '#fig1'));
-  await trainOn(page, '#fig3', 4000);
-  const off = await stateOf(page, '#fig1');
+test('a run whose figures are all scrolled out of view pauses, and resumes when one is seen again', TIMEOUT, async () => {
+  const { page } = await openLesson(server.url + LESSON, browser.context);
+  const tutorial = shownBy('tutorial');
+  await until(page, (s) => steps(s) > 0 && !s.suspended, 20_000, 'expected the tutorial\'s run to train', tutorial);
+  // The remedy's last figure, at the foot of the page: none of the tutorial's is in view.
+  await page.evaluate(() => [...document.querySelectorAll('a2c-figure[run="remedy"]')].pop().scrollIntoView());
+  await until(page, (s) => s.suspended, 5_000, 'expected the tutorial\'s run to be suspended off screen', tutorial);
+  await until(page, (s) => steps(s) > 0, 20_000, 'expected the run scrolled to to train', shownBy('remedy'));
+  await trainOn(page, shownBy('remedy'), 2000);
+  const hidden = steps(await stateOf(page, tutorial));
+  await trainOn(page, shownBy('remedy'), 4000);
+  const off = await stateOf(page, tutorial);
   assert.equal(steps(off), hidden, 'no training off screen');
-  assert.equal(off.running, true, 'the figure still means to train');
-  await page.evaluate(() => document.querySelector('#fig1').scrollIntoView());
-  await until(page, (s) => !s.suspended && steps(s) > hidden, 10_000, 'expected the first figure to resume', '#fig1');
+  assert.equal(off.running, true, 'the run still means to train');
+  await page.evaluate((sel) => document.querySelector(sel).scrollIntoView(), tutorial);
+  await until(page, (s) => !s.suspended && steps(s) > hidden, 10_000, 'expected the tutorial\'s run to resume', tutorial);
   await page.close();
 });
 
 test('under the strict CSP, with the wasm sent as application/octet-stream, the lesson still trains', TIMEOUT, async () => {
   const strict = await serve(undefined, { headers: { 'content-security-policy': STRICT_CSP }, types: { '.wasm': 'application/octet-stream' } });
   try {
-    const { page, problems } = await open(strict.url + LESSON, tall.context, 3);
-    for (const sel of FIGURES) await until(page, (s) => steps(s) > 0, 60_000, `expected ${sel} to train under the CSP`, sel);
+    const { page, problems } = await openLesson(strict.url + LESSON, tall.context);
+    for (const id of RUNS) await until(page, (s) => steps(s) > 0, 60_000, `expected ${id} to train under the CSP`, shownBy(id));
+    assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
     assert.deepEqual(await page.evaluate(() => window.violations), []);
     assert.deepEqual(problems, []);
     await page.close();
@@ -140,7 +162,7 @@ test('where WebAssembly may not run, the figure says so in words', TIMEOUT, asyn
   const noWasm = await serve(undefined, { headers: { 'content-security-policy': "default-src 'self'; script-src 'self'; style-src 'self'" } });
   try {
     const page = await browser.context.newPage();
-    await page.addInitScript(tagFigures);
+    await page.addInitScript(collectProblems);
     await page.goto(noWasm.url);
     await page.waitForFunction(() => window.a2cErrors.length > 0, null, { timeout: 20_000 });
     const shown = await page.locator('a2c-playground .error').textContent();
@@ -195,7 +217,7 @@ test('a link from before links named every field still replays, and the address 
 test('attribute errors surface as a2c-error with the validator\'s message', TIMEOUT, async () => {
   // embed.html hands its URL parameters to the element as attributes.
   const page = await browser.context.newPage();
-  await page.addInitScript(tagFigures);
+  await page.addInitScript(collectProblems);
   await page.goto(`${server.url}embed.html?preset=seed&entropy_coef=-1&n_envs=eight&entropy_cof=0.1`);
   const expected = [
     validatorMessage({ preset: 'seed', entropy_coef: -1 }),

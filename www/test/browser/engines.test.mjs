@@ -3,8 +3,8 @@
 // the page loads, `fast` trains to a solved 100-episode mean, the charts
 // draw, same-seed runs agree bit for bit (with each other and with the
 // package run in Node), the lesson trains under a strict CSP with the wasm
-// sent as application/octet-stream, an off-screen figure pauses, and the
-// single file trains opened from disk.
+// sent as application/octet-stream, a run whose figures are all off screen
+// pauses, and the single file trains opened from disk.
 // WebKitGTK runs the first scenarios a second time under the C locale, whose
 // navigator.language ("C") Intl rejects.
 
@@ -48,6 +48,24 @@ function loadedState(selector) {
 function allConfigured(count) {
   const els = [...document.querySelectorAll('a2c-playground')];
   return els.length >= count && els.every((el) => el.debugState?.config) ? els.length : 0;
+}
+
+// The ids of the lesson's runs (<a2c-run>) once `count` of them have their first run in place.
+function lessonRuns(count) {
+  const ids = [...document.querySelectorAll('a2c-run')].filter((run) => run.config).map((run) => run.id);
+  return ids.length >= count && ids;
+}
+
+// The lesson's run `id`, with its first figure scrolled into view: its env
+// steps and the failure its bar shows (null for none), once it has trained
+// or failed.
+function trainedInView(id) {
+  const run = document.getElementById(id);
+  document.querySelector(`a2c-figure[run="${id}"]`).scrollIntoView();
+  const box = run.shadowRoot.querySelector('[data-ref="error"]');
+  const error = box.hidden ? null : box.textContent;
+  const steps = run.metrics?.global_step ?? 0;
+  return (error || steps > 0) && { error, steps };
 }
 
 function stepBoth(n) {
@@ -171,43 +189,40 @@ function coreScenarios(engine, { locale, full }) {
 
     test(`${label}: under a strict CSP, with the wasm sent as application/octet-stream, the lesson trains`, TIMEOUT, async () => {
       await session.open(`${strict.url}examples/lesson.html`);
-      const count = await waitFor(session, allConfigured, 3, { timeout: 30_000, what: 'the three figures to start' });
-      // Each figure trains once it is in view.
-      for (let i = 0; i < count; i++) {
-        const s = await waitFor(session, (k) => {
-          const el = document.querySelectorAll('a2c-playground')[k];
-          el.scrollIntoView();
-          const st = el.debugState;
-          return (st.error || st.metrics.global_step > 0) && st;
-        }, i, { timeout: 30_000, what: `figure ${i + 1} to train under the CSP` });
+      const runs = await waitFor(session, lessonRuns, 3, { timeout: 30_000, what: 'the three runs to start' });
+      // Each run trains once one of its figures is in view.
+      for (const id of runs) {
+        const s = await waitFor(session, trainedInView, id, { timeout: 30_000, what: `the run ${id} to train under the CSP` });
         assert.equal(s.error, null);
       }
     });
 
-    test(`${label}: a figure scrolled out of view pauses, and resumes when seen again`, TIMEOUT, async () => {
+    test(`${label}: a run whose figures are all scrolled out of view pauses, and resumes when one is seen again`, TIMEOUT, async () => {
       await session.open(`${server.url}examples/lesson.html`);
-      const steps = (k) => session.evaluate((i) => document.querySelectorAll('a2c-playground')[i].debugState?.metrics?.global_step ?? 0, k);
+      // The tutorial's run is read from its first figure's debugState; a run's env steps from the run.
+      const steps = (id) => session.evaluate((i) => document.getElementById(i).metrics?.global_step ?? 0, id);
       await waitFor(session, () => {
-        const st = document.querySelector('a2c-playground').debugState;
-        return st.metrics?.global_step > 0 && !st.suspended;
-      }, null, { timeout: 30_000, what: 'the first figure to train' });
-      await session.evaluate(() => document.querySelectorAll('a2c-playground')[2].scrollIntoView());
-      await waitFor(session, () => document.querySelector('a2c-playground').debugState.suspended, null, { what: 'the first figure to be suspended off screen' });
-      // A batch already on its way may still land; once the figure in view
-      // has trained on, the first one's count holds.
-      const moreSteps = async (k, more) => {
-        const from = await steps(k);
-        await waitFor(session, ([i, target]) => (document.querySelectorAll('a2c-playground')[i].debugState?.metrics?.global_step ?? 0) >= target, [k, from + more], { timeout: 30_000, what: `figure ${k + 1} to train on` });
+        const st = document.querySelector('a2c-figure[run="tutorial"]').debugState;
+        return st?.metrics?.global_step > 0 && !st.suspended;
+      }, null, { timeout: 30_000, what: 'the tutorial\'s run to train' });
+      // The remedy's last figure, at the foot of the page: none of the tutorial's is in view.
+      await session.evaluate(() => [...document.querySelectorAll('a2c-figure[run="remedy"]')].pop().scrollIntoView());
+      await waitFor(session, () => document.querySelector('a2c-figure[run="tutorial"]').debugState.suspended, null, { what: 'the tutorial\'s run to be suspended off screen' });
+      // A batch already on its way may still land; once the run in view
+      // has trained on, the tutorial's count holds.
+      const moreSteps = async (id, more) => {
+        const from = await steps(id);
+        await waitFor(session, ([i, target]) => (document.getElementById(i).metrics?.global_step ?? 0) >= target, [id, from + more], { timeout: 30_000, what: `the run ${id} to train on` });
       };
-      await moreSteps(2, 2000);
-      const off = await steps(0);
-      await moreSteps(2, 4000);
-      assert.equal(await steps(0), off, 'no training off screen');
-      await session.evaluate(() => document.querySelector('a2c-playground').scrollIntoView());
+      await moreSteps('remedy', 2000);
+      const off = await steps('tutorial');
+      await moreSteps('remedy', 4000);
+      assert.equal(await steps('tutorial'), off, 'no training off screen');
+      await session.evaluate(() => document.querySelector('a2c-figure[run="tutorial"]').scrollIntoView());
       await waitFor(session, (was) => {
-        const st = document.querySelector('a2c-playground').debugState;
+        const st = document.querySelector('a2c-figure[run="tutorial"]').debugState;
         return !st.suspended && st.metrics.global_step > was;
-      }, off, { what: 'the first figure to resume' });
+      }, off, { what: 'the tutorial\'s run to resume' });
     });
   });
 }

@@ -1,6 +1,6 @@
 // The page explains itself, in headless Chromium against the built site
 // (www/dist): every "What am I seeing?" disclosure and every setting's doc
-// opens by keyboard, the lesson's captions quote their figures' presets, a
+// opens by keyboard, the lesson's captions quote their runs' presets, a
 // misspelled preset says so once, and the A3C comparison with Reset and the
 // remedy behave on every preset.
 
@@ -93,34 +93,37 @@ function readBack(text, like) {
   return typeof like === 'number' ? Number(text.replace(/,/g, '')) : text;
 }
 
-test("the lesson's captions quote their figures' presets", TIMEOUT, async () => {
+test("the lesson's captions quote their runs' presets", TIMEOUT, async () => {
   const tall = await launch({ width: 1280, height: 6000 });
   try {
     const { page, problems } = await openPage(tall.context, `${site.server.url}examples/lesson.html`);
-    await page.waitForFunction(() => [...document.querySelectorAll('a2c-playground')].every((el) => el.config), null, { timeout: 30_000 });
-    const figures = await page.evaluate(() => [...document.querySelectorAll('figure')].map((f) => {
-      const el = f.querySelector('a2c-playground');
-      return {
-        preset: el.getAttribute('preset'),
-        seed: el.getAttribute('seed'),
-        config: el.config,
-        quoted: [...f.querySelectorAll('figcaption [data-field]')].map((s) => [s.dataset.field, s.textContent]),
-      };
-    }));
-    assert.equal(figures.length, 3);
-    for (const [i, fig] of figures.entries()) {
-      const preset = pkg.presetConfig(fig.preset);
-      assert.deepEqual({ ...fig.config, seed: preset.seed }, preset, `figure ${i + 1} trains its preset ${fig.preset}`);
-      assert.ok(fig.quoted.length >= 4, `figure ${i + 1} quotes its settings`);
-      for (const [field, text] of fig.quoted) {
-        assert.ok(field in preset, `figure ${i + 1}: ${field} is a setting`);
-        assert.equal(readBack(text, preset[field]), preset[field], `figure ${i + 1} (${fig.preset}): the caption says ${field} = ${text}`);
+    await page.waitForFunction(() => [...document.querySelectorAll('a2c-run')].every((el) => el.config), null, { timeout: 30_000 });
+    // Each run, and what the captions of the figures showing it quote: a
+    // figure shows the run it holds, or the one its <a2c-figure>s name.
+    const runs = await page.evaluate(() => [...document.querySelectorAll('a2c-run')].map((run) => ({
+      preset: run.getAttribute('preset'),
+      config: run.config,
+      quoted: [...document.querySelectorAll('figure')]
+        .filter((f) => f.querySelector(`#${run.id}, a2c-figure[run="${run.id}"]`))
+        .flatMap((f) => [...f.querySelectorAll('figcaption [data-field]')].map((s) => [s.dataset.field, s.textContent])),
+    })));
+    const quoting = await page.evaluate(() => [...document.querySelectorAll('figure')].filter((f) => f.querySelector('figcaption [data-field]'))
+      .map((f) => new Set([...f.querySelectorAll('a2c-run, a2c-figure[run]')].map((el) => el.id || el.getAttribute('run'))).size));
+    assert.deepEqual(quoting, [1, 1, 1], 'three captions quote settings, each of one run');
+    assert.equal(runs.length, 3);
+    for (const [i, run] of runs.entries()) {
+      const preset = pkg.presetConfig(run.preset);
+      assert.deepEqual({ ...run.config, seed: preset.seed }, preset, `run ${i + 1} trains its preset ${run.preset}`);
+      assert.ok(run.quoted.length >= 4, `run ${i + 1}'s captions quote its settings`);
+      for (const [field, text] of run.quoted) {
+        assert.ok(field in preset, `run ${i + 1}: ${field} is a setting`);
+        assert.equal(readBack(text, preset[field]), preset[field], `run ${i + 1} (${run.preset}): a caption says ${field} = ${text}`);
       }
     }
-    // Figure 3 is "the agent of figure 2" with an entropy schedule: nothing else differs.
-    const [, collapse, remedy] = figures.map((f) => pkg.presetConfig(f.preset));
+    // The remedy is "the agent of figure 3" with an entropy schedule: nothing else differs.
+    const [, collapse, remedy] = runs.map((r) => pkg.presetConfig(r.preset));
     const differing = Object.keys(remedy).filter((k) => JSON.stringify(remedy[k]) !== JSON.stringify(collapse[k]));
-    assert.ok(differing.every((k) => k.startsWith('entropy_')), `figure 3 differs from figure 2 in ${differing}`);
+    assert.ok(differing.every((k) => k.startsWith('entropy_')), `the remedy differs from the failure in ${differing}`);
     assert.deepEqual(problems, []);
     await page.close();
   } finally {

@@ -37,9 +37,10 @@ export async function takePictures(outDir) {
     await page.waitForTimeout(400);
     await shoot(page, PICTURES[0], { x: 0, y: 0, width: WIDTH, height: 900 });
     await page.close();
-    // The lesson's first two figures, training.
+    // The lesson's first paragraphs and its first figure, training: the
+    // tutorial's run, read from that figure's cart.
     const lesson = (await openPage(browser.context, `${server.url}examples/lesson.html`)).page;
-    await until(lesson, (s) => s.metrics?.global_step >= 20_000, 60_000, 'expected the lesson\'s first figure to train');
+    await until(lesson, (s) => s?.metrics?.global_step >= 20_000, 60_000, 'expected the lesson\'s first run to train', 'a2c-figure[run="tutorial"]');
     await lesson.waitForTimeout(400);
     await shoot(lesson, PICTURES[1], { x: 0, y: 0, width: WIDTH, height: 1000 });
     await lesson.close();
