@@ -4,10 +4,13 @@
 // embed.html?preset=seed&seed=3&controls=minimal. With `show`, a comma list
 // of views, one <a2c-run> of the other parameters and a figure of each
 // view, side by side: embed.html?preset=seed&seed=3&controls=minimal&show=cartpole,reward.
+// A page put in an iframe's srcdoc (a notebook's) has no address of its own to
+// carry parameters, so there they are the frame's name, written the same way:
+// <iframe srcdoc="…" name="preset=seed&show=cartpole,reward">.
 
 import './element.js';
 
-const params = [...new URLSearchParams(location.search)];
+const params = [...new URLSearchParams(location.href === 'about:srcdoc' ? window.name : location.search)];
 const views = params.find(([name]) => name === 'show')?.[1];
 const host = document.querySelector('main') ?? document.body;
 const unusable = [];

@@ -50,12 +50,18 @@ async function snippets(readme) {
   return found;
 }
 
+const singleFile = await readFile(new URL('www/dist/a2c-playground.html', ROOT), 'utf8');
+const escapeAttribute = (text) => text.replace(/&/g, '&amp;').replace(/</g, '&lt;').replace(/>/g, '&gt;').replace(/"/g, '&quot;').replace(/'/g, '&#x27;');
+
 // The page a snippet is put in: an area of its size, the snippet inside, its
 // URLs pointing at the served site. A notebook's IFrame(url, height) is the iframe it makes.
 function pageOf(code, { width, height }, base) {
   let html = code.replace(SITE_URLS, base);
   const notebook = html.match(/IFrame\("([^"]+)", width="100%", height=(\d+)\)/);
   if (notebook) html = `<iframe src="${notebook[1]}" width="100%" height="${notebook[2]}"></iframe>`;
+  // HTML(f'<iframe srcdoc="{escape(page)}" …>') with page the single file: that iframe, the file escaped in.
+  const srcdoc = html.match(/HTML\(f'(<iframe srcdoc=")\{escape\(page\)\}("[^']*)'\)/);
+  if (srcdoc) html = `${srcdoc[1]}${escapeAttribute(singleFile)}${srcdoc[2]}`;
   // reveal.js itself is not here: its two events are enough for the snippet.
   const reveal = '<script>window.Reveal = { on: (name, f) => name === "ready" && addEventListener("load", () => f({ currentSlide: document.querySelector("section") })) };</script>';
   return `<!doctype html><html lang="en"><head><meta charset="utf-8"><meta name="color-scheme" content="light dark">${reveal}
@@ -116,10 +122,8 @@ async function render(context, { name, code, size }, label, checkFit) {
 
 const all = (await Promise.all(READMES.map(snippets))).flat();
 
-test('every course snippet states the size it is for, but the notebook\'s srcdoc page', () => {
-  const unsized = all.filter((s) => !s.size).map((s) => s.name);
-  // The single file in a notebook's srcdoc is the whole playground, scrolling in its frame.
-  assert.deepEqual(unsized, ['www-README-md-4']);
+test('every course snippet states the size it is for', () => {
+  assert.deepEqual(all.filter((s) => !s.size).map((s) => s.name), []);
 });
 
 // Layout only, nothing timed: the snippets render side by side.
