@@ -115,7 +115,8 @@ const agreed = {};
 
 function coreScenarios(engine, { locale, full }) {
   const label = locale ? `${engine} (LANG=${locale})` : engine;
-  describe(label, () => {
+  // One session, one scenario after another.
+  describe(label, { concurrency: 1 }, () => {
     let session;
     before(async () => {
       session = await launch(engine, locale ? { locale } : {});
@@ -227,11 +228,22 @@ function coreScenarios(engine, { locale, full }) {
   });
 }
 
-for (const engine of enginesToRun()) {
-  coreScenarios(engine, { full: true });
-  // WebKitGTK takes navigator.language from the locale: under C it is "C".
-  if (engine === 'webkit') coreScenarios(engine, { locale: 'C.UTF-8', full: false });
-}
+// The engines side by side, each in its own browser: most of their time is
+// spent waiting on a driver or a page, not computing.
+describe('every engine at once', { concurrency: true }, () => {
+  for (const engine of enginesToRun()) {
+    if (engine !== 'webkit') {
+      coreScenarios(engine, { full: true });
+      continue;
+    }
+    // WebKitGTK takes navigator.language from the locale: under C it is "C".
+    // One after the other: two xvfb-run -a started at once can pick the same display.
+    describe('webkit, then under the C locale', { concurrency: 1 }, () => {
+      coreScenarios(engine, { full: true });
+      coreScenarios(engine, { locale: 'C.UTF-8', full: false });
+    });
+  }
+});
 
 test('every engine reports the same metrics after the same-seed updates', () => {
   const labels = Object.keys(agreed);
