@@ -25,12 +25,12 @@ RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'
 
-.PHONY: metric-fields help play test test-native test-wasm test-example test-fuzz test-web test-package test-browser-stress dist package pictures fuzz bench bench-web soak clean \
+.PHONY: metric-fields help play test test-rust test-site test-native test-wasm test-example test-fuzz test-web test-package test-browser-stress dist package pictures fuzz bench bench-web soak clean \
 	tools browser-tools npm-packages
 
 help:
 	@echo "make play       build the wasm package and serve the playground (prints the URL)"
-	@echo "make test       native tests, the same tests in wasm (Node), then the web app's tests"
+	@echo "make test       the Rust tests natively and in wasm (Node), beside the web app's tests"
 	@echo "make dist       static site in www/dist/ (works from any static server or sub-path)"
 	@echo "make package    the npm package in www/dist-package/ and its tarball (npm pack) in www/"
 	@echo "make pictures   the README's screenshots in docs/, from the built site"
@@ -65,7 +65,25 @@ play: npm-packages
 	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
 	npm --prefix www run dev
 
-test: test-native test-wasm test-example test-fuzz test-web test-package
+# Two lanes at once, since either alone leaves a core idle much of the time:
+# the Rust tests (native, then wasm), and the site's (the wasm package, its
+# Node example, the web and browser tests, the npm package, the fuzzers). They
+# build different cargo profiles, so neither waits on the other's build. The
+# Rust lane's output is kept and printed once both are done.
+RUST_LOG := target/test-rust.log
+test: | tools
+	@mkdir -p target
+	@echo "  the Rust tests run beside the site's; their output follows at the end ($(RUST_LOG))"
+	@( $(MAKE) --no-print-directory test-rust >$(RUST_LOG) 2>&1; echo $$? >$(RUST_LOG).status ) & \
+	site=0; $(MAKE) --no-print-directory test-site || site=$$?; wait; \
+	printf '\n==> The Rust lane (%s)\n' $(RUST_LOG); cat $(RUST_LOG); rust=$$(cat $(RUST_LOG).status); \
+	[ "$$site" -eq 0 ] || echo "make test: the site's tests failed (above the Rust lane)"; \
+	[ "$$rust" -eq 0 ] || echo "make test: the Rust tests failed (just above)"; \
+	[ "$$site" -eq 0 ] && [ "$$rust" -eq 0 ]
+
+test-rust: test-native test-wasm
+
+test-site: test-example test-web test-package test-fuzz
 
 test-native: | tools
 	$(HEADER) "Native tests: cargo test"
