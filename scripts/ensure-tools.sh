@@ -71,20 +71,47 @@ ensure_wasm_target() {
   rustup target add "$WASM_TARGET"
 }
 
-ensure_wasm_pack() {
-  local have
-  have="$(version_of wasm-pack)"
-  if [ "$have" = "$WASM_PACK_VERSION" ]; then
-    say "found wasm-pack $have"
-    return
-  fi
-  [ -z "$have" ] || say "found wasm-pack $have, but this project pins $WASM_PACK_VERSION"
-  installing "wasm-pack $WASM_PACK_VERSION (cargo install)"
+# wasm-pack and wasm-bindgen-cli are built from source, most of a new
+# machine's set-up. When both are missing they build side by side, since each
+# alone leaves a core idle much of the time, each into its own log (printed if
+# it fails), and at opt-level 1, which builds them a third faster: what they
+# write does not depend on how they were optimised.
+INSTALL_PIDS=()
+INSTALL_LOGS=()
+cargo_install_in_background() {
+  local name=$1 log="$ROOT/target/install-${1%% *}.log"
+  shift
+  mkdir -p "$ROOT/target"
+  installing "$name (cargo install, beside the others; log: ${log#"$ROOT"/})"
+  (export CARGO_PROFILE_RELEASE_OPT_LEVEL=1; "$@") >"$log" 2>&1 &
+  INSTALL_PIDS+=($!)
+  INSTALL_LOGS+=("$log")
+}
+
+wait_for_installs() {
+  local i failed=0
+  for i in "${!INSTALL_PIDS[@]}"; do
+    if ! wait "${INSTALL_PIDS[$i]}"; then
+      printf '\n--- %s ---\n' "${INSTALL_LOGS[$i]}" >&2
+      tail -n 40 "${INSTALL_LOGS[$i]}" >&2
+      failed=1
+    fi
+  done
+  [ "$failed" -eq 0 ] || die "cargo install failed (its log's end is above)."
+}
+
+install_wasm_pack() {
   cargo install wasm-pack --version "=$WASM_PACK_VERSION" --locked
-  have="$(version_of wasm-pack)"
-  [ "$have" = "$WASM_PACK_VERSION" ] ||
-    die "installed wasm-pack $WASM_PACK_VERSION, but \`wasm-pack\` on PATH is ${have:-missing} ($(command -v wasm-pack || true))." \
-      "Put ${CARGO_HOME:-$HOME/.cargo}/bin first on PATH or remove the other wasm-pack."
+}
+
+# --locked first, for the exact dependency set upstream shipped. That lock
+# file can name a version the registry no longer serves (webpki-roots 1.0.11
+# for 0.2.130), and then only freshly resolved dependencies install at all.
+install_wasm_bindgen() {
+  cargo install wasm-bindgen-cli --version "=$1" --locked || {
+    echo "the locked install failed; retrying with freshly resolved dependencies"
+    cargo install wasm-bindgen-cli --version "=$1"
+  }
 }
 
 # wasm-pack uses a wasm-bindgen found on PATH only if its version equals the
@@ -99,25 +126,33 @@ wasm_bindgen_lock_version() {
   ' "$ROOT/Cargo.lock"
 }
 
-ensure_wasm_bindgen() {
+ensure_wasm_pack_and_bindgen() {
   local want have runner
   want="$(wasm_bindgen_lock_version)"
   [ -n "$want" ] || die "Cargo.lock names no wasm-bindgen package; is wasm-bindgen a dependency in Cargo.toml?"
+
+  have="$(version_of wasm-pack)"
+  if [ "$have" = "$WASM_PACK_VERSION" ]; then
+    say "found wasm-pack $have"
+  else
+    [ -z "$have" ] || say "found wasm-pack $have, but this project pins $WASM_PACK_VERSION"
+    cargo_install_in_background "wasm-pack $WASM_PACK_VERSION" install_wasm_pack
+  fi
   have="$(version_of wasm-bindgen)"
   runner="$(version_of wasm-bindgen-test-runner)"
   if [ "$have" = "$want" ] && [ "$runner" = "$want" ]; then
     say "found wasm-bindgen-cli $have (matches Cargo.lock)"
-    return
+  else
+    [ -z "$have" ] || say "found wasm-bindgen $have, but Cargo.lock has $want"
+    cargo_install_in_background "wasm-bindgen-cli $want" install_wasm_bindgen "$want"
   fi
-  [ -z "$have" ] || say "found wasm-bindgen $have, but Cargo.lock has $want"
-  installing "wasm-bindgen-cli $want (cargo install)"
-  # --locked first, for the exact dependency set upstream shipped. That lock
-  # file can name a version the registry no longer serves (webpki-roots 1.0.11
-  # for 0.2.130), and then only freshly resolved dependencies install at all.
-  if ! cargo install wasm-bindgen-cli --version "=$want" --locked; then
-    say "the locked install failed; retrying with freshly resolved dependencies"
-    cargo install wasm-bindgen-cli --version "=$want"
-  fi
+  [ ${#INSTALL_PIDS[@]} -eq 0 ] && return
+  wait_for_installs
+
+  have="$(version_of wasm-pack)"
+  [ "$have" = "$WASM_PACK_VERSION" ] ||
+    die "installed wasm-pack $WASM_PACK_VERSION, but \`wasm-pack\` on PATH is ${have:-missing} ($(command -v wasm-pack || true))." \
+      "Put ${CARGO_HOME:-$HOME/.cargo}/bin first on PATH or remove the other wasm-pack."
   have="$(version_of wasm-bindgen)"
   [ "$have" = "$want" ] ||
     die "installed wasm-bindgen-cli $want, but \`wasm-bindgen\` on PATH is ${have:-missing} ($(command -v wasm-bindgen || true))." \
@@ -198,8 +233,7 @@ for part in "$@"; do
       printf 'Checking the Rust/wasm tools...\n'
       require_cargo
       ensure_wasm_target
-      ensure_wasm_pack
-      ensure_wasm_bindgen
+      ensure_wasm_pack_and_bindgen
       # `wasm-pack test --node` runs the wasm tests in Node, and wasm-opt is a Node program.
       ensure_node
       ensure_binaryen
