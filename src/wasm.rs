@@ -10,7 +10,7 @@ use crate::a2c::feed::{page_trace_columns, Finished};
 use crate::a2c::frame::{Bounds, CHART_COLUMNS, EPISODE_COLUMNS, PAGE_BOUNDS};
 use crate::a2c::metrics::{self, Metrics};
 use crate::a2c::run::Run;
-use crate::a2c::session::Session as RustSession;
+use crate::a2c::session::{self, Session as RustSession};
 use crate::a2c::state_map::{state_map, MapSpec};
 use crate::a2c::trainer::{Batch, Trainer as RustTrainer, LOSS_TERMS};
 use crate::autodiff::Tape;
@@ -491,10 +491,9 @@ impl Session {
         let workers = if compare.is_null() || compare.is_undefined() {
             None
         } else {
-            match compare.as_f64() {
-                Some(x) if x.fract() == 0.0 && x >= 1.0 && x <= MAX_SAFE_INTEGER as f64 => Some(x as usize),
-                _ => return Err(err(format!("compare: expected null or a whole number of A3C workers, at least 1, got {}", describe(&compare)))),
-            }
+            Some(workers_of(&compare).ok_or_else(|| {
+                err(format!("compare: expected null or a whole number of A3C workers, at least 1, got {}", describe(&compare)))
+            })?)
         };
         Ok(Session::of(RustSession::new(cfg, workers).map_err(js_error)?))
     }
@@ -630,6 +629,11 @@ impl Session {
     fn run_and_tape(&mut self) -> (&Run, &mut Tape) {
         (self.session.main(), &mut self.tape)
     }
+}
+
+/// A number of A3C workers: a whole number, at least 1.
+fn workers_of(v: &JsValue) -> Option<usize> {
+    v.as_f64().filter(|x| x.fract() == 0.0 && (1.0..=MAX_SAFE_INTEGER as f64).contains(x)).map(|x| x as usize)
 }
 
 /// The trainer a checkpoint's JSON text resumes.
@@ -879,6 +883,20 @@ pub fn solve_test() -> JsValue {
 #[wasm_bindgen(js_name = validateConfig)]
 pub fn validate_config(obj: JsValue) -> JsResult<JsValue> {
     Ok(from_json(&Config::from_json_value(&to_json(&obj, "config")?).map_err(js_error)?.to_json_value()))
+}
+
+/// The full config of the companion `new Session(config, workers)` trains
+/// beside a run of `config`: the same settings as A3C with `workers`
+/// workers, or as plain A2C when `config` is itself A3C. The page asks for
+/// it rather than deciding it, so the rule is written once. An Error names
+/// `workers`, or the field of `config` or of the companion that is wrong
+/// (some settings, such as several critic steps per update, have no A3C form).
+#[wasm_bindgen(js_name = companionConfig)]
+pub fn companion_config(config: JsValue, workers: JsValue) -> JsResult<JsValue> {
+    let cfg = Config::from_json_value(&to_json(&config, "config")?).map_err(js_error)?;
+    let workers = workers_of(&workers)
+        .ok_or_else(|| err(format!("workers: expected a whole number of A3C workers, at least 1, got {}", describe(&workers))))?;
+    Ok(from_json(&session::companion_config(&cfg, workers).map_err(js_error)?.to_json_value()))
 }
 
 /// `{config, errors}` for a form: `config` is what validateConfig returns,

@@ -5,7 +5,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use a2c_playground::a2c::frame::{CHART_COLUMNS, EPISODE_COLUMNS, PAGE_BOUNDS};
 use a2c_playground::wasm::{
-    check_config, config_fields, frame_layout, max_episode_steps, metric_names, preset_config, preset_names, preset_notes,
+    check_config, companion_config, config_fields, frame_layout, max_episode_steps, metric_names, preset_config, preset_names, preset_notes,
     random_seed, trace_columns, validate_config, CartPole, Network, Session, Trainer,
 };
 use js_sys::{Array, Float32Array, Float64Array, Object, Reflect};
@@ -410,4 +410,32 @@ fn a_session_hands_over_one_frame_of_typed_arrays() {
     assert_js_error(s.train(JsValue::from(0.5), JsValue::from(10), clock.into()), "train: expected a whole number of env steps, at least 1");
     assert_js_error(s.restart_speed(JsValue::from_str("now")), "now_ms");
     assert_js_error(s.add_trace(JsValue::from(1)), "rows");
+}
+
+fn json_text(v: &JsValue) -> String {
+    js_sys::JSON::stringify(v).unwrap().as_string().unwrap()
+}
+
+#[test]
+fn the_companion_config_is_the_one_a_session_trains() {
+    // A2C's companion is A3C with the workers asked for, and nothing else differs.
+    let a2c = obj(r#"{"preset": "fast", "seed": 3}"#);
+    let a3c = companion_config(a2c.clone(), JsValue::from(3)).unwrap();
+    assert_eq!(json_text(&a3c), json_text(&validate_config(obj(r#"{"preset": "fast", "seed": 3, "a3c_workers": 3}"#)).unwrap()));
+    let session = Session::new(a2c, JsValue::from(3)).unwrap();
+    assert_eq!(json_text(&get(&get(&session.described(), "compare"), "config")), json_text(&a3c));
+    // An A3C run's companion is plain A2C, whatever the workers.
+    let back = companion_config(a3c, JsValue::from(5)).unwrap();
+    assert_eq!(get(&back, "a3c_workers").as_f64(), Some(0.0));
+    assert_eq!(json_text(&back), json_text(&validate_config(obj(r#"{"preset": "fast", "seed": 3}"#)).unwrap()));
+    // Bad input is named.
+    for bad in [JsValue::from(0), JsValue::from(1.5), JsValue::from_str("4"), JsValue::NULL, JsValue::UNDEFINED] {
+        assert_js_error(companion_config(obj(r#"{"preset": "fast"}"#), bad), "workers: expected a whole number of A3C workers, at least 1");
+    }
+    assert_js_error(companion_config(obj("[1]"), JsValue::from(2)), "config");
+    assert_js_error(companion_config(obj(r#"{"lr": -1}"#), JsValue::from(2)), "lr");
+    assert_js_error(companion_config(obj(r#"{"preset": "fast", "a3c_workers": 1000}"#), JsValue::from(2)), "a3c_workers");
+    assert_js_error(companion_config(obj(r#"{"preset": "fast"}"#), JsValue::from(1000)), "a3c_workers");
+    // Settings with no A3C form: the validator's words for why.
+    assert_js_error(companion_config(obj(r#"{"preset": "fast", "critic_updates": 2}"#), JsValue::from(2)), "critic_updates must be 1 when a3c_workers > 0");
 }
