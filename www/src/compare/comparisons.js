@@ -11,15 +11,21 @@ export const A3C_WORKERS = 4;
 
 // name: the attribute's value; menu: the control's option; sides(current,
 // context) → [{label, settings}] or {reason} when these settings have no such
-// comparison. context: {workers, presets: {name: config}, notes: Map of
-// worker/catalog.js's shapes}.
+// comparison, or a promise of either. context: {workers, companion, presets:
+// {name: config}, notes: Map of worker/catalog.js's shapes}, where
+// companion({config, workers}) is a promise of the worker's `companion`
+// answer: {config} of the companion, or {reason} there is none.
 export const COMPARISONS = [
   {
     name: 'a3c',
     menu: 'A2C against A3C',
-    // The run and its companion.
-    sides: (current, { workers }) => [current, companionSettings(current, workers)]
-      .map((settings) => side(isA3c(settings) ? `A3C, ${settings.a3c_workers} workers` : 'A2C', settings)),
+    // The run and its companion, whose config the session makes; a
+    // refused one says why (settings that have no A3C form).
+    sides: async (current, { workers, companion }) => {
+      const answer = await companion({ config: current, workers }).catch((error) => ({ reason: error.message }));
+      if (!answer.config) return answer;
+      return [current, answer.config].map((settings) => side(isA3c(settings) ? `A3C, ${settings.a3c_workers} workers` : 'A2C', settings));
+    },
   },
   {
     name: 'remedy',
@@ -55,17 +61,12 @@ function side(label, settings) {
 
 // Only the A3C comparison trains a companion: a second run beside the run
 // itself, at equal env steps; every other comparison trains its sides in
-// "Run N seeds". A run that is itself A3C has plain A2C for its companion,
-// any other A3C with the chosen workers, as the session makes it
-// (companion_config in src/a2c/session.rs).
+// "Run N seeds". Which settings the companion has is the session's rule
+// (companionConfig in src/wasm.rs), asked of the worker, never decided here.
 
 // The A3C workers of the companion a choice trains beside the run, or null for none.
 export function companionWorkers(choice) {
   return choice?.name === 'a3c' ? choice.workers : null;
-}
-
-function companionSettings(current, workers) {
-  return isA3c(current) ? { ...current, a3c_workers: 0 } : { ...current, a3c_workers: workers };
 }
 
 // A run's and its companion's (configs, episodes, metrics) as [A2C's, A3C's],
@@ -99,10 +100,10 @@ export function compareText(choice) {
   return choice.name === 'a3c' ? String(choice.workers) : choice.name;
 }
 
-// The choice's sides for these settings: {sides} or {reason}.
-export function comparisonSides(choice, current, context) {
+// A promise of the choice's sides for these settings: {sides} or {reason}.
+export async function comparisonSides(choice, current, context) {
   const entry = COMPARISONS.find((c) => c.name === choice.name);
-  const sides = entry.sides(current, { ...context, workers: choice.workers ?? A3C_WORKERS });
+  const sides = await entry.sides(current, { ...context, workers: choice.workers ?? A3C_WORKERS });
   return Array.isArray(sides) ? { sides } : sides;
 }
 
@@ -110,15 +111,18 @@ export function comparisonSides(choice, current, context) {
 // last word (some settings, such as several critic steps per update, have no
 // A3C form), so the reason it gives is the one the page shows.
 export class CompareGate {
-  // check(config) → Promise<{errors: {field | "": message}}>: the validator,
-  // which answers each config once (run/ask-once.js), so asking again costs nothing.
-  constructor(check) {
+  // check(config) → Promise<{errors: {field | "": message}}>: the validator;
+  // companion({config, workers}) → Promise<{config} | {reason}>: the
+  // companion's config or why there is none. The worker answers each
+  // question once (run/ask-once.js), so asking again costs nothing.
+  constructor(check, companion) {
     this.check = check;
+    this.companion = companion;
   }
 
   // Resolves to {sides} when every side is valid, else to {reason}.
   async sides(choice, current, context) {
-    const found = comparisonSides(choice, current, context);
+    const found = await comparisonSides(choice, current, { ...context, companion: this.companion });
     if (found.reason) return found;
     const reasons = await Promise.all(found.sides.map(({ settings }) => this.reason(settings)));
     const wrong = reasons.filter((r) => r !== null);

@@ -18,8 +18,9 @@ export class RunCompare {
     this.verdict = { disabled: new Set(), text: '' };
   }
 
-  loaded(check) {
-    this.gate = new CompareGate(check);
+  // check and companion: the worker's questions, as CompareGate takes them.
+  loaded(check, companion) {
+    this.gate = new CompareGate(check, companion);
   }
 
   // `compare` (comparisons.js's parseCompare) as text; null: none. A wrong

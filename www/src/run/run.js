@@ -207,9 +207,9 @@ export class Run {
 
   onLoaded({ fields, presets, notes, presetsVersion, solve }) {
     this.catalog = { fields, presets, notes: new Map(notes.map((n) => [n.name, n])), presetsVersion, solve };
-    // One request per settings checked, however many parts ask.
+    // One request per settings checked, however many parts ask; likewise per companion asked for.
     this.check = askOnce((config) => this.client.request('validate', config));
-    this.compare.loaded(this.check);
+    this.compare.loaded(this.check, askOnce((question) => this.client.request('companion', question)));
     this.settings = new SettingsForm(this.form.ui, this.catalog, this.check, {
       onVerdict: () => {
         this.refresh();

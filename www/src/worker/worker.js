@@ -118,6 +118,16 @@ const requests = {
     setRunning(true);
   },
   validate: (config) => wasm.checkConfig(config),
+  // Settings that have no companion are an answer, not a failed request,
+  // so the page asks about them once (run/ask-once.js asks a failure again).
+  companion: ({ config, workers }) => {
+    try {
+      return { config: wasm.companionConfig(config, workers) };
+    } catch (error) {
+      if (error instanceof WebAssembly.RuntimeError) throw error;
+      return { reason: messageOf(error) };
+    }
+  },
   randomSeed: () => wasm.randomSeed(),
   forward: (obs) => need('forward').forward(obs),
   exportWeights: () => need('exportWeights').weights(),
