@@ -14,7 +14,7 @@ export const A3C_WORKERS = 4;
 // comparison, or a promise of either. context: {workers, companion, presets:
 // {name: config}, notes: Map of worker/catalog.js's shapes}, where
 // companion({config, workers}) is a promise of the worker's `companion`
-// answer: {config} of the companion, or {reason} there is none.
+// answer: {config} of the companion, or {reason}: why there is none.
 export const COMPARISONS = [
   {
     name: 'a3c',
@@ -107,9 +107,10 @@ export async function comparisonSides(choice, current, context) {
   return Array.isArray(sides) ? { sides } : sides;
 }
 
-// Whether the sides of a comparison can be trained. The validator has the
-// last word (some settings, such as several critic steps per update, have no
-// A3C form), so the reason it gives is the one the page shows.
+// Whether the sides of a comparison can be trained. The session has the
+// last word, through its validator and its companion rule (some settings,
+// such as several critic steps per update, have no A3C form), so the reason
+// it gives is the one the page shows.
 export class CompareGate {
   // check(config) → Promise<{errors: {field | "": message}}>: the validator;
   // companion({config, workers}) → Promise<{config} | {reason}>: the

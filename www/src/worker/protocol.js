@@ -20,7 +20,7 @@ export const REQUESTS = [
   'step', //         pause, then one update
   'play', //         train until paused
   'validate', //     a config → {config: normalised or null, errors: {field | "": message}}
-  'companion', //    {config, workers} → {config}: the full config of the A3C companion of a run of config (companionConfig), or {reason} there is none
+  'companion', //    {config, workers} → {config}: the full config of the A3C companion of a run of config (companionConfig), or {reason}: why there is none
   'randomSeed', //   → a fresh seed
   'forward', //      obs → {probs, values}
   'exportWeights', // → JSON text
