@@ -5,12 +5,12 @@
 //! whose message names the argument or key and what is accepted. Inputs are
 //! taken as `JsValue` and checked here, so no JS value can reach a panic.
 use crate::a2c::check::{self, Checked};
-use crate::a2c::config::{self, Config, NetworkConfig, MAX_SAFE_INTEGER};
+use crate::a2c::config::{self, Config, NetworkConfig, MAX_A3C_WORKERS, MAX_SAFE_INTEGER};
 use crate::a2c::feed::{page_trace_columns, Finished};
 use crate::a2c::frame::{Bounds, CHART_COLUMNS, EPISODE_COLUMNS, PAGE_BOUNDS};
 use crate::a2c::metrics::{self, Metrics};
 use crate::a2c::run::Run;
-use crate::a2c::session::Session as RustSession;
+use crate::a2c::session::{companion_workers, Session as RustSession};
 use crate::a2c::state_map::{state_map, MapSpec};
 use crate::a2c::trainer::{Batch, Trainer as RustTrainer, LOSS_TERMS};
 use crate::autodiff::Tape;
@@ -125,6 +125,9 @@ fn describe(v: &JsValue) -> String {
         format!("the string {s:?}")
     } else if let Some(x) = v.as_f64().filter(|x| !x.is_finite()) {
         (if x.is_nan() { "NaN" } else if x > 0.0 { "Infinity" } else { "-Infinity" }).into()
+    } else if let Some(e) = v.dyn_ref::<js_sys::Error>() {
+        // As JSON an Error is {}: its name and message say what went wrong.
+        e.to_string().into()
     } else {
         let json = js_sys::JSON::stringify(v).ok().and_then(|s| s.as_string());
         json.unwrap_or_else(|| format!("a {}", v.js_typeof().as_string().unwrap_or_default()))
@@ -482,9 +485,9 @@ pub struct Session {
 
 #[wasm_bindgen]
 impl Session {
-    /// A fresh run of `config`; `compare` is null, or the A3C workers of a
-    /// companion with the same settings as A3C (as plain A2C when `config`
-    /// is itself A3C).
+    /// A fresh run of `config`; `compare` is null, or the A3C workers (1 to
+    /// 64) of a companion with the same settings as A3C (as plain A2C when
+    /// `config` is itself A3C).
     #[wasm_bindgen(constructor)]
     pub fn new(config: JsValue, compare: JsValue) -> JsResult<Session> {
         let cfg = Config::from_json_value(&to_json(&config, "config")?).map_err(js_error)?;
@@ -492,8 +495,8 @@ impl Session {
             None
         } else {
             match compare.as_f64() {
-                Some(x) if x.fract() == 0.0 && x >= 1.0 && x <= MAX_SAFE_INTEGER as f64 => Some(x as usize),
-                _ => return Err(err(format!("compare: expected null or a whole number of A3C workers, at least 1, got {}", describe(&compare)))),
+                Some(x) if x.fract() == 0.0 && (1.0..=MAX_A3C_WORKERS as f64).contains(&x) => Some(x as usize),
+                _ => return Err(err(format!("compare: expected null or {}, got {}", companion_workers(), describe(&compare)))),
             }
         };
         Ok(Session::of(RustSession::new(cfg, workers).map_err(js_error)?))
@@ -528,15 +531,16 @@ impl Session {
     }
 
     /// Whole updates, each with the companion's until it has caught up in
-    /// env steps: at most `due` (a number; Infinity: no limit), none begun
+    /// env steps: at most `due` (a whole number; Infinity: no limit), none begun
     /// after `budget_ms` have passed on `now`. Returns env 0's steps in all.
     pub fn advance(&mut self, due: JsValue, budget_ms: JsValue, now: JsValue) -> JsResult<f64> {
         let due = match due.as_f64() {
-            Some(x) if x > 0.0 => x.min(u64::MAX as f64).ceil() as u64,
-            Some(_) => 0,
-            None => return Err(err(format!("due: expected a number of updates, got {}", describe(&due)))),
+            Some(x) if x == f64::INFINITY => u64::MAX,
+            // `as` saturates: a count past u64's range is as good as no limit.
+            Some(x) if x.fract() == 0.0 && x >= 0.0 => x as u64,
+            _ => return Err(err(format!("due: expected a whole number of updates, at least 0, or Infinity (no limit), got {}", describe(&due)))),
         };
-        let budget = ms_of(&budget_ms, "budget_ms")?;
+        let budget = budget_of(&budget_ms)?;
         let steps = self.session.advance(due, budget, &mut clock_of(&now)?).map_err(js_error)?;
         Ok(steps as f64)
     }
@@ -546,18 +550,21 @@ impl Session {
         self.session.step().map_err(js_error)
     }
 
-    /// Steps per second are measured afresh from `now_ms`: paused time does not count.
+    /// Steps per second are measured afresh from `now_ms`, a reading of the
+    /// clock `advance` is given: paused time does not count.
     #[wasm_bindgen(js_name = restartSpeed)]
     pub fn restart_speed(&mut self, now_ms: JsValue) -> JsResult<()> {
-        self.session.restart_speed(ms_of(&now_ms, "now_ms")?);
+        let t = now_ms.as_f64().filter(|t| t.is_finite());
+        let t = t.ok_or_else(|| err(format!("now_ms: expected the time in ms as `now` gives it, a finite number, got {}", describe(&now_ms))))?;
+        self.session.restart_speed(t);
         Ok(())
     }
 
-    /// Env-0 rows of `frameLayout().trace` from the policy run on its own, for the next frame.
+    /// Env-0 rows from the policy run on its own, for the next frame: whole
+    /// rows of `frameLayout().trace`, or an Error and none added.
     #[wasm_bindgen(js_name = addTrace)]
     pub fn add_trace(&mut self, rows: JsValue) -> JsResult<()> {
-        self.session.add_trace(&f32s(&rows, "rows")?);
-        Ok(())
+        self.session.add_trace(&f32s(&rows, "rows")?).map_err(js_error)
     }
 
     /// Everything new since the last frame, or null when there is nothing:
@@ -602,9 +609,9 @@ impl Session {
     pub fn train(&mut self, env_steps: JsValue, budget_ms: JsValue, now: JsValue) -> JsResult<JsValue> {
         let target = match env_steps.as_f64() {
             Some(x) if x.fract() == 0.0 && (1.0..=MAX_SAFE_INTEGER as f64).contains(&x) => x as u64,
-            _ => return Err(err(format!("train: expected a whole number of env steps, at least 1, got {}", describe(&env_steps)))),
+            _ => return Err(err(format!("env_steps: expected a whole number of env steps from 1 to 2^53 − 1, got {}", describe(&env_steps)))),
         };
-        let budget = ms_of(&budget_ms, "budget_ms")?;
+        let budget = budget_of(&budget_ms)?;
         let trained = self.session.train(target, budget, &mut clock_of(&now)?).map_err(js_error)?;
         let obj = Object::new();
         for (key, xs) in [("latest", &trained.latest), ("steps", &trained.steps), ("rewards", &trained.rewards)] {
@@ -638,11 +645,11 @@ fn checkpoint_of(json: &JsValue) -> JsResult<RustTrainer> {
     RustTrainer::from_checkpoint_json(&text).map_err(js_error)
 }
 
-/// A time or a span of it in ms: a number ≥ 0 (Infinity allowed).
-fn ms_of(v: &JsValue, name: &str) -> JsResult<f64> {
+/// A span of time in ms: a number ≥ 0 (Infinity: no limit).
+fn budget_of(v: &JsValue) -> JsResult<f64> {
     match v.as_f64() {
         Some(x) if x >= 0.0 => Ok(x),
-        _ => Err(err(format!("{name}: expected a number of ms, at least 0, got {}", describe(v)))),
+        _ => Err(err(format!("budget_ms: expected a number of ms, at least 0, got {}", describe(v)))),
     }
 }
 

@@ -2,24 +2,39 @@
 //! trained beside it for comparison, and the [`Frame`] of what is new since
 //! the page last drew. Time comes in from outside (a clock the caller
 //! passes), so a session given the same clock readings does the same thing.
-use super::config::Config;
+use super::config::{Config, MAX_A3C_WORKERS};
 use super::feed::PAGE_TRACE_WIDTH;
 use super::frame::{Bounds, Frame, Frames, CHART_COLUMNS, PAGE_BOUNDS, SPS};
 use super::metrics::Metrics;
 use super::run::Run;
 use super::trainer::Trainer;
-use crate::error::Result;
+use crate::error::{Error, Result};
 
 /// Window over which [`SPS`] is measured, in ms.
 pub const SPS_WINDOW_MS: f64 = 250.0;
 
+/// What a companion's number of A3C workers must be, as errors say it.
+pub fn companion_workers() -> String {
+    format!("a whole number of A3C workers from 1 to {MAX_A3C_WORKERS}")
+}
+
 /// The companion of a run compared with A3C: the same settings as A3C with
-/// `workers` workers, or as plain A2C when the run is itself A3C.
+/// `workers` workers, or as plain A2C when the run is itself A3C. Errors
+/// name `compare`, since the settings the companion cannot run with may
+/// come from a preset rather than from the caller.
 pub fn companion_config(config: &Config, workers: usize) -> Result<Config> {
+    // Checked beside an A3C run too, where it goes unused, so that a wrong number is never ignored.
+    if !(1..=MAX_A3C_WORKERS).contains(&workers) {
+        return Err(Error::new(format!("compare: expected {}, got {workers}", companion_workers())));
+    }
+    let a3c = config.a3c_workers > 0;
     let mut json = config.to_json_value();
-    json["a3c_workers"] = (if config.a3c_workers > 0 { 0 } else { workers }).into();
+    json["a3c_workers"] = (if a3c { 0 } else { workers }).into();
     // Validated again: some settings (several critic steps per update) have no A3C form.
-    Config::from_json_value(&json)
+    Config::from_json_value(&json).map_err(|e| {
+        let companion = if a3c { "plain A2C".to_string() } else { format!("A3C with {workers} workers") };
+        Error::new(format!("compare: the companion ({companion}) cannot run with these settings: {}", e.0))
+    })
 }
 
 /// The episodes and metrics of [`Session::train`].
@@ -123,9 +138,17 @@ impl Session {
         self.speed = Speed { t: now_ms, steps: self.global_step(), value: f64::NAN };
     }
 
-    /// Env-0 rows not from training (the policy run on its own), for the next frame.
-    pub fn add_trace(&mut self, rows: &[f32]) {
+    /// Env-0 rows not from training (the policy run on its own), for the
+    /// next frame: whole rows of [`PAGE_TRACE_WIDTH`], or an error and none added.
+    pub fn add_trace(&mut self, rows: &[f32]) -> Result<()> {
+        if rows.len() % PAGE_TRACE_WIDTH != 0 {
+            return Err(Error::new(format!(
+                "rows: expected whole rows of {PAGE_TRACE_WIDTH} numbers (the trace's columns), got {} numbers",
+                rows.len()
+            )));
+        }
         self.frames.add_trace(rows);
+        Ok(())
     }
 
     /// Everything new since the last frame; `None` when there is nothing.

@@ -407,7 +407,33 @@ fn a_session_hands_over_one_frame_of_typed_arrays() {
     assert_js_error(s.advance(JsValue::from(3), JsValue::from(10), JsValue::from(5)), "now");
     let broken = js_sys::Function::new_no_args("return 'soon'");
     assert_js_error(s.advance(JsValue::from(3), JsValue::from(10), broken.into()), "now");
-    assert_js_error(s.train(JsValue::from(0.5), JsValue::from(10), clock.into()), "train: expected a whole number of env steps, at least 1");
+    assert_js_error(s.train(JsValue::from(0.5), JsValue::from(10), clock.into()), "env_steps: expected a whole number of env steps from 1");
     assert_js_error(s.restart_speed(JsValue::from_str("now")), "now_ms");
     assert_js_error(s.add_trace(JsValue::from(1)), "rows");
+}
+
+#[test]
+fn a_sessions_bad_arguments_are_named_and_change_nothing() {
+    let cfg = || obj(r#"{"preset": "fast", "seed": 4}"#);
+    // A number of workers out of a3c_workers' range was refused as a3c_workers (a key not given), or ignored beside an A3C run.
+    for (config, compare) in [(cfg(), 0.0), (cfg(), 65.0), (obj(r#"{"preset": "fast", "a3c_workers": 2}"#), 1000.0)] {
+        assert_js_error(Session::new(config, JsValue::from(compare)), &format!("compare: expected null or a whole number of A3C workers from 1 to 64, got {compare}"));
+    }
+    // A preset's critic_updates, which A3C cannot take, is the companion's problem.
+    assert_js_error(Session::new(obj(r#"{"preset": "reinforce-baseline"}"#), JsValue::from(2)), "compare: the companion (A3C with 2 workers) cannot run with these settings: critic_updates must be 1");
+    let mut s = Session::new(cfg(), JsValue::from(2)).unwrap();
+    let clock = js_sys::Function::new_no_args("return performance.now()");
+    // NaN, negative and fractional updates due were run as 0, 0 and 2.
+    for due in [f64::NAN, -1.0, 1.5, f64::NEG_INFINITY] {
+        assert_js_error(s.advance(JsValue::from(due), JsValue::from(1e9), clock.clone().into()), "due: expected a whole number of updates, at least 0, or Infinity");
+    }
+    // Rows cut short were added, their last row dropped.
+    assert_js_error(s.add_trace(Float32Array::from(&[0.5f32; 7][..]).into()), "rows: expected whole rows of 10 numbers (the trace's columns), got 7 numbers");
+    assert!(s.frame().is_null(), "nothing was added");
+    assert_js_error(s.restart_speed(JsValue::from(f64::INFINITY)), "now_ms: expected the time in ms as `now` gives it, a finite number, got Infinity");
+    // What a clock threw was described as JSON: {}.
+    let gone = js_sys::Function::new_no_args("throw new Error('the clock is gone')");
+    assert_js_error(s.advance(JsValue::from(1), JsValue::from(1e9), gone.into()), "now: threw Error: the clock is gone");
+    assert_eq!(s.advance(JsValue::from(f64::INFINITY), JsValue::from(0), clock.into()).unwrap(), 0.0, "no time, no update");
+    assert_eq!(get(&s.described(), "metrics").dyn_into::<Float64Array>().unwrap().get_index(0), 0.0, "no env step taken");
 }

@@ -4,7 +4,7 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use a2c_playground::a2c::config::Config;
+use a2c_playground::a2c::config::{Config, MAX_A3C_WORKERS};
 use a2c_playground::a2c::feed::PAGE_TRACE_WIDTH;
 use a2c_playground::a2c::downsample::MinMaxSeries;
 use a2c_playground::a2c::frame::{CHART_COLUMNS, PAGE_BOUNDS, SPS};
@@ -80,10 +80,26 @@ fn the_companion_is_a3c_beside_a2c_and_a2c_beside_a3c() {
     let mut same = companion_config(&a2c, 3).unwrap();
     same.a3c_workers = 0;
     assert_eq!(same, a2c, "nothing else changes");
-    // Settings with no A3C form are refused as the validator words it.
+    // Settings with no A3C form are refused as the validator words it, under compare.
     let critic = config(json!({"preset": "fast", "critic_updates": 2}));
-    assert!(companion_config(&critic, 2).unwrap_err().0.contains("critic_updates must be 1 when a3c_workers > 0"));
+    let refused = companion_config(&critic, 2).unwrap_err().0;
+    assert!(refused.starts_with("compare: the companion (A3C with 2 workers) cannot run with these settings: critic_updates must be 1 when a3c_workers > 0"), "{refused}");
     assert!(Session::new(critic, Some(2)).is_err());
+}
+
+#[test]
+fn a_companions_workers_are_checked_whichever_run_is_a3c() {
+    // 65 was refused as a3c_workers, a key the caller never gave; 0 made a
+    // second plain A2C run; beside an A3C run any number was ignored.
+    let a2c = config(json!({"preset": "fast"}));
+    let a3c = config(json!({"preset": "fast", "a3c_workers": 2}));
+    for workers in [0, MAX_A3C_WORKERS + 1, usize::MAX] {
+        for cfg in [&a2c, &a3c] {
+            let refused = companion_config(cfg, workers).unwrap_err().0;
+            assert_eq!(refused, format!("compare: expected a whole number of A3C workers from 1 to {MAX_A3C_WORKERS}, got {workers}"));
+        }
+    }
+    assert_eq!(companion_config(&a2c, MAX_A3C_WORKERS).unwrap().a3c_workers, MAX_A3C_WORKERS);
 }
 
 #[test]
@@ -194,7 +210,16 @@ fn the_policys_own_trace_rows_make_a_frame() {
     let mut s = session(json!({"preset": "fast"}), None);
     assert_eq!(s.frame(), None);
     let row = [0.5f32; PAGE_TRACE_WIDTH];
-    s.add_trace(&row);
+    s.add_trace(&row).unwrap();
     let frame = s.frame().unwrap();
     assert_eq!((frame.trace, frame.latest, frame.metrics), (row.to_vec(), None, None));
+}
+
+#[test]
+fn trace_rows_cut_short_are_refused_and_none_added() {
+    // The whole rows were added and the rest dropped, unsaid.
+    let mut s = session(json!({"preset": "fast"}), None);
+    let refused = s.add_trace(&[0.5; 2 * PAGE_TRACE_WIDTH + 3]).unwrap_err().0;
+    assert_eq!(refused, format!("rows: expected whole rows of {PAGE_TRACE_WIDTH} numbers (the trace's columns), got {} numbers", 2 * PAGE_TRACE_WIDTH + 3));
+    assert_eq!(s.frame(), None);
 }

@@ -120,6 +120,10 @@ macro_rules! settings {
 /// so a seed or a step count survives the page.
 pub const MAX_SAFE_INTEGER: u64 = (1 << 53) - 1;
 
+/// The most A3C workers a run simulates (`a3c_workers`), and so the most a
+/// session's A3C companion has.
+pub const MAX_A3C_WORKERS: usize = 64;
+
 const fn unit(min_exclusive: bool) -> Kind {
     Kind::Float {
         min: 0.0,
@@ -189,7 +193,7 @@ settings! {
             "Env steps over which the entropy coefficient decays to entropy_coef_final.";
         diagnostics_every: u64 = 10, Kind::Int { min: 1, max: 1_000_000 },
             "Updates between measurements of grad_cosine, which costs two extra backward passes.";
-        a3c_workers: usize = 0, Kind::Int { min: 0, max: 64 },
+        a3c_workers: usize = 0, Kind::Int { min: 0, max: MAX_A3C_WORKERS as u64 },
             "0 is A2C; w > 0 simulates A3C: w workers, each with its own n_envs envs, whose gradients arrive up to w − 1 updates stale.";
     }
 

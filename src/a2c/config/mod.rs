@@ -17,7 +17,7 @@ mod parse;
 mod presets;
 mod suggest;
 
-pub use fields::{fields, fields_json, Config, Field, NetworkConfig, MAX_SAFE_INTEGER};
+pub use fields::{fields, fields_json, Config, Field, NetworkConfig, MAX_A3C_WORKERS, MAX_SAFE_INTEGER};
 pub use flags::flag_value;
 pub use kind::Kind;
 pub use names::{AdvantageKind, Named, OptimizerKind};
