@@ -177,16 +177,20 @@ impl Session {
 
     /// One drawn update of the main run, then the companion's until it
     /// stands at as many env steps, so both curves stand at equal env steps.
+    /// A clock that fails once the main run has updated is reported after the
+    /// update is whole (drawn, the companion caught up), so a failed slice
+    /// leaves no update half drawn.
     fn update(&mut self, clock: Option<&mut dyn FnMut() -> Result<f64>>) -> Result<()> {
         self.main.update()?;
+        let now = clock.map(|clock| clock()).transpose();
         let trace = self.main.page_trace();
         self.env0_steps = Some((trace.len() / PAGE_TRACE_WIDTH) as u64);
         self.frames.add_trace(trace);
         self.frames.add_episodes(&self.main.take_finished());
         let global_step = self.global_step();
-        let sps = match clock {
-            Some(clock) => self.speed.measure(clock()?, global_step),
-            None => f64::NAN,
+        let sps = match now {
+            Ok(Some(t)) => self.speed.measure(t, global_step),
+            _ => f64::NAN,
         };
         let latest = self.main.metrics_row();
         let row = self.chart_sources.map(|source| source.map_or(sps, |i| latest[i]));
@@ -197,7 +201,7 @@ impl Session {
                 self.frames.add_compare(&companion.take_finished(), companion.metrics_row());
             }
         }
-        Ok(())
+        now.map(drop)
     }
 }
 

@@ -12,7 +12,7 @@ use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::run::Run;
 use a2c_playground::a2c::session::{companion_config, Session, SPS_WINDOW_MS};
 use a2c_playground::a2c::trainer::Trainer;
-use a2c_playground::error::Result;
+use a2c_playground::error::{Error, Result};
 use serde_json::{json, Value};
 
 fn config(v: Value) -> Config {
@@ -143,8 +143,27 @@ fn advance_runs_what_is_due_within_the_budget() {
     assert_eq!(s.main().trainer().metrics().updates, 6);
     assert_eq!(s.advance(0, 1e9, &mut ticking(1.0)).unwrap(), 0);
     // A clock that fails stops the slice with its error.
-    let mut broken = || Err(a2c_playground::error::Error::new("no clock"));
+    let mut broken = || Err(Error::new("no clock"));
     assert_eq!(s.advance(1, 1e9, &mut broken).unwrap_err().0, "no clock");
+}
+
+#[test]
+fn a_clock_that_fails_after_the_run_updated_leaves_the_update_whole() {
+    // Readings: the start, the budget check, then the update's own for its
+    // speed, which fails. The update was left undrawn, the companion behind.
+    let mut s = session(json!({"preset": "fast", "seed": 3}), Some(2));
+    let mut readings = 0;
+    let mut clock = || {
+        readings += 1;
+        if readings < 3 { Ok(readings as f64) } else { Err(Error::new("no clock")) }
+    };
+    assert_eq!(s.advance(5, 1e9, &mut clock).unwrap_err().0, "no clock");
+    assert_eq!(s.main().trainer().metrics().updates, 1, "the slice stopped at the failure");
+    assert_eq!(global_step(s.companion().unwrap()), global_step(s.main()), "the companion caught up");
+    let frame = s.frame().unwrap();
+    assert_eq!(bits(&frame.latest.unwrap()), bits(&s.main().metrics_row()), "the update is drawn");
+    assert_eq!(frame.metrics.unwrap()[0], [global_step(s.main()) as f64]);
+    assert!(frame.compare_latest.is_some() && frame.sps.is_nan(), "drawn, with no speed measured");
 }
 
 #[test]
