@@ -48,7 +48,7 @@ fn settings_json(v: &JsValue, what: &str) -> Result<Value, (String, Error)> {
         return Err((String::new(), e));
     }
     let mut map = serde_json::Map::new();
-    for (key, value) in entries(v).map_err(|e| (String::new(), e))? {
+    for (key, value) in entries(v, None).map_err(|e| (String::new(), e))? {
         if !value.is_undefined() {
             let value = json_of(&value, &key, 1).map_err(|e| (key.clone(), e))?;
             map.insert(key, value);
@@ -57,14 +57,23 @@ fn settings_json(v: &JsValue, what: &str) -> Result<Value, (String, Error)> {
     Ok(Value::Object(map))
 }
 
-/// An object's own enumerable keys with their values.
-fn entries(v: &JsValue) -> Result<Vec<(String, JsValue)>, Error> {
+/// An object's own enumerable keys with their values; errors name a key
+/// after `path`, the object's own name (none for the settings themselves).
+fn entries(v: &JsValue, path: Option<&str>) -> Result<Vec<(String, JsValue)>, Error> {
+    let named = |name: &str| path.map_or_else(|| name.to_string(), |p| format!("{p}.{name}"));
     let obj: &Object = v.unchecked_ref();
     let keys = Object::keys(obj);
     keys.iter()
         .map(|key| {
-            let name = key.as_string().unwrap_or_default();
-            let value = Reflect::get(v, &key).map_err(|_| Error::new(format!("{name}: could not be read")))?;
+            let text: &js_sys::JsString = key.unchecked_ref();
+            // A key with a lone surrogate has no Rust text: it would read as
+            // another key, U+FFFD in its place. It is named as JSON escapes it.
+            if !text.is_valid_utf16() {
+                let json = js_sys::JSON::stringify(&key).ok().and_then(|s| s.as_string()).unwrap_or_default();
+                return Err(Error::new(format!("{}: a key must be Unicode text, and this one holds a lone surrogate", named(&json))));
+            }
+            let name = String::from(text);
+            let value = Reflect::get(v, &key).map_err(|_| Error::new(format!("{}: could not be read", named(&name))))?;
             Ok((name, value))
         })
         .collect()
@@ -99,7 +108,7 @@ fn json_of(v: &JsValue, path: &str, depth: usize) -> Result<Value, Error> {
             return items.iter().enumerate().map(|(i, x)| json_of(&x, &format!("{path}[{i}]"), depth + 1)).collect::<Result<_, _>>().map(Value::Array);
         }
         let mut map = serde_json::Map::new();
-        for (key, value) in entries(v)? {
+        for (key, value) in entries(v, Some(path))? {
             if !value.is_undefined() {
                 let child = json_of(&value, &format!("{path}.{key}"), depth + 1)?;
                 map.insert(key, child);

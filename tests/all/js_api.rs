@@ -173,6 +173,10 @@ fn config_values_json_cannot_hold_are_refused_under_their_key() {
     let cyclic = Object::new();
     Reflect::set(&cyclic, &"lr".into(), &cyclic).unwrap();
     assert_js_error(validate_config(cyclic.into()), "nested more than 32 deep");
+    // A key with a lone surrogate read as another key, U+FFFD in its place, and the error named that one.
+    let lone = js_sys::Function::new_no_args("return {'\\ud83dx': 1}").call0(&JsValue::UNDEFINED).unwrap();
+    assert_js_error(validate_config(lone.clone()), r#""\ud83dx": a key must be Unicode text, and this one holds a lone surrogate"#);
+    assert_js_error(validate_config(with("lr", &lone)), r#"lr."\ud83dx": a key must be Unicode text"#);
 }
 
 #[test]
