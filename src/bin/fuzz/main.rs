@@ -33,6 +33,9 @@ const TARGETS: &[(&str, u64, Target)] = &[
     ("Run::update_from_batch", 8, targets::update_from_batch),
     ("ActorCritic::forward", 4, targets::forward),
     ("CartPole::set_state / step", 12, targets::cartpole),
+    ("Session::new (compare)", 4, targets::session_new),
+    ("Session::add_trace", 4, targets::session_trace),
+    ("Session::advance (clock)", 5, targets::session_advance),
 ];
 
 /// Failures printed per entry point; the rest are only counted.

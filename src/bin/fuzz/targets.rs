@@ -5,8 +5,11 @@
 //! object exactly as it was.
 use crate::gen::Gen;
 use a2c_playground::a2c::check::check_config;
-use a2c_playground::a2c::config::{fields, Config, NetworkConfig, PRESET_KEY};
+use a2c_playground::a2c::config::{fields, Config, NetworkConfig, MAX_A3C_WORKERS, PRESET_KEY};
+use a2c_playground::a2c::feed::PAGE_TRACE_WIDTH;
+use a2c_playground::a2c::frame::PAGE_BOUNDS;
 use a2c_playground::a2c::run::Run;
+use a2c_playground::a2c::session::Session;
 use a2c_playground::a2c::trainer::{Batch, Trainer};
 use a2c_playground::autodiff::Tape;
 use a2c_playground::env::{CartPole, OBS_DIM};
@@ -23,12 +26,13 @@ pub type Case = Result<Outcome, String>;
 
 /// The valid inputs the cases start from: small runs of each architecture
 /// and option (so a case costs microseconds), trained a few updates, with
-/// their weights and checkpoints.
+/// their weights and checkpoints, and sessions of some, with a companion or none.
 pub struct Fixtures {
     configs: Vec<Value>,
     runs: Vec<Run>,
     weights: Vec<Value>,
     checkpoints: Vec<String>,
+    sessions: Vec<Session>,
 }
 
 impl Fixtures {
@@ -52,6 +56,17 @@ impl Fixtures {
                 run
             })
             .collect();
+        let sessions = [(0, Some(2)), (1, None), (2, Some(3)), (4, None)]
+            .into_iter()
+            .map(|(k, compare)| {
+                let config = Config::from_json_value(&small[k]).expect("a valid config");
+                let mut session = Session::new(config, compare).expect("a session of a small run");
+                for _ in 0..2 {
+                    session.step().expect("a small run updates");
+                }
+                session
+            })
+            .collect();
         let mut configs: Vec<Value> = a2c_playground::a2c::config::preset_names()
             .iter()
             .map(|&name| Config::preset(name).expect("a preset").to_json_value())
@@ -62,6 +77,7 @@ impl Fixtures {
             weights: runs.iter().map(|r| parse(&r.trainer().network().weights_json())).collect(),
             checkpoints: runs.iter().map(|r| r.trainer().checkpoint_json()).collect(),
             runs,
+            sessions,
         }
     }
 }
@@ -482,5 +498,119 @@ pub fn cartpole(g: &mut Gen, _: &Fixtures) -> Case {
             Err(format!("a rejected call changed the env: {}", clip(&e.0)))
         }
         Err(e) => names_one_of(&e.0, &["state", "action", "step"]),
+    }
+}
+
+/// A small run's config (now and then made A3C, or given several critic
+/// steps, which A3C cannot take) with a companion of any number of A3C workers.
+/// Accepted: the number is in range and the companion has it (none beside
+/// an A3C run), and all else is the run's. Refused: exactly when the number
+/// is out of range or the companion's settings are invalid, naming compare.
+pub fn session_new(g: &mut Gen, f: &Fixtures) -> Case {
+    let base = g.pick(&f.runs).trainer().config();
+    let mut json = base.to_json_value();
+    if g.chance(0.3) {
+        json["a3c_workers"] = g.below(4).into();
+    }
+    if g.chance(0.3) {
+        json["critic_updates"] = (1 + g.below(3)).into();
+    }
+    let config = Config::from_json_value(&json).unwrap_or_else(|_| base.clone());
+    let compare = match g.below(6) {
+        0 => None,
+        1 => Some(*g.pick(&[0, 1, MAX_A3C_WORKERS, MAX_A3C_WORKERS + 1, usize::MAX])),
+        _ => Some(g.below(MAX_A3C_WORKERS + 8)),
+    };
+    let companion = compare.map(|workers| {
+        let mut json = config.to_json_value();
+        json["a3c_workers"] = (if config.a3c_workers > 0 { 0 } else { workers }).into();
+        (workers, Config::from_json_value(&json))
+    });
+    let refusable = matches!(companion, Some((w, ref c)) if !(1..=MAX_A3C_WORKERS).contains(&w) || c.is_err());
+    match Session::new(config.clone(), compare) {
+        Err(e) if refusable => names_one_of(&e.0, &["compare"]),
+        Err(e) => Err(format!("refused a companion that could run: {}", clip(&e.0))),
+        Ok(_) if refusable => Err(format!("accepted a companion of {compare:?} workers, which cannot run")),
+        Ok(s) => {
+            let main = s.main().trainer().config();
+            let made = s.companion().map(|c| c.trainer().config().clone());
+            if main != &config || made != companion.and_then(|(_, c)| c.ok()) {
+                return Err("the session's runs are not the configs asked for".into());
+            }
+            Ok(Outcome::Accepted)
+        }
+    }
+}
+
+/// What a session will draw and what its runs are: its next frame (Debug,
+/// so NaN matches NaN) and both runs' checkpoints.
+fn session_state(s: &Session) -> (String, String, Option<String>) {
+    let frame = format!("{:?}", s.clone().frame());
+    (frame, s.main().trainer().checkpoint_json(), s.companion().map(|c| c.trainer().checkpoint_json()))
+}
+
+/// Trace rows, whole or cut short, from none to past the frame's bound:
+/// accepted, the next frame ends with them; refused, naming rows, nothing added.
+pub fn session_trace(g: &mut Gen, f: &Fixtures) -> Case {
+    let mut s = g.pick(&f.sessions).clone();
+    let mut n = *g.pick(&[0, 1, 2, 5, PAGE_BOUNDS.trace + 3]) * PAGE_TRACE_WIDTH;
+    if g.chance(0.3) {
+        n = (n + g.below(PAGE_TRACE_WIDTH)).saturating_sub(PAGE_TRACE_WIDTH / 2);
+    }
+    let rows: Vec<f32> = (0..n).map(|_| entry(g, 0.02, 3.0) as f32).collect();
+    let before = session_state(&s);
+    match s.add_trace(&rows) {
+        Err(e) if session_state(&s) != before => Err(format!("a refused add_trace changed the session: {}", clip(&e.0))),
+        Err(e) => names_one_of(&e.0, &["rows"]),
+        Ok(()) if rows.len() % PAGE_TRACE_WIDTH != 0 => Err(format!("accepted {} numbers, no whole rows", rows.len())),
+        Ok(()) => {
+            let trace = s.frame().map(|frame| frame.trace).unwrap_or_default();
+            let kept = rows.len().min(PAGE_BOUNDS.trace * PAGE_TRACE_WIDTH);
+            let bits = |xs: &[f32]| xs.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            if bits(&trace[trace.len() - kept..]) != bits(&rows[rows.len() - kept..]) {
+                return Err("the next frame does not end with the rows added".into());
+            }
+            Ok(Outcome::Accepted)
+        }
+    }
+}
+
+/// advance with a clock that ticks, and now and then fails from one of its
+/// readings on. Accepted: no more updates than due, each drawn. A failure
+/// is the clock's error; before the first update (the start and the first
+/// budget check) it changed nothing, and after one it stopped at a whole update:
+/// drawn, the companion caught up.
+pub fn session_advance(g: &mut Gen, f: &Fixtures) -> Case {
+    let mut s = g.pick(&f.sessions).clone();
+    let due = *g.pick(&[0, 1, 2, 3, u64::MAX]);
+    let mut budget = *g.pick(&[0.0, 1.0, 5.0, 30.0, f64::INFINITY]);
+    if due == u64::MAX {
+        budget = budget.min(30.0);
+    }
+    let step = *g.pick(&[0.5, 1.0, 4.0, 100.0, 300.0]);
+    let fails_at = if g.chance(0.3) { 1 + g.below(6) } else { usize::MAX };
+    let (mut t, mut readings) = (g.below(1000) as f64, 0);
+    let mut clock = || {
+        readings += 1;
+        t += step;
+        if readings < fails_at { Ok(t) } else { Err(a2c_playground::error::Error::new("the clock is gone")) }
+    };
+    let updates = |s: &Session| s.main().trainer().metrics().updates;
+    let (before, updates_before) = (session_state(&s), updates(&s));
+    let result = s.advance(due, budget, &mut clock);
+    let done = updates(&s) - updates_before;
+    match result {
+        Err(e) if e.0 != "the clock is gone" => Err(format!("advance failed otherwise than its clock: {}", clip(&e.0))),
+        Err(e) if fails_at <= 2 && session_state(&s) != before => Err(format!("a failed advance changed the session: {}", clip(&e.0))),
+        Ok(_) if done > due => Err(format!("{done} updates, when {due} were due")),
+        Err(_) if fails_at <= 2 => Ok(Outcome::Rejected),
+        result => {
+            let caught_up = s.companion().is_none_or(|c| c.trainer().metrics().global_step >= s.main().trainer().metrics().global_step);
+            let latest = s.frame().and_then(|frame| frame.latest);
+            if !caught_up || (done > 0 && latest.map(|row| format!("{row:?}")) != Some(format!("{:?}", s.main().metrics_row()))) {
+                return Err(format!("after {done} updates the session is not whole: the companion behind or the last update undrawn"));
+            }
+            Ok(if result.is_ok() { Outcome::Accepted } else { Outcome::Rejected })
+        }
     }
 }
