@@ -3,7 +3,7 @@
 
 import 'a2c-playground';
 import type { A2cPlaygroundAttributes, Metrics } from 'a2c-playground';
-import init, { Trainer, CartPole, configFields, type Config, type LastUpdate } from 'a2c-playground/core';
+import init, { Trainer, CartPole, Session, configFields, frameLayout, type Config, type Frame, type FrameLayout, type LastUpdate } from 'a2c-playground/core';
 
 // The element: found by its tag, with its metrics, methods and events.
 const fig = document.querySelector('a2c-playground');
@@ -44,8 +44,28 @@ console.log(configFields().map((f) => `${f.name}: ${f.doc}`));
 const step = new CartPole(0).step(1);
 console.log(step.reward, step.terminated);
 
+// A run and its A3C companion as the page's worker drives them: a slice of
+// updates on a clock, then one frame of what to draw.
+const layout: FrameLayout = frameLayout();
+const session = new Session({ preset: 'fast', seed: 3 }, 2);
+const clock = () => performance.now();
+session.restartSpeed(clock());
+const env0Steps: number = session.advance(Infinity, 8, clock);
+session.addTrace(new Float32Array(layout.trace.length));
+const frame: Frame | null = session.frame();
+if (frame?.metrics) {
+  const sps = frame.metrics[1 + layout.metrics.indexOf('sps')];
+  console.log(env0Steps, sps.at(-1), frame.trace.length / layout.trace.length, frame.compareLatest?.[0], frame.scatterEv ?? 'no scatter');
+}
+const { names, metrics: row, compare } = session.described();
+console.log(row[names.indexOf('global_step')], compare?.config.a3c_workers, session.lastUpdate()?.losses.grad_norm);
+const trained = session.train(5_000, 50, clock);
+console.log(trained.rewards.length === trained.steps.length, Session.fromCheckpoint(session.checkpoint()).env0StepsPerUpdate());
+
 // @ts-expect-error: a misspelt field is refused.
 new Trainer({ gae_lamda: 0.9 });
+// @ts-expect-error: a companion is a number of A3C workers, not settings.
+new Session({ preset: 'fast' }, { a3c_workers: 2 });
 // @ts-expect-error: attribute values are checked where the element has a fixed list.
 const wrong: A2cPlaygroundAttributes = { controls: 'some' };
 console.log(wrong);

@@ -1,6 +1,7 @@
 // What the core API's declarations say beyond wasm-bindgen's: the shapes of
 // the objects it returns that no table describes, each key documented once
-// here and checked by types.mjs against a live sample, and the parameter and
+// here and checked by types.mjs against a live sample (taken from a trainer,
+// a session with a companion, and frameLayout()), and the parameter and
 // return types that replace wasm-bindgen's `any`.
 
 const PER_SAMPLE = 'per sample, step-major (index t*n_envs + e), or episode after episode when episode_lengths is set';
@@ -9,7 +10,7 @@ export const SHAPES = [
   {
     name: 'UpdateLosses',
     doc: 'The loss terms of an update (LastUpdate.losses).',
-    sample: (trainer) => trainer.lastUpdate?.()?.losses,
+    sample: ({ trainer }) => trainer.lastUpdate?.()?.losses,
     fields: {
       policy_loss: ['number', 'The policy-gradient loss: −mean(Â_t · log π(a_t|s_t)).'],
       value_loss: ['number', 'The critic\'s loss: mean((R_t − V(s_t))²).'],
@@ -25,7 +26,7 @@ export const SHAPES = [
     name: 'LastUpdate',
     method: 'Trainer.lastUpdate',
     doc: 'What the last update computed, for teaching: the rollout, the advantages and the losses (trainer.lastUpdate()).',
-    sample: (trainer) => trainer.lastUpdate?.() ?? undefined,
+    sample: ({ trainer }) => trainer.lastUpdate?.() ?? undefined,
     fields: {
       n_envs: ['number', 'Envs in the rollout.'],
       n_steps: ['number | null', 'Steps in each env; null when the update learned from whole episodes (advantage "mc" or "mc_baseline").'],
@@ -64,7 +65,7 @@ export const SHAPES = [
     name: 'StateMap',
     method: 'Trainer.stateMap',
     doc: 'V(s) and π(right|s) of the current network over a grid of states (trainer.stateMap()); row-major, row 0 at the low end of y.',
-    sample: (trainer) => trainer.stateMap?.({ size: 2 }) ?? undefined,
+    sample: ({ trainer }) => trainer.stateMap?.({ size: 2 }) ?? undefined,
     fields: {
       plane: ['"theta" | "x"', 'The plane evaluated.'],
       size: ['number', 'Cells per side.'],
@@ -74,16 +75,99 @@ export const SHAPES = [
       p_right: ['Float32Array', 'π(right|s), size*size, index row*size + col.'],
     },
   },
+  {
+    name: 'FrameBounds',
+    doc: 'How much of each part a Session\'s frame holds (frameLayout().bounds).',
+    sample: ({ layout }) => layout.bounds,
+    fields: {
+      series: ['number', 'The most points a chart series holds over the whole run, besides its open bucket\'s two.'],
+      scatter: ['number', 'The most scatter rows: the newest.'],
+      trace: ['number', 'The most trace rows waiting for the next frame: the newest.'],
+    },
+  },
+  {
+    name: 'FrameLayout',
+    doc: 'The columns of a Session\'s frames, and how much they hold (frameLayout()).',
+    sample: ({ layout }) => layout,
+    fields: {
+      metrics: ['string[]', 'The names of Frame.metrics\'s columns after x = global_step: each charted metric, then "sps".'],
+      episodes: ['string[]', 'The names of Frame.episodes\'s and Frame.compare\'s columns after x: "reward", "mean100".'],
+      trace: ['string[]', 'The columns of a row of Frame.trace and of addTrace (traceColumns()).'],
+      bounds: ['FrameBounds', 'How much of each part a frame holds.'],
+    },
+  },
+  {
+    name: 'Frame',
+    doc: 'Everything new since the last frame (session.frame()). A part that has not changed is null, and the page keeps what it has; every array is fresh, so it can be transferred.',
+    sample: ({ frame }) => frame,
+    fields: {
+      metrics: ['Float64Array[] | null', 'The columns [x, ...frameLayout().metrics] over the whole run, min/max downsampled: x is global_step, sps env steps per second.'],
+      episodes: ['Float64Array[] | null', 'The columns [x, ...frameLayout().episodes] of the run\'s finished episodes, x the global step of the update each ended in.'],
+      compare: ['Float64Array[] | null', 'The same of the companion\'s episodes; null without a companion.'],
+      scatter: ['Float32Array | null', 'The newest value-vs-return rows [G_t, V(s_t), completed, episode], oldest first.'],
+      scatterEv: ['number | null', 'The explained variance of the scatter\'s V(s_t) for its G_t, NaN when the returns do not vary; null when scatter is.'],
+      trace: ['Float32Array', 'Env 0\'s rows of frameLayout().trace since the last frame, from training or addTrace (possibly none).'],
+      latest: ['Float64Array | null', 'The run\'s metricsArray() after its last update, in described().names order.'],
+      compareLatest: ['Float64Array | null', 'The companion\'s metricsArray() after its last update, in described().compare.names order.'],
+      sps: ['number', 'Env steps per second of wall-clock training at the last update; NaN before a whole window, or for step().'],
+    },
+  },
+  {
+    name: 'DescribedRun',
+    doc: 'One run of a Session, as described() tells it.',
+    sample: ({ described }) => described.compare,
+    fields: {
+      config: ['Config', 'Its full config.'],
+      names: ['string[]', 'Its metricNames(): the scalars of metricNames(), then each layer\'s gradient norms.'],
+      metrics: ['Float64Array', 'Its metricsArray(), in names\' order (a null metric is NaN).'],
+    },
+  },
+  {
+    name: 'Described',
+    extends: 'DescribedRun',
+    doc: 'A Session\'s run and its companion (session.described()).',
+    sample: ({ described }) => described,
+    fields: {
+      compare: ['DescribedRun | null', 'The companion trained beside it; null for none.'],
+    },
+  },
+  {
+    name: 'Trained',
+    doc: 'What session.train() trained, undrawn: the run\'s latest metrics and the episodes it finished on the way, in order.',
+    sample: ({ trained }) => trained,
+    fields: {
+      latest: ['Float64Array', 'The run\'s metricsArray() after its last update.'],
+      steps: ['Float64Array', 'For each finished episode, the global step of the update it ended in.'],
+      rewards: ['Float64Array', 'Each finished episode\'s return.'],
+    },
+  },
 ];
 
+// The documented keys of a shape, its base's too.
+export function shapeKeys(shape) {
+  const base = shape.extends ? shapeKeys(SHAPES.find((s) => s.name === shape.extends)) : [];
+  return [...base, ...Object.keys(shape.fields)];
+}
+
 export function shapeDocs(shape) {
-  let out = `/** ${shape.doc} */\nexport interface ${shape.name} {\n`;
+  let out = `/** ${shape.doc} */\nexport interface ${shape.name}${shape.extends ? ` extends ${shape.extends}` : ''} {\n`;
   for (const [key, [type, doc]] of Object.entries(shape.fields)) out += `  /** ${doc} */\n  ${key}${shape.optionalKeys ? '?' : ''}: ${type};\n`;
   return `${out}}\n\n`;
 }
 
 const OBS = 'obs: Float32Array | ArrayLike<number>';
 const FORWARD = '{ probs: Float32Array; values: Float32Array }';
+// The clock a Session reads: ms, as () => performance.now().
+const CLOCK = 'now: () => number';
+
+// What run_methods! in src/wasm.rs gives both Trainer and Session, refined alike.
+const RUN_METHODS = {
+  forward: { params: OBS, returns: FORWARD },
+  loadWeights: { params: 'json: string' },
+  lastUpdate: { returns: 'LastUpdate | null' },
+  stateMap: { params: 'spec: StateMapSpec', returns: 'StateMap' },
+};
+const runMethods = (cls) => Object.fromEntries(Object.entries(RUN_METHODS).map(([name, r]) => [`${cls}.${name}`, r]));
 
 // "Class.method" or a free function's name → {params?, returns?}.
 export const REFINE = {
@@ -94,6 +178,7 @@ export const REFINE = {
   validateConfig: { params: 'obj: ConfigInput', returns: 'Config' },
   checkConfig: { params: 'obj: ConfigInput', returns: '{ config: Config | null; errors: Record<string, string> }' },
   traceColumns: { returns: 'string[]' },
+  frameLayout: { returns: 'FrameLayout' },
   'CartPole.constructor': { params: 'seed: number' },
   'CartPole.step': { params: 'action: 0 | 1', returns: '{ obs: Float32Array; reward: number; terminated: boolean; truncated: boolean }' },
   'CartPole.setState': { params: 'state: ArrayLike<number>' },
@@ -106,10 +191,16 @@ export const REFINE = {
   'Trainer.metrics': { returns: 'Metrics' },
   'Trainer.metricNames': { returns: 'string[]' },
   'Trainer.config': { returns: 'Config' },
-  'Trainer.forward': { params: OBS, returns: FORWARD },
-  'Trainer.loadWeights': { params: 'json: string' },
   'Trainer.fromCheckpoint': { params: 'json: string' },
   'Trainer.envState': { params: 'i: number' },
-  'Trainer.lastUpdate': { returns: 'LastUpdate | null' },
-  'Trainer.stateMap': { params: 'spec: StateMapSpec', returns: 'StateMap' },
+  ...runMethods('Trainer'),
+  'Session.constructor': { params: 'config: ConfigInput, compare?: number | null' },
+  'Session.fromCheckpoint': { params: 'json: string' },
+  'Session.described': { returns: 'Described' },
+  'Session.advance': { params: `due: number, budget_ms: number, ${CLOCK}` },
+  'Session.restartSpeed': { params: 'now_ms: number' },
+  'Session.addTrace': { params: 'rows: Float32Array | ArrayLike<number>' },
+  'Session.frame': { returns: 'Frame | null' },
+  'Session.train': { params: `env_steps: number, budget_ms: number, ${CLOCK}`, returns: 'Trained' },
+  ...runMethods('Session'),
 };

@@ -13,7 +13,7 @@ import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
 import { pathToFileURL } from 'node:url';
 import { ELEMENT_ATTRIBUTES, RUN_ATTRIBUTES, FIGURE_ATTRIBUTES } from '../src/elements/element-attributes.js';
-import { REFINE, SHAPES, shapeDocs } from './shapes.mjs';
+import { REFINE, SHAPES, shapeDocs, shapeKeys } from './shapes.mjs';
 
 // The learner as loaded by writeTypes, which the writers below read.
 let core, pkgDir, fields, metricNames, presets;
@@ -99,12 +99,22 @@ function metricsTypes() {
 function shapeTypes() {
   const trainer = new core.Trainer({ preset: 'fast', seed: 0 });
   trainer.update();
+  // A session with a companion, so that described().compare is a run, and an update, so that it has a frame.
+  const session = new core.Session({ preset: 'fast', seed: 0 }, 2);
+  session.step();
+  const samples = {
+    trainer,
+    layout: core.frameLayout(),
+    frame: session.frame(),
+    described: session.described(),
+    trained: session.train(1, 0, () => 0),
+  };
   let out = '';
   for (const shape of SHAPES) {
-    const sample = shape.sample(trainer);
+    const sample = shape.sample(samples);
     if (sample !== undefined) {
       const keys = Object.keys(sample).sort();
-      const documented = Object.keys(shape.fields).sort();
+      const documented = shapeKeys(shape).sort();
       if (keys.join() !== documented.join()) {
         throw new Error(`${shape.name}: the learner returns keys ${keys.join(', ')}, but package/shapes.mjs documents ${documented.join(', ')}`);
       }
@@ -112,6 +122,7 @@ function shapeTypes() {
     out += shapeDocs(shape);
   }
   trainer.free();
+  session.free();
   return out;
 }
 
