@@ -173,6 +173,10 @@ fn config_values_json_cannot_hold_are_refused_under_their_key() {
     let cyclic = Object::new();
     Reflect::set(&cyclic, &"lr".into(), &cyclic).unwrap();
     assert_js_error(validate_config(cyclic.into()), "nested more than 32 deep");
+    // A key with a lone surrogate read as another key, U+FFFD in its place, and the error named that one.
+    let lone = js_sys::Function::new_no_args("return {'\\ud83dx': 1}").call0(&JsValue::UNDEFINED).unwrap();
+    assert_js_error(validate_config(lone.clone()), r#""\ud83dx": a key must be Unicode text, and this one holds a lone surrogate"#);
+    assert_js_error(validate_config(with("lr", &lone)), r#"lr."\ud83dx": a key must be Unicode text"#);
 }
 
 #[test]
@@ -407,7 +411,7 @@ fn a_session_hands_over_one_frame_of_typed_arrays() {
     assert_js_error(s.advance(JsValue::from(3), JsValue::from(10), JsValue::from(5)), "now");
     let broken = js_sys::Function::new_no_args("return 'soon'");
     assert_js_error(s.advance(JsValue::from(3), JsValue::from(10), broken.into()), "now");
-    assert_js_error(s.train(JsValue::from(0.5), JsValue::from(10), clock.into()), "train: expected a whole number of env steps, at least 1");
+    assert_js_error(s.train(JsValue::from(0.5), JsValue::from(10), clock.into()), "env_steps: expected a whole number of env steps from 1");
     assert_js_error(s.restart_speed(JsValue::from_str("now")), "now_ms");
     assert_js_error(s.add_trace(JsValue::from(1)), "rows");
 }
@@ -430,12 +434,39 @@ fn the_companion_config_is_the_one_a_session_trains() {
     assert_eq!(json_text(&back), json_text(&validate_config(obj(r#"{"preset": "fast", "seed": 3}"#)).unwrap()));
     // Bad input is named.
     for bad in [JsValue::from(0), JsValue::from(1.5), JsValue::from_str("4"), JsValue::NULL, JsValue::UNDEFINED] {
-        assert_js_error(companion_config(obj(r#"{"preset": "fast"}"#), bad), "workers: expected a whole number of A3C workers, at least 1");
+        assert_js_error(companion_config(obj(r#"{"preset": "fast"}"#), bad), "workers: expected a whole number of A3C workers from 1 to 64");
     }
     assert_js_error(companion_config(obj("[1]"), JsValue::from(2)), "config");
     assert_js_error(companion_config(obj(r#"{"lr": -1}"#), JsValue::from(2)), "lr");
     assert_js_error(companion_config(obj(r#"{"preset": "fast", "a3c_workers": 1000}"#), JsValue::from(2)), "a3c_workers");
-    assert_js_error(companion_config(obj(r#"{"preset": "fast"}"#), JsValue::from(1000)), "a3c_workers");
+    assert_js_error(companion_config(obj(r#"{"preset": "fast"}"#), JsValue::from(1000)), "workers: expected a whole number of A3C workers from 1 to 64, got 1000");
     // Settings with no A3C form: the validator's words for why.
     assert_js_error(companion_config(obj(r#"{"preset": "fast", "critic_updates": 2}"#), JsValue::from(2)), "critic_updates must be 1 when a3c_workers > 0");
+}
+
+
+#[test]
+fn a_sessions_bad_arguments_are_named_and_change_nothing() {
+    let cfg = || obj(r#"{"preset": "fast", "seed": 4}"#);
+    // A number of workers out of a3c_workers' range was refused as a3c_workers (a key not given), or ignored beside an A3C run.
+    for (config, compare) in [(cfg(), 0.0), (cfg(), 65.0), (obj(r#"{"preset": "fast", "a3c_workers": 2}"#), 1000.0)] {
+        assert_js_error(Session::new(config, JsValue::from(compare)), &format!("compare: expected null or a whole number of A3C workers from 1 to 64, got {compare}"));
+    }
+    // A preset's critic_updates, which A3C cannot take, is the companion's problem.
+    assert_js_error(Session::new(obj(r#"{"preset": "reinforce-baseline"}"#), JsValue::from(2)), "compare: the companion (A3C with 2 workers) cannot run with these settings: critic_updates must be 1");
+    let mut s = Session::new(cfg(), JsValue::from(2)).unwrap();
+    let clock = js_sys::Function::new_no_args("return performance.now()");
+    // NaN, negative and fractional updates due were run as 0, 0 and 2.
+    for due in [f64::NAN, -1.0, 1.5, f64::NEG_INFINITY] {
+        assert_js_error(s.advance(JsValue::from(due), JsValue::from(1e9), clock.clone().into()), "due: expected a whole number of updates, at least 0, or Infinity");
+    }
+    // Rows cut short were added, their last row dropped.
+    assert_js_error(s.add_trace(Float32Array::from(&[0.5f32; 7][..]).into()), "rows: expected whole rows of 10 numbers (the trace's columns), got 7 numbers");
+    assert!(s.frame().is_null(), "nothing was added");
+    assert_js_error(s.restart_speed(JsValue::from(f64::INFINITY)), "now_ms: expected the time in ms as `now` gives it, a finite number, got Infinity");
+    // What a clock threw was described as JSON: {}.
+    let gone = js_sys::Function::new_no_args("throw new Error('the clock is gone')");
+    assert_js_error(s.advance(JsValue::from(1), JsValue::from(1e9), gone.into()), "now: threw Error: the clock is gone");
+    assert_eq!(s.advance(JsValue::from(f64::INFINITY), JsValue::from(0), clock.into()).unwrap(), 0.0, "no time, no update");
+    assert_eq!(get(&s.described(), "metrics").dyn_into::<Float64Array>().unwrap().get_index(0), 0.0, "no env step taken");
 }
