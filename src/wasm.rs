@@ -910,7 +910,7 @@ pub fn companion_config(config: JsValue, workers: JsValue) -> JsResult<JsValue> 
     let cfg = Config::from_json_value(&to_json(&config, "config")?).map_err(js_error)?;
     let workers = workers_of(&workers)
         .ok_or_else(|| err(format!("workers: expected {}, got {}", companion_workers(), describe(&workers))))?;
-    Ok(from_json(&session::companion_config(&cfg, workers).map_err(js_error)?.to_json_value()))
+    Ok(from_json(&session::companion_settings(&cfg, workers).map_err(js_error)?.to_json_value()))
 }
 
 /// `{config, errors}` for a form: `config` is what validateConfig returns,

@@ -27,14 +27,20 @@ pub fn companion_config(config: &Config, workers: usize) -> Result<Config> {
     if !(1..=MAX_A3C_WORKERS).contains(&workers) {
         return Err(Error::new(format!("compare: expected {}, got {workers}", companion_workers())));
     }
-    let a3c = config.a3c_workers > 0;
-    let mut json = config.to_json_value();
-    json["a3c_workers"] = (if a3c { 0 } else { workers }).into();
-    // Validated again: some settings (several critic steps per update) have no A3C form.
-    Config::from_json_value(&json).map_err(|e| {
-        let companion = if a3c { "plain A2C".to_string() } else { format!("A3C with {workers} workers") };
+    companion_settings(config, workers).map_err(|e| {
+        let companion = if config.a3c_workers > 0 { "plain A2C".to_string() } else { format!("A3C with {workers} workers") };
         Error::new(format!("compare: the companion ({companion}) cannot run with these settings: {}", e.0))
     })
+}
+
+/// The settings of [`companion_config`] for `workers` it accepts, refused
+/// in the validator's own words: for the page, whose own words say already
+/// which comparison cannot be made.
+pub fn companion_settings(config: &Config, workers: usize) -> Result<Config> {
+    let mut json = config.to_json_value();
+    json["a3c_workers"] = (if config.a3c_workers > 0 { 0 } else { workers }).into();
+    // Validated again: some settings (several critic steps per update) have no A3C form.
+    Config::from_json_value(&json)
 }
 
 /// The episodes and metrics of [`Session::train`].

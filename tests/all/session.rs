@@ -10,7 +10,7 @@ use a2c_playground::a2c::downsample::MinMaxSeries;
 use a2c_playground::a2c::frame::{CHART_COLUMNS, PAGE_BOUNDS, SPS};
 use a2c_playground::a2c::metrics::Metrics;
 use a2c_playground::a2c::run::Run;
-use a2c_playground::a2c::session::{companion_config, Session, SPS_WINDOW_MS};
+use a2c_playground::a2c::session::{companion_config, companion_settings, Session, SPS_WINDOW_MS};
 use a2c_playground::a2c::trainer::Trainer;
 use a2c_playground::error::{Error, Result};
 use serde_json::{json, Value};
@@ -84,6 +84,9 @@ fn the_companion_is_a3c_beside_a2c_and_a2c_beside_a3c() {
     let critic = config(json!({"preset": "fast", "critic_updates": 2}));
     let refused = companion_config(&critic, 2).unwrap_err().0;
     assert!(refused.starts_with("compare: the companion (A3C with 2 workers) cannot run with these settings: critic_updates must be 1 when a3c_workers > 0"), "{refused}");
+    // The page says which comparison it is about: it asks for the validator's words alone.
+    let alone = companion_settings(&critic, 2).unwrap_err().0;
+    assert!(alone.starts_with("critic_updates must be 1 when a3c_workers > 0"), "{alone}");
     assert!(Session::new(critic, Some(2)).is_err());
 }
 
