@@ -65,13 +65,14 @@ play: npm-packages
 	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
 	npm --prefix www run dev
 
-# Two lanes at once, since either alone leaves a core idle much of the time:
-# the Rust tests (native, then wasm), and the site's (the wasm package, its
-# Node example, the web and browser tests, the npm package, the fuzzers). They
-# build different cargo profiles, so neither waits on the other's build. The
-# Rust lane's output is kept and printed once both are done.
+# The wasm package first, alone: the site's tests wait on it. Then two lanes
+# at once, since either alone leaves a core idle much of the time: the Rust
+# tests (native, then wasm), and the site's (the package's Node example, the
+# web and browser tests, the npm package, the fuzzers). They build different
+# cargo profiles, so neither waits on the other's build. The Rust lane's
+# output is kept and printed once both are done.
 RUST_LOG := target/test-rust.log
-test: | tools
+test: $(PKG_WASM) | tools
 	@mkdir -p target
 	@echo "  the Rust tests run beside the site's; their output follows at the end ($(RUST_LOG))"
 	@( $(MAKE) --no-print-directory test-rust >$(RUST_LOG) 2>&1; echo $$? >$(RUST_LOG).status ) & \

@@ -19,6 +19,7 @@ const SLICE_MS = 10;
 const TRAIN_SLICE_MS = 100;
 // The session's clock: it measures steps per second and ends slices on it.
 const now = () => performance.now();
+const post = (message, transfer = []) => self.postMessage(message, transfer);
 
 let session = null;
 let running = false;
@@ -37,10 +38,7 @@ wake.port1.onmessage = tick;
 const queue = [];
 let loaded = false;
 
-self.onmessage = (event) => {
-  if (loaded) handleOrReport(event.data);
-  else queue.push(event.data);
-};
+self.onmessage = (event) => (loaded ? handleOrReport(event.data) : queue.push(event.data));
 
 function handleOrReport(message) {
   try {
@@ -52,10 +50,6 @@ function handleOrReport(message) {
   }
 }
 
-function post(message, transfer = []) {
-  self.postMessage(message, transfer);
-}
-
 function fail(prefix, error) {
   running = false;
   clearTimeout(timer);
@@ -63,9 +57,7 @@ function fail(prefix, error) {
   post({ type: 'error', message: `${prefix}: ${messageOf(error)}` });
 }
 
-function messageOf(error) {
-  return error && error.message ? error.message : String(error);
-}
+const messageOf = (error) => (error && error.message ? error.message : String(error));
 
 async function load() {
   try {
@@ -249,11 +241,7 @@ const notices = {
   },
   key: ({ action }) => policy.setKey(action),
   poke: ({ direction }) => policy.poke(direction),
-  crash: () => {
-    setTimeout(() => {
-      throw new Error('the crash a test asked for');
-    });
-  },
+  crash: () => setTimeout(() => { throw new Error('the crash a test asked for'); }),
 };
 
 load();
