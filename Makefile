@@ -71,13 +71,13 @@ play: npm-packages
 # web and browser tests, the npm package, the fuzzers). They build different
 # cargo profiles, so neither waits on the other's build. The Rust lane's
 # output is kept and printed once both are done.
-RUST_LOG := target/test-rust.log
+RUST_LANE_LOG := target/test-rust.log
 test: $(PKG_WASM) | tools
 	@mkdir -p target
-	@echo "  the Rust tests run beside the site's; their output follows at the end ($(RUST_LOG))"
-	@( $(MAKE) --no-print-directory test-rust >$(RUST_LOG) 2>&1; echo $$? >$(RUST_LOG).status ) & \
+	@echo "  the Rust tests run beside the site's; their output follows at the end ($(RUST_LANE_LOG))"
+	@( $(MAKE) --no-print-directory test-rust >$(RUST_LANE_LOG) 2>&1; echo $$? >$(RUST_LANE_LOG).status ) & \
 	site=0; $(MAKE) --no-print-directory test-site || site=$$?; wait; \
-	printf '\n==> The Rust lane (%s)\n' $(RUST_LOG); cat $(RUST_LOG); rust=$$(cat $(RUST_LOG).status); \
+	printf '\n==> The Rust lane (%s)\n' $(RUST_LANE_LOG); cat $(RUST_LANE_LOG); rust=$$(cat $(RUST_LANE_LOG).status); \
 	[ "$$site" -eq 0 ] || echo "make test: the site's tests failed (above the Rust lane)"; \
 	[ "$$rust" -eq 0 ] || echo "make test: the Rust tests failed (just above)"; \
 	[ "$$site" -eq 0 ] && [ "$$rust" -eq 0 ]

@@ -82,7 +82,7 @@ cargo_install_in_background() {
   local name=$1 log="$ROOT/target/install-${1%% *}.log"
   shift
   mkdir -p "$ROOT/target"
-  installing "$name (cargo install, beside the others; log: ${log#"$ROOT"/})"
+  installing "$name (cargo install; log: ${log#"$ROOT"/})"
   (export CARGO_PROFILE_RELEASE_OPT_LEVEL=1; "$@") >"$log" 2>&1 &
   INSTALL_PIDS+=($!)
   INSTALL_LOGS+=("$log")
