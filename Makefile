@@ -92,7 +92,7 @@ test-native: | tools
 
 test-wasm: | tools
 	$(HEADER) "The same tests compiled to wasm, run in Node: wasm-pack test --node"
-	wasm-pack test --node
+	wasm-pack test --node --no-default-features
 
 test-example: $(PKG_WASM)
 	$(HEADER) "The README's Node example: node examples/node.mjs"

@@ -15,6 +15,7 @@ pub mod nn;
 pub mod categorical;
 pub mod optim;
 pub mod a2c;
+#[cfg(target_arch = "wasm32")]
 pub mod wasm;
 // What the benchmark binaries share.
 pub mod bench;
