@@ -65,14 +65,14 @@ play: npm-packages
 	$(HEADER) "Starting the Vite dev server (it prints the URL; Ctrl-C stops it)"
 	npm --prefix www run dev
 
-# The wasm package first, alone: the site's tests wait on it. Then two lanes
-# at once, since either alone leaves a core idle much of the time: the Rust
-# tests (native, then wasm), and the site's (the package's Node example, the
-# web and browser tests, the npm package, the fuzzers). They build different
-# cargo profiles, so neither waits on the other's build. The Rust lane's
-# output is kept and printed once both are done.
+# Two lanes at once, since either alone leaves a core idle much of the time
+# (the release build's last, link-time step is one thread): the Rust tests
+# (native, then wasm), and the site's (the release package, the README's Node
+# example, the web and browser tests, the npm package, the fuzzers). They
+# build different cargo profiles, so neither waits on the other's build. The
+# Rust lane's output is kept and printed once both are done.
 RUST_LANE_LOG := target/test-rust.log
-test: $(PKG_WASM) | tools
+test: | tools
 	@mkdir -p target
 	@echo "  the Rust tests run beside the site's; their output follows at the end ($(RUST_LANE_LOG))"
 	@( $(MAKE) --no-print-directory test-rust >$(RUST_LANE_LOG) 2>&1; echo $$? >$(RUST_LANE_LOG).status ) & \

@@ -34,6 +34,18 @@ export async function launch({ width = 1280, height = 800, colorScheme = 'light'
   };
 }
 
+// One browser for many contexts, each with its own size and colour scheme
+// (a context is as fresh as a new profile): resolves to {context(options),
+// close()}, options as launch's. Starting Chromium once instead of per
+// context saves most of a test file's start-up work.
+export async function launchBrowser() {
+  const browser = await chromium.launch({ executablePath: CHROMIUM, args: ARGS, headless: true });
+  return {
+    context: ({ width = 1280, height = 800, colorScheme = 'light' } = {}) => browser.newContext({ viewport: { width, height }, colorScheme }),
+    close: () => browser.close(),
+  };
+}
+
 // Opens `url` in a new page, recording console errors, page errors and any
 // request that leaves the page's origin. `init` runs in the page before its
 // own scripts (page.addInitScript).

@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { mkdir, readFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { serve } from './serve.mjs';
-import { launch, openPage } from './browser.mjs';
+import { launchBrowser, openPage } from './browser.mjs';
 
 const TIMEOUT = { timeout: 180_000 };
 const ROOT = new URL('../../../', import.meta.url);
@@ -22,10 +22,10 @@ const PHONE = { width: 390, height: 844 };
 // a server's root, a notebook's server.
 const SITE_URLS = /https:\/\/your\.site\/a2c\/|http:\/\/localhost:8000\/|(?<=")(?:_static\/)?a2c\//g;
 
-// The built site; each render opens a browser of its own at its size.
-const site = { server: null };
-before(async () => { site.server = await serve(); });
-after(async () => { await site.server?.close(); });
+// The built site, and one browser in which each render opens a context of its own at its size.
+const site = { server: null, browser: null };
+before(async () => { [site.server, site.browser] = await Promise.all([serve(), launchBrowser()]); });
+after(async () => { await site.browser?.close(); await site.server?.close(); });
 
 // The snippets of a README's course section: {name, size: {width, height},
 // code}; a snippet whose paragraph states no size is {name, size: null}.
@@ -131,10 +131,10 @@ describe('the course snippets at their sizes', { concurrency: 3 }, () => {
   for (const snippet of all.filter((s) => s.size)) {
     test(`${snippet.name}: every view lies inside its ${snippet.size.width} × ${snippet.size.height} area, light and dark`, TIMEOUT, async () => {
       await mkdir(RESULTS, { recursive: true });
-      const light = await launch({ width: snippet.size.width + 40, height: snippet.size.height + 40 });
-      const dark = await launch({ width: snippet.size.width + 40, height: snippet.size.height + 40, colorScheme: 'dark' });
+      const light = await site.browser.context({ width: snippet.size.width + 40, height: snippet.size.height + 40 });
+      const dark = await site.browser.context({ width: snippet.size.width + 40, height: snippet.size.height + 40, colorScheme: 'dark' });
       try {
-        await Promise.all([render(light.context, snippet, 'desktop', true), render(dark.context, snippet, 'dark', true)]);
+        await Promise.all([render(light, snippet, 'desktop', true), render(dark, snippet, 'dark', true)]);
       } finally {
         await light.close();
         await dark.close();
@@ -142,9 +142,9 @@ describe('the course snippets at their sizes', { concurrency: 3 }, () => {
     });
 
     test(`${snippet.name}: on a phone, no view is wider than the screen`, TIMEOUT, async () => {
-      const phone = await launch(PHONE);
+      const phone = await site.browser.context(PHONE);
       try {
-        await render(phone.context, { ...snippet, size: { width: PHONE.width, height: PHONE.height } }, 'phone', false);
+        await render(phone, { ...snippet, size: { width: PHONE.width, height: PHONE.height } }, 'phone', false);
       } finally {
         await phone.close();
       }
