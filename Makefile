@@ -91,7 +91,7 @@ test-native: | tools
 	cargo test
 
 test-wasm: | tools
-	$(HEADER) "The same tests compiled to wasm, run in Node: wasm-pack test --node"
+	$(HEADER) "The same tests compiled to wasm, run in Node: wasm-pack test --node --no-default-features"
 	wasm-pack test --node --no-default-features
 
 test-example: $(PKG_WASM)
