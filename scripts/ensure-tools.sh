@@ -74,16 +74,18 @@ ensure_wasm_target() {
 # wasm-pack and wasm-bindgen-cli are built from source, most of a new
 # machine's set-up. When both are missing they build side by side, since each
 # alone leaves a core idle much of the time, each into its own log (printed if
-# it fails), and at opt-level 1, which builds them a third faster: what they
-# write does not depend on how they were optimised.
+# it fails), and below full optimisation, which builds them faster: what they
+# write does not depend on how they were optimised. wasm-bindgen at opt-level
+# 1 (it rewrites the whole .wasm); wasm-pack, which only runs the other
+# tools, at 0. Of wasm-bindgen-cli's commands only the two wasm-pack runs.
 INSTALL_PIDS=()
 INSTALL_LOGS=()
 cargo_install_in_background() {
-  local name=$1 log="$ROOT/target/install-${1%% *}.log"
-  shift
+  local name=$1 opt_level=$2 log="$ROOT/target/install-${1%% *}.log"
+  shift 2
   mkdir -p "$ROOT/target"
   installing "$name (cargo install; log: ${log#"$ROOT"/})"
-  (export CARGO_PROFILE_RELEASE_OPT_LEVEL=1; "$@") >"$log" 2>&1 &
+  (export CARGO_PROFILE_RELEASE_OPT_LEVEL=$opt_level; "$@") >"$log" 2>&1 &
   INSTALL_PIDS+=($!)
   INSTALL_LOGS+=("$log")
 }
@@ -108,9 +110,9 @@ install_wasm_pack() {
 # file can name a version the registry no longer serves (webpki-roots 1.0.11
 # for 0.2.130), and then only freshly resolved dependencies install at all.
 install_wasm_bindgen() {
-  cargo install wasm-bindgen-cli --version "=$1" --locked || {
+  cargo install wasm-bindgen-cli --version "=$1" --locked --bin wasm-bindgen --bin wasm-bindgen-test-runner || {
     echo "the locked install failed; retrying with freshly resolved dependencies"
-    cargo install wasm-bindgen-cli --version "=$1"
+    cargo install wasm-bindgen-cli --version "=$1" --bin wasm-bindgen --bin wasm-bindgen-test-runner
   }
 }
 
@@ -136,7 +138,7 @@ ensure_wasm_pack_and_bindgen() {
     say "found wasm-pack $have"
   else
     [ -z "$have" ] || say "found wasm-pack $have, but this project pins $WASM_PACK_VERSION"
-    cargo_install_in_background "wasm-pack $WASM_PACK_VERSION" install_wasm_pack
+    cargo_install_in_background "wasm-pack $WASM_PACK_VERSION" 0 install_wasm_pack
   fi
   have="$(version_of wasm-bindgen)"
   runner="$(version_of wasm-bindgen-test-runner)"
@@ -144,7 +146,7 @@ ensure_wasm_pack_and_bindgen() {
     say "found wasm-bindgen-cli $have (matches Cargo.lock)"
   else
     [ -z "$have" ] || say "found wasm-bindgen $have, but Cargo.lock has $want"
-    cargo_install_in_background "wasm-bindgen-cli $want" install_wasm_bindgen "$want"
+    cargo_install_in_background "wasm-bindgen-cli $want" 1 install_wasm_bindgen "$want"
   fi
   [ ${#INSTALL_PIDS[@]} -eq 0 ] && return
   wait_for_installs
