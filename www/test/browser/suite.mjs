@@ -1,4 +1,4 @@
-// npm run test:browser: every browser test file, three at a time, the
+// npm run test:browser: every browser test file, two at a time, the
 // longest first. Node's own `node --test` starts files in name order, and
 // then the longest (every engine at once) began late and ran on alone at
 // the end. Arguments, if any, are the files to run instead of all.
@@ -9,7 +9,7 @@ import { tap } from 'node:test/reporters';
 import { readdirSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 
-const CONCURRENCY = 3;
+const CONCURRENCY = 2;
 // The longest files, longest first; the rest follow in name order.
 const LONGEST = ['engines.test.mjs', 'course.test.mjs', 'a11y.test.mjs'];
 
