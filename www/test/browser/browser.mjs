@@ -15,16 +15,17 @@ const ARGS = [
   '--disable-component-update', '--disable-sync', '--no-first-run', '--disable-quic',
 ];
 
+const BROWSER = { executablePath: CHROMIUM, args: ARGS, headless: true };
+
+// A context's window size and colour scheme, from launch's options.
+function contextOptions({ width = 1280, height = 800, colorScheme = 'light' } = {}) {
+  return { viewport: { width, height }, colorScheme };
+}
+
 // Resolves to {context, close()}; the profile directory is removed on close.
-export async function launch({ width = 1280, height = 800, colorScheme = 'light' } = {}) {
+export async function launch(options) {
   const profile = await mkdtemp(join(tmpdir(), 'a2c-chromium-'));
-  const context = await chromium.launchPersistentContext(profile, {
-    executablePath: CHROMIUM,
-    args: ARGS,
-    headless: true,
-    viewport: { width, height },
-    colorScheme,
-  });
+  const context = await chromium.launchPersistentContext(profile, { ...BROWSER, ...contextOptions(options) });
   return {
     context,
     close: async () => {
@@ -39,9 +40,9 @@ export async function launch({ width = 1280, height = 800, colorScheme = 'light'
 // close()}, options as launch's. Starting Chromium once instead of per
 // context saves most of a test file's start-up work.
 export async function launchBrowser() {
-  const browser = await chromium.launch({ executablePath: CHROMIUM, args: ARGS, headless: true });
+  const browser = await chromium.launch(BROWSER);
   return {
-    context: ({ width = 1280, height = 800, colorScheme = 'light' } = {}) => browser.newContext({ viewport: { width, height }, colorScheme }),
+    context: (options) => browser.newContext(contextOptions(options)),
     close: () => browser.close(),
   };
 }
