@@ -1,6 +1,6 @@
 // Env 0's cart and pole, drawn from its true state at true proportions.
 
-import { fitCanvas } from '../ui/canvas.js';
+import { fitCanvas, sizeKey } from '../ui/canvas.js';
 
 // CartPole-v1's track ends at x = ±2.4 m and its pole is 2 × 0.5 m long. The
 // cart (0.4 × 0.24 m), the pole's width (0.08 m) and the axle offset are
@@ -43,8 +43,12 @@ export class CartPoleView {
   }
 
   // Draws state (x, theta) and returns the geometry it drew, in CSS pixels.
+  // The cart is asked for every frame; a paused run's stays as it was, and
+  // drawing the same picture again would keep the page busy for nothing.
   draw(x, theta, colors) {
-    const { canvas, ctx } = this;
+    const { canvas, ctx, last } = this;
+    const size = sizeKey(canvas);
+    if (last && last.x === x && last.theta === theta && last.colors === colors && last.size === size) return last.geometry;
     const { width, height } = fitCanvas(canvas, ctx);
     const g = cartPoleGeometry(x, theta, width, height);
 
@@ -66,7 +70,7 @@ export class CartPoleView {
     ctx.arc(g.axle.x, g.axle.y, g.poleWidth / 2, 0, 2 * Math.PI);
     ctx.fill();
 
-    this.last = { x, theta, geometry: g };
+    this.last = { x, theta, colors, size, geometry: g };
     return g;
   }
 

@@ -22,6 +22,13 @@ function sizeOf(canvas) {
   return size;
 }
 
+// What a canvas's picture depends on besides its contents: its CSS size and
+// the device's pixel ratio, as one string.
+export function sizeKey(canvas) {
+  const { width, height } = sizeOf(canvas);
+  return `${width}x${height}@${globalThis.devicePixelRatio || 1}`;
+}
+
 // Matches the canvas's backing store to its CSS size at the device's pixel
 // ratio and returns a context that draws in CSS pixels.
 export function fitCanvas(canvas, ctx) {

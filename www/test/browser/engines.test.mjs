@@ -135,7 +135,13 @@ function coreScenarios(engine, { locale, full }) {
     test(`${label}: fast trains to a 100-episode mean ≥ ${SOLVED}; the charts draw`, TIMEOUT, async () => {
       await openLoaded(session, server.url);
       const started = Date.now();
-      await session.evaluate(() => document.querySelector('a2c-playground').play());
+      // Flat out: at the page's ×5 each engine would spend half a minute
+      // drawing while it waits for the pace. Learning is the same either way.
+      await session.evaluate(() => {
+        const el = document.querySelector('a2c-playground');
+        el.setAttribute('speed', 'max');
+        el.play();
+      });
       const s = await waitFor(session, (solved) => {
         const m = document.querySelector('a2c-playground').debugState.metrics;
         return m.mean_reward >= solved && m;
