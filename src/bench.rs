@@ -30,7 +30,7 @@ pub fn main_with(help: &str, run: impl FnOnce(&[String]) -> Result<(), String>) 
 /// The solve test: the mean of the last `SOLVE_WINDOW` finished episodes
 /// reaches `SOLVE_REWARD` (CartPole-v1's solved threshold, of 500).
 pub const SOLVE_WINDOW: usize = 20;
-pub const SOLVE_REWARD: f64 = 475.0;
+pub const SOLVE_REWARD: f64 = crate::a2c::metrics::SOLVED_MEAN;
 
 /// Walks `--flag value` (or `--flag=value`) pairs and hands each to `take`;
 /// a flag named in `switches` takes no value and reaches `take` with `None`.

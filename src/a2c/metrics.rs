@@ -12,6 +12,9 @@ use crate::snapshot::{Reader, Snapshot, Writer};
 
 /// How many finished episodes `mean_reward` and `mean_length` average over.
 pub const RECENT_EPISODES: usize = 100;
+/// CartPole-v1's solved threshold (Gymnasium's `reward_threshold`): a mean
+/// return of at least this over the last [`RECENT_EPISODES`] finished episodes.
+pub const SOLVED_MEAN: f64 = 475.0;
 
 /// How many of the latest optimiser steps `grad_clip_fraction` counts.
 pub const CLIP_WINDOW: usize = 100;
@@ -411,6 +414,8 @@ metrics! {
             "Mean return of the last 100 finished episodes (RECENT_EPISODES); none before the first.";
         mean_length: Option<f64>, "env steps", None, true,
             "Mean length of the last 100 finished episodes; none before the first.";
+        solved_at: Option<f64>, "env steps", None, true,
+            "The env steps after the update in which the mean return of the last 100 finished episodes first reached 475, CartPole-v1's solved threshold; none before.";
         policy_loss: f32, "", Some("losses"), true,
             "L_π = −mean(log π(a_t|s_t)·Â_t) over the update's batch.";
         value_loss: f32, "", Some("losses"), true,
@@ -422,7 +427,7 @@ metrics! {
         total_loss: f32, "", None, true,
             "L = L_π + c1·L_V − c2·H.";
         fps: f64, "env steps / s", None, true,
-            "Env steps per second of time spent training (pauses do not count).";
+            "Env steps per second of compute: only the time spent in the updates counts, not the page's pace or pauses, so it is above the page's wall-clock steps/s.";
         entropy_coef: f64, "", Some("entropy_coef"), true,
             "The entropy coefficient c2 this update used (it follows the schedule, if any).";
         explained_variance: Option<f64>, "", Some("ev_cosine"), true,

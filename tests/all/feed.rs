@@ -256,8 +256,8 @@ fn the_csv_log_keeps_every_update_then_thins_evenly() {
     );
     assert_eq!(lines[0], csv::header(&layers));
     // The shortest decimal of each value as an f64 (an f32 loss as the f64 the
-    // JS API reports for it); a missing mean or approx_kl is empty.
-    assert_eq!(lines[1], "5,1,0,,,0.10000000149011612,0,0,0,0,0,0,,,,0.5,,0.25,0.00000000999999993922529,0,2");
+    // JS API reports for it); a missing mean, solved_at or approx_kl is empty.
+    assert_eq!(lines[1], "5,1,0,,,,0.10000000149011612,0,0,0,0,0,0,,,,0.5,,0.25,0.00000000999999993922529,0,2");
     assert_eq!(lines[5].split(',').nth(3), Some("1.6666666666666667"));
     assert!(csv_text.ends_with('\n'));
     // Past the capacity every 2nd row goes, then every 4th update is recorded…
@@ -275,7 +275,7 @@ fn the_csv_log_keeps_every_update_then_thins_evenly() {
 fn the_command_line_rows_are_the_logs_without_layers() {
     let m = metrics_of_update(7);
     assert_eq!(csv::header(&[]), Metrics::NAMES.join(","));
-    assert_eq!(csv::row(&m, 0), "35,7,0,2.3333333333333335,,0.10000000149011612,0,0,0,0,0,0,,,,0.5,");
+    assert_eq!(csv::row(&m, 0), "35,7,0,2.3333333333333335,,,0.10000000149011612,0,0,0,0,0,0,,,,0.5,");
     assert_eq!(csv::row(&m, 2), format!("{},0.25,0.00000000999999993922529,0,2", csv::row(&m, 0)));
 }
 

@@ -4,7 +4,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use a2c_playground::a2c::config::Config;
-use a2c_playground::a2c::metrics::{explained_variance, fields_json, Metrics, METRIC_FIELDS};
+use a2c_playground::a2c::metrics::{explained_variance, fields_json, Metrics, METRIC_FIELDS, SOLVED_MEAN};
 use a2c_playground::a2c::trainer::{Batch, Trainer};
 
 const V3_CHECKPOINT: &str = include_str!("../fixtures/checkpoint_v3.json");
@@ -80,13 +80,32 @@ fn approx_kl_is_measured_every_diagnostics_every_updates() {
 }
 
 #[test]
+fn solved_at_is_the_step_of_the_first_update_ending_with_a_full_100_episode_mean_of_475() {
+    let mut t = Trainer::new(config(r#"{"preset": "fast", "seed": 11}"#)).unwrap();
+    let mut solved = None;
+    while t.metrics().global_step < 200_000 {
+        let m = t.update().unwrap();
+        let reached = m.episodes >= 100 && m.mean_reward.is_some_and(|r| r >= SOLVED_MEAN);
+        let want = solved.or(reached.then_some(m.global_step as f64));
+        assert_eq!(m.solved_at, want, "at {} env steps, mean {:?} over {} episodes", m.global_step, m.mean_reward, m.episodes);
+        solved = want;
+    }
+    assert!(solved.is_some(), "fast seed 11 solves within 200,000 env steps");
+    // Kept in a checkpoint.
+    let again = Trainer::from_checkpoint_json(&t.checkpoint_json()).unwrap();
+    assert_eq!(again.metrics().solved_at, solved);
+}
+
+#[test]
 fn a_version_3_checkpoint_resumes_as_its_build_would_have() {
     let mut t = Trainer::from_checkpoint_json(V3_CHECKPOINT).unwrap();
     let mut got = t.update().unwrap().deterministic_part().to_json();
     let want: serde_json::Value = serde_json::from_str(V3_NEXT_UPDATE).unwrap();
-    // The metric that build did not have.
+    // The metrics that build did not have: solved_at then starts afresh.
     assert!(got["approx_kl"].is_number() || got["approx_kl"].is_null());
+    assert!(got["solved_at"].is_null() || got["solved_at"] == got["global_step"], "{}", got["solved_at"]);
     got.as_object_mut().unwrap().remove("approx_kl");
+    got.as_object_mut().unwrap().remove("solved_at");
     assert_eq!(got, want);
     // Saved again, it is the current version and resumes the same.
     let again = Trainer::from_checkpoint_json(&t.checkpoint_json()).unwrap();

@@ -233,8 +233,8 @@ export interface A2cPlayground extends HTMLElement {
   step(): void;
   /** Run the current policy in real time, without learning (greedy: the likelier action). */
   watch(options?: { greedy?: boolean }): void;
-  /** Push the cart yourself with the arrow keys or the on-screen buttons. */
-  playYourself(): void;
+  /** Push the cart yourself with the arrow keys or the on-screen buttons, at pace × real time (0.5 by default). */
+  playYourself(options?: { pace?: 0.5 | 1 }): void;
   /** Back to training after watch() or playYourself(). */
   stopPolicy(): void;
   /** Push the pole while a policy runs: +1 to the right, −1 to the left. */

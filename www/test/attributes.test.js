@@ -60,3 +60,16 @@ test('controls, charts and hide choose what is hidden', () => {
   assert.match(bad.errors[0], /^controls must be one of "full", "minimal", "none", got "some"/);
   assert.match(bad.errors[2], /^hide \(config fields or panels\): "nothing" is not one of/);
 });
+
+test('an attribute no element takes is named, with what the element takes; HTML\'s own and the config fields pass', async () => {
+  const { unknownAttributes, unknownAttributesMessage } = await import('../src/settings/pairs.js');
+  const { ELEMENT_ATTRIBUTES, RUN_ATTRIBUTES } = await import('../src/elements/element-attributes.js');
+  const names = FIELDS.map((f) => f.name);
+  const given = ['preset', 'seed', 'speed', 'sync-hash', 'optimizer', 'id', 'class', 'style', 'data-x', 'aria-label', 'onclick', 'bogus', 'entropy_cof', 'speeds', 'charts'];
+  assert.deepEqual(unknownAttributes(given, ELEMENT_ATTRIBUTES, names), ['bogus', 'speeds']);
+  // <a2c-run> draws no charts.
+  assert.deepEqual(unknownAttributes(given, RUN_ATTRIBUTES, names), ['bogus', 'speeds', 'charts']);
+  assert.match(unknownAttributesMessage('a2c-playground', ['bogus'], ELEMENT_ATTRIBUTES),
+    /^<a2c-playground> takes no attribute "bogus": it takes preset, seed, speed, .*sync-hash, each config field by its name \(e\.g\. n_envs, lr\) and HTML's own \(id, class, style, data-\*, aria-\*, …\)\. It is ignored\.$/);
+  assert.match(unknownAttributesMessage('a2c-run', ['a', 'b'], RUN_ATTRIBUTES), /^<a2c-run> takes no attribute "a", "b": .* They are ignored\.$/);
+});

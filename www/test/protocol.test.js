@@ -40,3 +40,9 @@ test('the page draws only the columns it knows by name', () => {
   assert.throws(() => checkFrameLayout({ ...layout, metrics: METRIC_COLUMNS.slice(1) }), /the trainer's metrics columns \(value_loss,.*\) are not the page's \(policy_loss,/);
   assert.throws(() => checkFrameLayout({ ...layout, trace: [...TRACE_COLUMNS].reverse() }), /trace columns/);
 });
+
+test('play goes at half speed or real time; any other pace is refused, naming those it takes', async () => {
+  const { playPace, PLAY_PACES } = await import('../src/worker/protocol.js');
+  assert.deepEqual(PLAY_PACES.map(playPace), [0.5, 1]);
+  for (const bad of [2, '0.5', 0, NaN, null]) assert.throws(() => playPace(bad), /^Error: pace must be one of 0\.5, 1 \(times real time\), got /);
+});

@@ -14,7 +14,7 @@ pub use batch::Batch;
 pub use update::Losses;
 
 use super::config::{AdvantageKind, Config, OptimizerKind};
-use super::metrics::{ClipWindow, Metrics, RecentEpisodes};
+use super::metrics::{ClipWindow, Metrics, RecentEpisodes, RECENT_EPISODES, SOLVED_MEAN};
 use super::rollout::{Collector, EpisodeEnd, FinishedEpisode, RolloutBuffer};
 use crate::autodiff::Tape;
 use crate::error::{Error, Result};
@@ -223,6 +223,10 @@ impl Trainer {
         m.grad_norm = losses.grad_norm;
         m.updates += 1;
         (m.mean_reward, m.mean_length) = self.recent.means();
+        let full = m.episodes >= RECENT_EPISODES as u64;
+        if m.solved_at.is_none() && full && m.mean_reward.is_some_and(|r| r >= SOLVED_MEAN) {
+            m.solved_at = Some(m.global_step as f64);
+        }
         m.fps = if self.seconds_training > 0.0 { m.global_step as f64 / self.seconds_training } else { 0.0 };
         Ok(&self.metrics)
     }

@@ -11,6 +11,9 @@ import { TRACE, FLAG_TERMINATED } from '../worker/protocol.js';
 // How long the "pole fell" / "time limit" marker stays up.
 const MARKER_MS = 1200;
 
+// A touch screen and no mouse: the push buttons, not the arrow keys.
+const touchFirst = () => globalThis.matchMedia?.('(pointer: coarse)').matches ?? false;
+
 export class CartPart {
   // root: the figure's shadow root; ui: its refs; run: the run (run/run.js).
   constructor(root, ui, run) {
@@ -22,6 +25,8 @@ export class CartPart {
     ui.watch.addEventListener('click', () => run.watch({ greedy: ui.greedy.value === 'greedy' }));
     ui.greedy.addEventListener('change', () => run.trainer.policy === 'watch' && run.watch({ greedy: ui.greedy.value === 'greedy' }));
     ui.playYourself.addEventListener('click', () => this.playYourself());
+    // A new pace while playing starts a new episode at it.
+    ui.playPace.addEventListener('change', () => run.trainer.policy === 'play' && this.playYourself());
     ui.stopPolicy.addEventListener('click', () => run.stopPolicy());
     ui.cartpole.addEventListener('click', (e) => this.onCanvasClick(e));
     this.clear();
@@ -33,8 +38,10 @@ export class CartPart {
     this.ui.score.textContent = '';
   }
 
-  playYourself() {
-    this.run.playYourself();
+  // pace: a fraction of real time; absent, the pace menu's.
+  playYourself(pace = Number(this.ui.playPace.value)) {
+    if (!this.run.playYourself({ pace })) return;
+    this.ui.playPace.value = String(pace);
     this.ui.cartpole.tabIndex = 0;
     this.ui.cartpole.focus();
   }
@@ -88,7 +95,7 @@ export class CartPart {
       this.pad.setMode(mode);
     }
     if (mode === 'watch') ui.greedy.value = greedy ? 'greedy' : 'sampled';
-    setText(ui.cartTitle, mode === 'watch' ? `Watching the policy (${greedy ? 'greedy' : 'sampled'}, no learning)` : mode === 'play' ? 'You are playing: ← → push the cart' : 'Env 0');
+    setText(ui.cartTitle, mode === 'watch' ? `Watching the policy (${greedy ? 'greedy' : 'sampled'}, no learning)` : mode === 'play' ? `You are playing: ${touchFirst() ? 'hold ◀ ▶ below to push the cart' : '← → push the cart'}` : 'Env 0');
     if (ended) {
       const how = ended.fell ? 'the pole fell' : 'the time limit';
       ui.score.textContent = ended.agentRet === null

@@ -1,6 +1,6 @@
 // What each training chart plots, against env steps: its series (columns
-// of worker/protocol.js), reference lines (fixed, or from the run's config) and
-// y ranges. No chart library here, so the element knows its charts even
+// of worker/protocol.js), reference lines (fixed, or from the run's config),
+// marked env steps (from the chart's data) and y ranges. No chart library here, so the element knows its charts even
 // where the library fails to load. The charts below are tuned by hand; a
 // chart that a metric's declaration row names (worker/metric-fields.js) and
 // none of them is, is drawn plainly (PLAIN_CHARTS).
@@ -89,6 +89,9 @@ const TUNED_CHARTS = [
       { col: 'grad_cosine', label: 'grad_cosine', color: 'second', spanGaps: true },
     ],
     refs: [{ value: 0, label: '0' }],
+    // Once solved the returns barely vary, and the explained variance means
+    // something else (see its "What am I seeing?"): the step is marked.
+    marks: ({ solvedAt }) => (solvedAt == null ? [] : [{ at: solvedAt, label: 'solved' }]),
     range: () => [-1, 1],
   },
   {

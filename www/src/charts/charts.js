@@ -31,12 +31,12 @@ export class ChartSet {
   }
 
   build() {
-    // The config is read at each draw: the reference lines follow the run.
-    const config = () => this.data.config ?? null;
+    // The data is read at each draw: the reference lines and marks follow the run.
+    const data = () => this.data;
     for (const spec of this.specs) {
       const slot = this.slots[spec.id];
       const drawn = (refs) => this.drawnRefs.set(spec.id, refs.map((r) => r.label));
-      const plot = new uPlot(options(spec, this.colors, widthOf(slot), heightOf(slot), config, drawn), this.chartData(spec), slot);
+      const plot = new uPlot(options(spec, this.colors, widthOf(slot), heightOf(slot), data, drawn), this.chartData(spec), slot);
       this.plots.set(spec.id, plot);
     }
   }
@@ -68,7 +68,7 @@ export class ChartSet {
     return this.plots.get(id).data[0].length;
   }
 
-  // The labels of the reference lines chart `id` last drew (the tests read them).
+  // The labels of the reference lines and marks chart `id` last drew (the tests read them).
   refLabels(id) {
     return this.drawnRefs.get(id) ?? [];
   }
@@ -139,8 +139,10 @@ function withGaps(col) {
   return Array.from(col, (v) => (Number.isFinite(v) ? v : null));
 }
 
-// config(): the run's config at draw time; drawn(refs): told the reference lines of each draw.
-function options(spec, colors, width, height, config, drawn) {
+// data(): the chart data at draw time (update's); drawn(refs): told the
+// reference lines and marks of each draw.
+function options(spec, colors, width, height, data, drawn) {
+  const config = () => data().config ?? null;
   const axis = (label, extra = {}) => ({
     label,
     stroke: colors.muted,
@@ -181,8 +183,9 @@ function options(spec, colors, width, height, config, drawn) {
     ],
     hooks: {
       draw: [(u) => {
-        const refs = refsOf(spec, u, config());
-        drawn(refs.filter((ref) => drawRef(u, ref, colors)));
+        const refs = refsOf(spec, u, config()).filter((ref) => drawRef(u, ref, colors));
+        const marks = (spec.marks?.(data()) ?? []).filter((mark) => drawMark(u, mark, colors));
+        drawn([...refs, ...marks]);
       }],
     },
   };
@@ -208,26 +211,46 @@ function refsOf(spec, u, config) {
   return spec.refs(config, max);
 }
 
+// A vertical line at env steps mark.at, labelled at its top; false when it
+// lies outside the plot and is not drawn.
+function drawMark(u, mark, colors) {
+  const { bbox } = u;
+  const dpr = globalThis.devicePixelRatio || 1;
+  const x = Math.round(u.valToPos(mark.at, 'x', true));
+  if (x < bbox.left || x > bbox.left + bbox.width) return false;
+  drawLine(u, colors, { dash: [2, 3], from: [x, bbox.top], to: [x, bbox.top + bbox.height], label: mark.label, at: [x - 3 * dpr, bbox.top + 2 * dpr], baseline: 'top' });
+  return true;
+}
+
 // A horizontal reference line (the solved threshold, the entropy maximum,
 // max_grad_norm); false when it lies outside the plot and is not drawn.
 function drawRef(u, ref, colors) {
-  const { ctx, bbox } = u;
+  const { bbox } = u;
   const dpr = globalThis.devicePixelRatio || 1;
   const y = Math.round(u.valToPos(ref.value, 'y', true));
   if (y < bbox.top || y > bbox.top + bbox.height) return false;
+  const right = bbox.left + bbox.width;
+  drawLine(u, colors, { dash: [5, 4], from: [bbox.left, y], to: [right, y], label: ref.label, at: [right - 4 * dpr, y - 2 * dpr], baseline: 'bottom' });
+  return true;
+}
+
+// A dashed line in the reference colour from `from` to `to` (canvas pixels),
+// its label right-aligned at `at`; dash in CSS pixels.
+function drawLine(u, colors, { dash, from, to, label, at, baseline }) {
+  const { ctx } = u;
+  const dpr = globalThis.devicePixelRatio || 1;
   ctx.save();
   ctx.strokeStyle = colors.ref;
   ctx.fillStyle = colors.ref;
   ctx.lineWidth = dpr;
-  ctx.setLineDash([5 * dpr, 4 * dpr]);
+  ctx.setLineDash(dash.map((d) => d * dpr));
   ctx.beginPath();
-  ctx.moveTo(bbox.left, y);
-  ctx.lineTo(bbox.left + bbox.width, y);
+  ctx.moveTo(...from);
+  ctx.lineTo(...to);
   ctx.stroke();
   ctx.font = `${11 * dpr}px system-ui, sans-serif`;
   ctx.textAlign = 'right';
-  ctx.textBaseline = 'bottom';
-  ctx.fillText(ref.label, bbox.left + bbox.width - 4 * dpr, y - 2 * dpr);
+  ctx.textBaseline = baseline;
+  ctx.fillText(label, ...at);
   ctx.restore();
-  return true;
 }

@@ -10,12 +10,15 @@ import { A2cRun } from './run-element.js';
 import { Run } from '../run/run.js';
 import { RunHost } from './run-host.js';
 import { Display } from '../figure/display.js';
+import { FIGURE_ATTRIBUTES } from './element-attributes.js';
 import { styleSheet } from './styles.js';
 import { viewMarkup, unknownView } from '../figure/views.js';
 import { ERROR } from '../figure/markup.js';
 import { showFailure } from '../figure/failure.js';
 
 export class A2cFigure extends RunHost {
+  static attributeTable = FIGURE_ATTRIBUTES;
+
   constructor() {
     super();
     const root = this.attachShadow({ mode: 'open' });

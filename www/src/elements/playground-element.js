@@ -19,7 +19,7 @@
 //   seeds               how many seeds "Run N seeds" trains, 1 (default) to 16
 //   sync-hash           keep the run's settings in the page's URL hash and start from it
 // Methods: play(), pause(), reset(), step() (one update), watch({greedy}),
-//   playYourself(), stopPolicy(), poke(direction), restart() (a fresh worker); promises: forward(obs),
+//   playYourself({pace}) (0.5, default, or 1 × real time), stopPolicy(), poke(direction), restart() (a fresh worker); promises: forward(obs),
 //   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv(),
 //   lastUpdate() (the trainer's lastUpdate(): the batch the "Inside one update" panel shows),
 //   runSeeds({steps}) (trains the seeds, each to `steps` env steps; resolves to seedRuns), stopSeeds().
@@ -49,6 +49,7 @@ import { VIEWS } from '../run/run-data.js';
 import { debugState } from './debug.js';
 import { layoutFrom } from './layout.js';
 import { companionWorkers } from '../compare/comparisons.js';
+import { ELEMENT_ATTRIBUTES } from './element-attributes.js';
 import './run-element.js';
 import './figure-element.js';
 
@@ -57,6 +58,8 @@ const PANEL_OF = { ev_cosine: 'diagnostics', entropy_coef: 'diagnostics', pg_var
 const LAYOUT_ATTRIBUTES = ['controls', 'hide', 'charts'];
 
 export class A2cPlayground extends RunHost {
+  static attributeTable = ELEMENT_ATTRIBUTES;
+
   constructor() {
     super();
     const root = this.attachShadow({ mode: 'open' });
@@ -89,8 +92,8 @@ export class A2cPlayground extends RunHost {
     this.session.watch({ greedy });
   }
 
-  playYourself() {
-    this.display.cart.playYourself();
+  playYourself({ pace } = {}) {
+    this.display.cart.playYourself(pace);
   }
 
   stopPolicy() {

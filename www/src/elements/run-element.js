@@ -16,8 +16,11 @@ import { RunHost } from './run-host.js';
 import { Display } from '../figure/display.js';
 import { styleSheet } from './styles.js';
 import { viewMarkup } from '../figure/views.js';
+import { RUN_ATTRIBUTES } from './element-attributes.js';
 
 export class A2cRun extends RunHost {
+  static attributeTable = RUN_ATTRIBUTES;
+
   constructor() {
     super();
     const root = this.attachShadow({ mode: 'open' });

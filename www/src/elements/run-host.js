@@ -1,7 +1,8 @@
 // What every element that holds a run answers to, <a2c-playground>,
 // <a2c-run> and <a2c-figure> alike: the run's metrics and config, and
 // Train, Pause, Reset and Step. A subclass gives `session`, its run
-// (run/run.js), or null while it has none.
+// (run/run.js), or null while it has none, and the static attributeTable,
+// the attributes it takes besides the config fields (element-attributes.js).
 
 export class RunHost extends HTMLElement {
   get metrics() {

@@ -53,13 +53,13 @@ export const EXPLAIN = {
     'read the distance from y = x then. An episode cut by the time limit has its return completed past the limit (hollow squares), ' +
     'so a solved agent still shows its critic. A flat row of points near V = 0 is a critic too slow; points far above or below the line after a crash are the coupling instability.',
   diagnostics:
-    'The batch explained variance 1 − Var(R_t − V(s_t))/Var(R_t) over each update\'s batch, and grad_cosine, the cosine between the ' +
-    "gradients of L_π − c2·H and of c1·L_V on the parameters the actor and critic share. Healthy: the explained variance climbs towards 1 " +
-    'and the cosine hovers around 0. An explained variance near 0 for long is a critic too slow; a cosine near −1 means the two heads pull the shared ' +
-    'trunk against each other, the road to the coupling instability. pg_variance is the spread of the policy gradient between four ' +
-    'parts of the batch split by env: large for REINFORCE, whose raw returns reinforce every action, smaller with a baseline, smaller again with A2C. ' +
-    'With critic_updates > 1 each layer has two bars: the policy step\'s ' +
-    "gradient, which leaves the critic's own layers at 0, and the last value step's, which leaves the actor's at 0.",
+    'The batch explained variance 1 − Var(R_t − V(s_t))/Var(R_t) of each update, and grad_cosine, the cosine between the gradients ' +
+    'of L_π − c2·H and of c1·L_V on the parameters the actor and critic share. Healthy: the explained variance climbs towards 1 and the ' +
+    'cosine stays near 0. Near 0 for long while the episodes are short: a critic too slow. Once solved (the dotted line), the returns ' +
+    'barely vary, so it swings to 0 and below even for a good critic: read the scatter then. A cosine near −1: the two heads pull the ' +
+    'shared trunk apart, the road to the coupling instability. pg_variance, the spread of the policy gradient over four parts of the ' +
+    'batch, is largest for REINFORCE, smaller with a baseline, smaller again with A2C. With critic_updates > 1 each layer has two bars: ' +
+    "the policy step's and the last value step's.",
   maps:
     "What the networks have learned over a slice of the state space: V(s) (left) and π(right|s) (right) for every (θ, θ̇) with x and ẋ held " +
     'at the sliders, or every (x, ẋ) with θ and θ̇ held; the ring is env 0 now. Healthy: V is highest around upright and still, and π(right) ' +

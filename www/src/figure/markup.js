@@ -66,7 +66,7 @@ export const STATS = `
   <li><span>updates</span><b data-ref="statUpdates">0</b></li>
   <li><span>episodes</span><b data-ref="statEpisodes">0</b></li>
   <li><span>mean reward (last 100)</span><b data-ref="statMean">—</b></li>
-  <li><span>steps/s</span><b data-ref="statSps">—</b></li>
+  <li title="Env steps per second of wall-clock time while training, at the speed chosen. The metrics' fps counts only the time spent computing the updates."><span>steps/s (wall clock)</span><b data-ref="statSps">—</b></li>
 </ul>`;
 
 // Env 0's cart and pole, π's bars, Watch and Play.
@@ -95,13 +95,17 @@ export const CARTPOLE = `
       <option value="greedy">greedy</option>
       <option value="sampled">sampled</option>
     </select>
-    <button type="button" data-ref="playYourself" disabled title="Push the cart yourself with the arrow keys">Play yourself</button>
+    <button type="button" data-ref="playYourself" disabled title="Push the cart yourself: the arrow keys, or hold the push buttons">Play yourself</button>
+    <select data-ref="playPace" aria-label="Pace of play">
+      <option value="0.5">at half speed</option>
+      <option value="1">in real time</option>
+    </select>
     <button type="button" data-ref="stopPolicy" hidden>Back to training</button>
     <div class="pad" data-ref="pad" role="group" aria-label="Push by hand" hidden>
       <button type="button" data-ref="pushLeft"></button>
       <button type="button" data-ref="pushRight"></button>
     </div>
-    <p class="hint" data-ref="policyHint">Watch the policy or play yourself; while either runs, click the pole, press ← →, or use the push buttons to push it.</p>
+    <p class="hint" data-ref="policyHint">Watch the policy or play yourself; while either runs, click or tap beside the pole, press ← →, or hold the push buttons to push it.</p>
     <p class="score" data-ref="score" aria-live="polite"></p>
   </div>
   ${explainHtml('cartpole')}
@@ -250,7 +254,8 @@ export const UPDATE = `
     <select id="update-env" class="controls-only" data-ref="updateEnv"><option value="all">all envs</option></select>
     <span class="hint" data-ref="updateSummary"></span>
   </div>
-  <div class="table-scroll" tabindex="0" role="region" aria-label="The last update's batch, one row per step">
+  <p class="hint scroll-cue" data-ref="updateScrollCue" hidden>The table is wider than the panel: scroll it sideways for δ_t, Â_t, R_t and log π →</p>
+  <div class="table-scroll" tabindex="0" role="region" aria-label="The last update's batch, one row per step" data-ref="updateScroll">
     <table class="update"><thead data-ref="updateHead"></thead><tbody data-ref="updateBody"></tbody></table>
   </div>
   <p class="loss" data-ref="updateLoss"></p>

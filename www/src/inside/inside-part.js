@@ -16,7 +16,14 @@ export class InsidePart {
     this.request = request;
     this.table = new UpdateTable(ui);
     this.feed = new Feed(REFRESH_MS);
+    // Columns cut off by a narrow screen are said to be there.
+    new ResizeObserver(() => this.showScrollCue()).observe(ui.updateScroll);
     this.clear();
+  }
+
+  showScrollCue() {
+    const scroll = this.ui.updateScroll;
+    this.ui.updateScrollCue.hidden = scroll.scrollWidth <= scroll.clientWidth + 1;
   }
 
   // A new run: nothing fetched for it yet.
@@ -32,7 +39,10 @@ export class InsidePart {
     const ui = this.ui;
     this.feed.poll({ now, key: `${run.metrics?.updates ?? 0}`, running, open: isOpen(ui.updatePanel) },
       () => this.request('lastUpdate'),
-      (batch) => this.table.show(batch, run.config),
+      (batch) => {
+        this.table.show(batch, run.config);
+        this.showScrollCue();
+      },
       (error) => setText(ui.updateSummary, error.message));
   }
 }

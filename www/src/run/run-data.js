@@ -36,7 +36,7 @@ export class RunData {
   advance(dtMs) {
     const step = this.player.advance(dtMs);
     const row = step.row;
-    if (row) this.shownRow = { x: row[TRACE.x], x_dot: row[TRACE.x_dot], theta: row[TRACE.theta], theta_dot: row[TRACE.theta_dot], value: row[TRACE.value], episode: row[TRACE.episode] };
+    if (row) this.shownRow = { x: row[TRACE.x], x_dot: row[TRACE.x_dot], theta: row[TRACE.theta], theta_dot: row[TRACE.theta_dot], value: row[TRACE.value], episode: row[TRACE.episode], ret: row[TRACE.ret] };
     return step;
   }
 
@@ -53,11 +53,12 @@ export class RunData {
   }
 
   // The chart data for a run (the element's, null before the first): for
-  // the compare chart, its episodes and its companion's as A2C's and A3C's.
+  // the compare chart, its episodes and its companion's as A2C's and A3C's;
+  // solvedAt: the env steps at which the run was solved (its solved_at), or null.
   chartData(run) {
     const { metrics, episodes, compare } = this.series;
     const [a2c, a3c] = run?.compare ? a2cThenA3c(run.config, episodes, compare) : [];
-    return { config: run?.config ?? null, metrics, episodes, compare: run?.compare ? { a2c, a3c } : null };
+    return { config: run?.config ?? null, solvedAt: run?.metrics?.solved_at ?? null, metrics, episodes, compare: run?.compare ? { a2c, a3c } : null };
   }
 
   get scatterPoints() {

@@ -2,15 +2,16 @@
 // sync-hash, the page's own) and the link that replays the run. All go into
 // the settings form (settings/settings-form.js) as the user's edits would.
 
-import { isConfigName } from '../settings/pairs.js';
-import { encodeRun, decodePairs, staleLink } from '../share/link-hash.js';
+import { isConfigName, unknownAttributes, unknownAttributesMessage } from '../settings/pairs.js';
+import { encodeRun, decodePairs, LINK_KEYS, unknownLinkKeys, unknownLinkKeysMessage, partialLinkNote } from '../share/link-hash.js';
 import { compareText } from '../compare/comparisons.js';
 
 // The playground page, which reads a run from its hash: index.html next to
 // the element's module once built, the site's root in the dev server.
 const PLAYGROUND_PAGE = new URL(import.meta.env.DEV ? '../../index.html' : './index.html', import.meta.url);
-// The attributes besides the config fields that are settings of the run.
-const RUN_SETTINGS = ['preset', 'seed', 'compare', 'seeds'];
+// The attributes besides the config fields that are settings of the run:
+// those a link takes.
+const RUN_SETTINGS = LINK_KEYS;
 
 export class RunLinks {
   constructor(run) {
@@ -36,6 +37,7 @@ export class RunLinks {
   // The first run, from the page's hash (with sync-hash) or the attributes;
   // then: the action once the settings are valid.
   start(then) {
+    this.reportUnknown(this.run.host.getAttributeNames());
     const fromHash = this.syncHash ? decodePairs(location.hash) : [];
     if (fromHash.length > 0) this.applyLink(fromHash, then);
     else this.applySettings(this.attributePairs(), { base: true, then });
@@ -52,6 +54,7 @@ export class RunLinks {
     // Speed applies at once; the worker queues it until it has loaded.
     if (names.has('speed')) run.setSpeed(run.host.getAttribute('speed') ?? 'max');
     if (!run.catalog) return;
+    this.reportUnknown([...names].filter((name) => run.host.hasAttribute(name)));
     const fieldNames = run.catalog.fields.map((f) => f.name);
     const settings = [...names].filter((n) => RUN_SETTINGS.includes(n) || isConfigName(n, fieldNames));
     if (settings.length === 0) return;
@@ -60,27 +63,36 @@ export class RunLinks {
     this.applySettings(pairs, { base: names.has('preset'), then: null });
   }
 
+  // Attributes the host does not take are named; nothing else comes of them.
+  reportUnknown(names) {
+    const { host, catalog } = this.run;
+    const table = host.constructor.attributeTable;
+    const unknown = unknownAttributes(names, table, catalog.fields.map((f) => f.name));
+    if (unknown.length > 0) this.run.emitError(unknownAttributesMessage(host.localName, unknown, table));
+  }
+
   onHashChange() {
     const pairs = decodePairs(location.hash);
     if (pairs.length > 0 && this.run.catalog && location.hash.slice(1) !== this.hashWritten) this.applyLink(pairs, 'reset');
   }
 
-  // A link's settings (the page's hash) into the form, then `then` if they
-  // replay the run the link was made from; if they cannot, the page says so
-  // and starts nothing.
+  // A link's settings (the page's hash) into the form, then `then`. A link
+  // with a key that is no setting starts nothing and says which; one that
+  // names only some fields starts them on today's preset, and says so.
   applyLink(pairs, then) {
     const { run } = this;
-    const stale = staleLink(pairs, run.catalog.fields, run.catalog.presetsVersion);
-    run.own.linkWarning = stale;
-    if (stale) run.emitError(stale);
-    this.applySettings(pairs, { base: true, then: stale ? null : then });
+    const { fields, presetsVersion } = run.catalog;
+    const unknown = unknownLinkKeys(pairs, fields);
+    run.own.linkWarning = unknown.length > 0 ? unknownLinkKeysMessage(unknown, fields) : null;
+    if (run.own.linkWarning) run.emitError(run.own.linkWarning);
+    this.applySettings(pairs, { base: true, then: run.own.linkWarning ? null : then, note: partialLinkNote(pairs, fields, presetsVersion) });
   }
 
   // Settings as name → text pairs (attributes, URL parameters, a link's hash)
   // into the form (SettingsForm.applyPairs); a pair whose text is null
   // removes that setting. then: the action (act()) once every pair is
-  // valid, or null.
-  async applySettings(pairs, { base, then }) {
+  // valid, or null; note: what the status line says of the run it starts.
+  async applySettings(pairs, { base, then, note = null }) {
     const { run } = this;
     const present = pairs.filter(([, text]) => text !== null);
     const removed = pairs.filter(([, text]) => text === null).map(([name]) => name);
@@ -99,7 +111,9 @@ export class RunLinks {
     }
     // A wrong preset makes every field's check fail with the same message.
     for (const message of new Set(Object.values(errors))) run.emitError(message);
-    if (then && Object.keys(errors).length === 0) run.act(then);
+    if (!then || Object.keys(errors).length > 0) return;
+    run.own.nextRunNotice = note;
+    run.act(then);
   }
 
   // How many seeds "Run N seeds" trains, as text (null: 1): the seeds
@@ -118,14 +132,22 @@ export class RunLinks {
     }
   }
 
-  // A link to the playground page that replays the run bit for bit, or null before the first run.
+  // A link that replays the run bit for bit, or null before the first run:
+  // to the playground page, or opened from disk, where only the single file
+  // runs, to that file itself, which reads the same settings from its query.
   get shareLink() {
     const { run, catalog } = this.run;
     if (!run) return null;
     const count = this.run.seeds?.count ?? 1;
-    const hash = encodeRun(run.config, run.preset, catalog.fields, { compare: compareText(this.run.compare.choice), seeds: count > 1 ? count : null });
+    const settings = encodeRun(run.config, run.preset, catalog.fields, { compare: compareText(this.run.compare.choice), seeds: count > 1 ? count : null });
+    if (location.protocol === 'file:') {
+      const file = new URL(location.href);
+      file.search = settings;
+      file.hash = '';
+      return file.href;
+    }
     const page = this.syncHash ? new URL(location.href) : new URL(PLAYGROUND_PAGE);
-    page.hash = hash;
+    page.hash = settings;
     return page.href;
   }
 

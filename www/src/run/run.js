@@ -23,10 +23,7 @@ import { RunCompare } from '../compare/run-compare.js';
 import { refsOf } from '../ui/refs.js';
 import { setText } from '../ui/text.js';
 import { metricsObject } from './metrics.js';
-import { speedRate } from '../worker/protocol.js';
-
-// Watch and play are drawn in real time whatever the training speed.
-const POLICY_SPEED = '1';
+import { speedRate, playPace, REAL_TIME } from '../worker/protocol.js';
 
 export class Run {
   constructor(host) {
@@ -68,7 +65,9 @@ export class Run {
     // Train, Step, Reset and the like run one after another (act()).
     this.actions = Promise.resolve();
     this.newMetrics = false;
-    this.own = { suspended: false, linkWarning: null, runNotice: null };
+    // nextRunNotice: what the status line says of the next run put in place
+    // (a link's note), which becomes its runNotice.
+    this.own = { suspended: false, linkWarning: null, runNotice: null, nextRunNotice: null };
   }
 
   connect() {
@@ -239,8 +238,9 @@ export class Run {
     if (m.mode !== this.trainer.policy) {
       this.trainer.policy = m.mode;
       this.data.player.clear();
-      this.data.player.setRate(speedRate(m.mode ? POLICY_SPEED : this.speed));
     }
+    // Watch and play are drawn at their pace whatever the training speed.
+    this.data.player.setRate(m.mode ? REAL_TIME * m.pace : speedRate(this.speed));
     for (const d of this.displays) d.policy(m);
   }
 
@@ -256,7 +256,8 @@ export class Run {
       compare: compare && { workers, config: compare.config, names: compare.names, metrics: null },
     };
     this.own.linkWarning = null;
-    this.own.runNotice = null;
+    this.own.runNotice = this.own.nextRunNotice;
+    this.own.nextRunNotice = null;
     this.clearRun();
     this.settings.state.runChanged(config);
     this.settings.showConfig(config);
@@ -307,11 +308,20 @@ export class Run {
   }
 
   watch({ greedy = true } = {}) {
-    this.client.notice('policy', { mode: 'watch', greedy });
+    this.client.notice('policy', { mode: 'watch', greedy, pace: 1 });
   }
 
-  playYourself() {
-    this.client.notice('policy', { mode: 'play', greedy: true });
+  // pace: a fraction of real time (PLAY_PACES); a wrong one is refused,
+  // saying which are accepted. Returns whether play starts.
+  playYourself({ pace = 0.5 } = {}) {
+    try {
+      playPace(pace);
+    } catch (error) {
+      this.emitError(error.message);
+      return false;
+    }
+    this.client.notice('policy', { mode: 'play', greedy: true, pace });
+    return true;
   }
 
   stopPolicy() {

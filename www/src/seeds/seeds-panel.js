@@ -32,6 +32,8 @@ export class SeedsPanel {
     this.drawnAt = -Infinity;
     ui.seedsBudget.value = String(SEED_BUDGET.initial);
     ui.seedsCount.addEventListener('change', () => this.setCount(ui.seedsCount.value));
+    // A wrong budget is said at once, not only when Run is pressed.
+    ui.seedsBudget.addEventListener('change', () => setText(ui.seedsErr, parseSeedBudget(ui.seedsBudget.value).error ?? ''));
     ui.seedsRun.addEventListener('click', () => (this.running ? this.stop('stopped') : this.run().catch(() => {})));
     new ResizeObserver(() => this.redraw()).observe(ui.seedsCanvas);
     this.showCount();

@@ -33,3 +33,25 @@ export function configFromPairs(pairs, fields) {
   }
   return config;
 }
+
+// HTML's own attributes, which the elements take besides their tables'.
+const HTML_ATTRIBUTES = new Set([
+  'id', 'class', 'style', 'title', 'lang', 'dir', 'hidden', 'tabindex', 'accesskey', 'autocapitalize', 'autofocus',
+  'contenteditable', 'draggable', 'enterkeyhint', 'exportparts', 'inert', 'inputmode', 'is', 'itemid', 'itemprop',
+  'itemref', 'itemscope', 'itemtype', 'nonce', 'part', 'popover', 'role', 'slot', 'spellcheck', 'translate',
+]);
+const HTML_PREFIXES = /^(data-|aria-|on)/;
+
+// The attribute names an element with attribute table `table`
+// (elements/element-attributes.js) does not take: none of the table's, no
+// config field (fieldNames) and not HTML's. A name with "_" is left out: it
+// goes to the validator as a config field (isConfigName), which names it.
+export function unknownAttributes(names, table, fieldNames) {
+  const known = new Set([...table.map((a) => a.name), ...fieldNames]);
+  return names.filter((name) => !known.has(name) && !HTML_ATTRIBUTES.has(name) && !HTML_PREFIXES.test(name) && !isConfigName(name, []));
+}
+
+export function unknownAttributesMessage(tag, unknown, table) {
+  const list = unknown.map((name) => `"${name}"`).join(', ');
+  return `<${tag}> takes no attribute ${list}: it takes ${table.map((a) => a.name).join(', ')}, each config field by its name (e.g. n_envs, lr) and HTML's own (id, class, style, data-*, aria-*, …). ${unknown.length === 1 ? 'It is' : 'They are'} ignored.`;
+}

@@ -6,7 +6,8 @@
 // the preset only says which menu entry and note to show.
 //
 // Links made before this named only the fields that differed from the
-// preset, so they replay their run only on the preset values of their day.
+// preset, as hand-written links do: they start today's preset values, and
+// the page says so.
 
 // The presets' version (the trainer's presetsVersion()) when links named
 // only what differed from their preset.
@@ -15,9 +16,9 @@ export const DIFF_LINKS_PRESETS_VERSION = 1;
 // The presets whose values have changed since then (the trainer's
 // presets_version history: 2 gave critic-too-slow's critic 1e-6 instead of
 // 1e-5; 3 retuned entropy-collapse and coupling-instability, whose remedies
-// are built on them). A link naming only what differed from any other
-// preset, or naming no preset at all (it then means fast, unchanged), still
-// replays exactly.
+// are built on them). A link of that time naming only what differed from
+// any other preset, or naming no preset at all (it then means fast,
+// unchanged), still replays exactly.
 export const CHANGED_SINCE_DIFF_LINKS = [
   'critic-too-slow',
   'entropy-collapse', 'entropy-collapse-fixed', 'coupling-instability', 'coupling-instability-fixed',
@@ -43,14 +44,33 @@ export function decodePairs(text) {
   return [...new URLSearchParams(text.replace(/^[#?]/, ''))];
 }
 
-// Why a link's pairs cannot replay the run they were made from, or null if
-// they can: a link that names every field replays whatever the presets are
-// now; one that names only what differed from its preset, only on the
-// preset values it was made with.
-export function staleLink(pairs, fields, presetsVersion) {
+// The keys a link takes besides the config fields.
+export const LINK_KEYS = ['preset', 'seed', 'compare', 'seeds'];
+
+// The keys of a link's pairs that are neither a config field nor one of
+// LINK_KEYS, and that the validator would not see: a name with "_" goes to
+// it as a config field, and it names that one itself.
+export function unknownLinkKeys(pairs, fields) {
+  const known = new Set([...LINK_KEYS, ...fields.map((f) => f.name)]);
+  return [...new Set(pairs.map(([name]) => name))].filter((name) => !known.has(name) && !name.includes('_'));
+}
+
+export function unknownLinkKeysMessage(unknown, fields) {
+  const list = unknown.map((name) => `"${name}"`).join(', ');
+  return `This link's ${list} ${unknown.length === 1 ? 'is not a setting' : 'are not settings'}: a link takes ${LINK_KEYS.join(', ')} and the config fields (${fields.map((f) => f.name).join(', ')}). Nothing was started.`;
+}
+
+// What a link that names only some config fields starts: the fields it
+// names on today's values of its preset ("fast" when it names none), said in
+// one line; null for a link that names every field, which replays its run
+// whatever the presets are now.
+export function partialLinkNote(pairs, fields, presetsVersion) {
   const named = new Set(pairs.map(([name]) => name));
-  if (fields.every((f) => named.has(f.name)) || presetsVersion === DIFF_LINKS_PRESETS_VERSION) return null;
-  const preset = pairs.find(([name]) => name === 'preset')?.[1];
-  if (!CHANGED_SINCE_DIFF_LINKS.includes(preset)) return null;
-  return `This link was made when the presets had other values (version ${DIFF_LINKS_PRESETS_VERSION}; now ${presetsVersion}) and names only the settings that differed from its preset, so it cannot replay its run exactly. Its settings are in the form on today's presets; nothing was started.`;
+  const missing = fields.filter((f) => !named.has(f.name));
+  if (missing.length === 0) return null;
+  const preset = pairs.find(([name]) => name === 'preset')?.[1] ?? 'fast';
+  const retuned = CHANGED_SINCE_DIFF_LINKS.includes(preset) && presetsVersion > DIFF_LINKS_PRESETS_VERSION
+    ? ` It has been retuned since version ${DIFF_LINKS_PRESETS_VERSION}, so a run this link gave then may differ.`
+    : '';
+  return `This link names ${fields.length - missing.length} of the ${fields.length} settings; the other ${missing.length} are today's "${preset}" preset (presets version ${presetsVersion}).${retuned}`;
 }

@@ -1,14 +1,12 @@
-// Watch and play, in the worker: the current policy run in real time on
+// Watch and play, in the worker: the current policy run at real time (or a
+// fraction of it) on
 // CartPoles of its own (policy.js), with no learning; its env-0 rows go to
 // the session's frame, so the page draws them as it draws training.
 
 import * as wasm from '../../pkg/a2c_playground.js';
 import { PolicyPlayer } from './policy.js';
 import { Pacer } from './pace.js';
-import { speedRate } from './protocol.js';
-
-// Watch and play run in real time: CartPole's tau = 0.02 s.
-const POLICY_RATE = speedRate('1');
+import { playPace, REAL_TIME } from './protocol.js';
 
 export class PolicyRunner {
   // post(message): to the page; fail(prefix, error): stop everything and
@@ -19,7 +17,8 @@ export class PolicyRunner {
     this.flush = flush;
     this.player = null;
     this.session = null;
-    this.pacer = new Pacer(POLICY_RATE);
+    this.pace = 1;
+    this.pacer = new Pacer(REAL_TIME);
     this.timer = null;
     this.suspended = false;
   }
@@ -32,7 +31,10 @@ export class PolicyRunner {
     this.player = null;
   }
 
-  start(session, mode, greedy) {
+  // pace: a fraction of real time (PLAY_PACES).
+  start(session, mode, greedy, pace) {
+    this.pace = playPace(pace);
+    this.pacer = new Pacer(REAL_TIME * this.pace);
     this.session = session;
     // Fresh envs per run, seeded from it so a session can be replayed.
     const { seed } = session.described().config;
@@ -44,7 +46,7 @@ export class PolicyRunner {
     });
     this.player.start(mode, greedy);
     this.pacer.restart(performance.now());
-    this.post({ type: 'policy', mode, greedy, ended: null });
+    this.post({ type: 'policy', mode, greedy, pace: this.pace, ended: null });
     this.schedule();
   }
 
@@ -52,7 +54,7 @@ export class PolicyRunner {
     clearTimeout(this.timer);
     if (!this.player?.mode) return;
     this.player.mode = null;
-    this.post({ type: 'policy', mode: null, greedy: this.player.greedy, ended: null });
+    this.post({ type: 'policy', mode: null, greedy: this.player.greedy, pace: this.pace, ended: null });
   }
 
   // After a pause or a suspension: no burst to catch up.
@@ -87,7 +89,7 @@ export class PolicyRunner {
         const { row, ended } = this.player.step();
         this.session.addTrace(row);
         this.pacer.consume(1);
-        if (ended) this.post({ type: 'policy', mode: this.player.mode, greedy: this.player.greedy, ended });
+        if (ended) this.post({ type: 'policy', mode: this.player.mode, greedy: this.player.greedy, pace: this.pace, ended });
       }
     } catch (error) {
       this.fail('The policy could not be run', error);

@@ -42,7 +42,7 @@ export const NOTICES = [
   'speed', //   {speed: "1" | "10" | "100" | "max"}
   'suspend', // {on}: the element is off screen or its tab hidden, so nothing runs
   'pull', //    {}: the page is ready for the next batch
-  'policy', //  {mode: "watch" | "play" | null, greedy}: run the policy in real time, no learning
+  'policy', //  {mode: "watch" | "play" | null, greedy, pace}: run the policy at `pace` × real time (PLAY_PACES), no learning
   'key', //     {action: 0 | 1 | null}: the arrow key held in "play"
   'poke', //    {direction: ±1}: push the pole (watch or play)
   'crash', //   {}: throw an uncaught error (the tests' way to kill a worker; element.debugCrashWorker())
@@ -52,7 +52,7 @@ export const PUSHES = [
   'loaded', //  {fields, presets: {name: config}, notes, presetsVersion, solve: solveTest()}, presets in menu order
   'batch', //   a frame (below): everything new since the last pull, at most one per pull
   'running', // {running}
-  'policy', //  {mode, greedy, ended}: policy mode changed or one of its episodes ended
+  'policy', //  {mode, greedy, pace, ended}: policy mode changed or one of its episodes ended
   'error', //   {message}: wasm failed to load or trapped; training stopped
 ];
 
@@ -127,6 +127,16 @@ export function transferables(message) {
 // CartPole's tau = 0.02 s. ×5 is the playground page's first pace, at which
 // the default preset's learning takes about half a minute to watch.
 export const SPEEDS = { 1: 50, 5: 250, 10: 500, 100: 5000, max: Infinity };
+export const REAL_TIME = SPEEDS[1];
+
+// The paces of Watch and Play, as fractions of real time: a person playing
+// for the first time keeps the pole up longer at half speed.
+export const PLAY_PACES = [0.5, 1];
+
+export function playPace(pace) {
+  if (!PLAY_PACES.includes(pace)) throw new Error(`pace must be one of ${PLAY_PACES.join(', ')} (times real time), got ${JSON.stringify(pace)}`);
+  return pace;
+}
 
 export function speedRate(speed) {
   const key = String(speed);

@@ -232,11 +232,12 @@ const notices = {
     pullPending = true;
     flush();
   },
-  policy: ({ mode, greedy }) => {
+  // The page checks the pace (playPace) before it asks.
+  policy: ({ mode, greedy, pace = 1 }) => {
     if (mode === null) policy.stop();
     else if (session) {
       setRunning(false);
-      policy.start(session, mode, greedy);
+      policy.start(session, mode, greedy, pace);
     }
   },
   key: ({ action }) => policy.setKey(action),

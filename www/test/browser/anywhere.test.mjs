@@ -10,7 +10,7 @@ import { mkdir } from 'node:fs/promises';
 import { fileURLToPath, pathToFileURL } from 'node:url';
 import { serve, DIST } from './serve.mjs';
 import { openPage, stateOf, until } from './browser.mjs';
-import { siteAndBrowser, collectErrors } from './site.mjs';
+import { siteAndBrowser, collectErrors, exact } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 90_000 };
@@ -56,6 +56,14 @@ test('the single file works from disk with the network off, with the same URL pa
     assert.ok(state.hidden.includes('losses') && !state.hidden.includes('reward'), 'the charts parameter applies');
     const outside = requests.filter((u) => !/^(file|data|blob):/.test(u));
     assert.deepEqual(outside, [], 'nothing but the file itself is fetched');
+    // Its link is to the file itself, with every setting in the query, and replays the run there.
+    const link = await page.evaluate(() => document.querySelector('a2c-playground').shareLink);
+    assert.ok(link.startsWith(`${pathToFileURL(`${DIST}${SINGLE}`).href}?preset=fast&seed=4&`), link);
+    const again = await site.browser.context.newPage();
+    await again.goto(link);
+    await loaded(again);
+    assert.deepEqual(exact((await stepN(again, 3)).metrics), exact(state.metrics), 'the link replays the run bit for bit');
+    await again.close();
     assert.deepEqual(problems, []);
     await mkdir(RESULTS, { recursive: true });
     await page.screenshot({ path: `${RESULTS}single-file.png`, fullPage: true });
@@ -75,16 +83,18 @@ test('the single file trains inside <iframe sandbox="allow-scripts">', TIMEOUT, 
   await page.close();
 });
 
-test('embed.html in a sandboxed iframe, and index.html from disk, say to use the single file', TIMEOUT, async () => {
+test('embed.html in a sandboxed iframe, and index.html and the example lessons from disk, say to use the single file', TIMEOUT, async () => {
   const { page, frame } = await hostPage('embed.html?preset=fast');
   const shown = await frame.waitForFunction(() => document.querySelector('.a2c-origin-problem')?.textContent, null, { timeout: 20_000 });
   assert.match(await shown.jsonValue(), /opaque origin.*allow-same-origin.*a2c-playground\.html/s);
   await page.close();
-  const disk = await site.browser.context.newPage();
-  await disk.goto(pathToFileURL(`${DIST}index.html`).href);
-  const line = await disk.waitForFunction(() => document.querySelector('.a2c-origin-problem')?.textContent, null, { timeout: 20_000 });
-  assert.match(await line.jsonValue(), /file:\/\/.*a2c-playground\.html/s);
-  await disk.close();
+  for (const path of ['index.html', 'examples/lesson.html', 'examples/parts.html']) {
+    const disk = await site.browser.context.newPage();
+    await disk.goto(pathToFileURL(`${DIST}${path}`).href);
+    const line = await disk.waitForFunction(() => document.querySelector('.a2c-origin-problem')?.textContent, null, { timeout: 20_000 });
+    assert.match(await line.jsonValue(), /file:\/\/.*a2c-playground\.html/s, path);
+    await disk.close();
+  }
 });
 
 test('where the element itself loads in an opaque origin, it says so and points to the single file', TIMEOUT, async () => {

@@ -17,9 +17,10 @@ const ARGS = [
 
 const BROWSER = { executablePath: CHROMIUM, args: ARGS, headless: true };
 
-// A context's window size and colour scheme, from launch's options.
-function contextOptions({ width = 1280, height = 800, colorScheme = 'light' } = {}) {
-  return { viewport: { width, height }, colorScheme };
+// A context's window size and colour scheme, from launch's options; any
+// other option (hasTouch, isMobile) as Playwright takes it.
+function contextOptions({ width = 1280, height = 800, colorScheme = 'light', ...rest } = {}) {
+  return { viewport: { width, height }, colorScheme, ...rest };
 }
 
 // Resolves to {context, close()}; the profile directory is removed on close.

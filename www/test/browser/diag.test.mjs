@@ -47,7 +47,8 @@ test('the gradient-norm chart draws max_grad_norm where it clips, and the clippe
   state = await stepN(page, 10);
   assert.equal(state.config.max_grad_norm, 1e6);
   assert.equal(state.metrics.grad_clip_fraction, 0);
-  state = await until(page, (s) => s.chartPoints.grad_norm >= 10, 5_000, 'expected the chart redrawn');
+  // Exactly the new run's 10 points: until the chart is redrawn it shows the last run's 15.
+  state = await until(page, (s) => s.chartPoints.grad_norm === 10, 5_000, 'expected the chart redrawn');
   assert.deepEqual(state.chartRefs.grad_norm, []);
   assert.match(await shadowText(page, 'clipHint'), /^max_grad_norm 1000000: .* 0% of the last 100/);
   assert.deepEqual(problems, []);

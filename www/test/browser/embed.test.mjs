@@ -202,6 +202,9 @@ test('a copied link reproduces the same metrics after 50 updates', TIMEOUT, asyn
   await page.close();
 });
 
+// The playground's status line.
+const statusLine = (page) => page.locator('a2c-playground [data-ref="status"]').textContent();
+
 test('a link from before links named every field still replays, and the address bar then names every field', TIMEOUT, async () => {
   const { page, problems } = await open(`${server.url}#preset=fast&seed=5&n_envs=4`);
   const state = await stateOf(page);
@@ -209,7 +212,41 @@ test('a link from before links named every field still replays, and the address 
   assert.deepEqual(state.config, pkg.validateConfig({ ...fast, seed: 5, n_envs: 4 }));
   const named = new Set(new URLSearchParams((await page.evaluate(() => location.hash)).slice(1)).keys());
   for (const field of pkg.configFields()) assert.ok(named.has(field.name), `the hash names ${field.name}`);
+  assert.match(await statusLine(page), /^This link names 2 of the \d+ settings; the other \d+ are today's "fast" preset \(presets version \d+\)\.$/);
   assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('a hand-written link on a retuned preset starts today\'s preset and says so; a key that is no setting is named and starts nothing', TIMEOUT, async () => {
+  const { page, problems } = await open(`${server.url}#preset=entropy-collapse&seed=1`);
+  const state = await stateOf(page);
+  assert.deepEqual(state.config, pkg.validateConfig({ ...pkg.presetConfig('entropy-collapse'), seed: 1 }));
+  assert.match(await statusLine(page), /today's "entropy-collapse" preset .*retuned since version 1, so a run this link gave then may differ\.$/);
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
+  await page.close();
+
+  const bogus = await openPage(browser.context, `${server.url}#preset=seed&seed=2&bogus=1`, { init: collectProblems });
+  await bogus.page.waitForFunction(() => window.a2cErrors.length > 0, null, { timeout: 30_000 });
+  const [message] = await bogus.page.evaluate(() => window.a2cErrors);
+  assert.match(message, /^This link's "bogus" is not a setting: a link takes preset, seed, compare, seeds and the config fields \(n_envs, .*\)\. Nothing was started\.$/);
+  assert.equal(await statusLine(bogus.page), message, 'the status line says it too');
+  assert.equal((await stateOf(bogus.page)).config, null, 'no run starts');
+  assert.deepEqual([...problems, ...bogus.problems], []);
+  await bogus.page.close();
+});
+
+test('an attribute the element does not take is named in an a2c-error, and nothing else comes of it', TIMEOUT, async () => {
+  // embed.html hands its URL parameters to the element as attributes.
+  const { page, problems } = await open(`${server.url}embed.html?preset=seed&seed=4&bogus=1`);
+  assert.deepEqual((await stateOf(page)).config, pkg.validateConfig({ ...pkg.presetConfig('seed'), seed: 4 }));
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), [
+    '<a2c-playground> takes no attribute "bogus": it takes preset, seed, speed, autoplay, controls, charts, hide, compare, seeds, sync-hash, each config field by its name (e.g. n_envs, lr) and HTML\'s own (id, class, style, data-*, aria-*, …). It is ignored.',
+  ]);
+  // Set later, it is named too.
+  await page.evaluate(() => document.querySelector('a2c-playground').setAttribute('colour', 'red'));
+  await page.waitForFunction(() => window.a2cErrors.length === 2, null, { timeout: 10_000 });
+  assert.match((await page.evaluate(() => window.a2cErrors))[1], /^<a2c-playground> takes no attribute "colour":/);
   assert.deepEqual(problems, []);
   await page.close();
 });

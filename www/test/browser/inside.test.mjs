@@ -195,10 +195,19 @@ test("a solved agent's scatter has completed returns, marked apart; screenshots"
   await shadow(page, 'button[data-ref="train"]').click();
   const solved = await until(page, (s) => s.metrics.mean_reward >= 475, 90_000, 'expected fast to solve');
   await until(page, (s) => s.scatterCompleted > 0, 10_000, 'expected completed returns in the scatter');
+  // Where the 100-episode mean passed 475, the explained-variance chart has a mark.
+  const marked = await until(page, (s) => s.chartRefs.ev_cosine.includes('solved'), 10_000, 'expected the solved step marked on the explained-variance chart');
+  assert.ok(marked.metrics.solved_at > 0 && marked.metrics.solved_at <= solved.metrics.global_step, `solved_at ${marked.metrics.solved_at}`);
   assert.ok(solved.scatterPoints > 0);
   assert.match(await shadow(page, 'section[data-panel="scatter"] .legend').textContent(), /completed/);
   assert.match(await shadow(page, '[data-ref="ev"]').textContent(), /^-?\d+\.\d\d$/);
   assert.doesNotMatch(await shownText(page), /-0\.00\b|−0\.00\b/, 'no signed zero anywhere');
+  const wide = await page.evaluate(() => {
+    const root = document.querySelector('a2c-playground').shadowRoot;
+    const box = root.querySelector('.table-scroll');
+    return { cut: box.scrollWidth > box.clientWidth + 1, cue: !root.querySelector('[data-ref="updateScrollCue"]').hidden };
+  });
+  assert.equal(wide.cue, wide.cut, 'the scroll cue shows exactly when columns are cut off');
   await shadow(page, 'button[data-ref="train"]').click();
   await page.waitForTimeout(600);
   await mkdir(RESULTS, { recursive: true });
@@ -218,6 +227,12 @@ test("a solved agent's scatter has completed returns, marked apart; screenshots"
     });
     assert.ok(layout.page <= layout.width, `the page is ${layout.page} px wide on a ${layout.width} px screen`);
     assert.ok(layout.inner > layout.outer, 'the table scrolls inside its panel');
+    // …and says so above it, where the cut-off columns are named.
+    const cue = shadow(small, '[data-ref="updateScrollCue"]');
+    await cue.waitFor({ state: 'visible', timeout: 5_000 });
+    assert.match(await cue.textContent(), /scroll it sideways for δ_t, Â_t, R_t and log π/);
+    const cueBox = await cue.boundingBox();
+    assert.ok(cueBox.x >= 0 && cueBox.x + cueBox.width <= layout.width, 'the cue itself is on the screen');
     await small.waitForTimeout(600);
     await small.screenshot({ path: `${RESULTS}inside-phone-dark.png`, fullPage: true });
     await small.close();

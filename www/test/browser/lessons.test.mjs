@@ -4,8 +4,8 @@
 
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { openPage, stateOf, until } from './browser.mjs';
-import { siteAndBrowser, stepN } from './site.mjs';
+import { launch, openPage, stateOf, until } from './browser.mjs';
+import { siteAndBrowser, stepN, collectErrors } from './site.mjs';
 
 const TIMEOUT = { timeout: 90_000 };
 
@@ -120,4 +120,63 @@ test('watch the policy, poke the pole, play yourself against the agent: no learn
   await until(page, (s) => s.running && s.metrics.updates > trained.metrics.updates, 10_000, 'expected training to go on');
   assert.deepEqual(problems, []);
   await page.close();
+});
+
+// Env 0's steps per second as drawn, over `ms`: the steps its return gained
+// between polls that saw the same episode, over the time they spanned.
+async function drawnRate(page, ms) {
+  let steps = 0;
+  let time = 0;
+  let last = null;
+  const end = Date.now() + ms;
+  while (Date.now() < end) {
+    const row = (await stateOf(page)).envRow;
+    const now = performance.now();
+    if (last && row && row.episode === last.row.episode && row.ret > last.row.ret) {
+      steps += row.ret - last.row.ret;
+      time += now - last.now;
+    }
+    last = { row, now };
+    await page.waitForTimeout(100);
+  }
+  return (steps / time) * 1000;
+}
+
+test('play yourself goes at half speed, or real time when chosen; a wrong pace is refused and changes nothing', TIMEOUT, async () => {
+  const { page, problems } = await open();
+  await page.evaluate(collectErrors);
+  await stepN(page, 1);
+  await button(page, 'playYourself').click();
+  await until(page, (s) => s.policy === 'play' && s.envRow !== null, 5_000, 'expected play mode');
+  assert.equal(await page.locator('a2c-playground [data-ref="playPace"]').inputValue(), '0.5');
+  assert.match(await shadowText(page, 'cartTitle'), /^You are playing: ← → push the cart$/);
+  const half = await drawnRate(page, 3000);
+  // Half of CartPole's real time, 50 steps/s; the margin is for a busy machine.
+  assert.ok(half > 17 && half < 33, `play ran ${half.toFixed(1)} steps/s at half speed`);
+  await page.locator('a2c-playground [data-ref="playPace"]').selectOption('1');
+  const real = await drawnRate(page, 3000);
+  assert.ok(real > 35 && real < 65, `play ran ${real.toFixed(1)} steps/s in real time`);
+  await page.evaluate(() => document.querySelector('a2c-playground').playYourself({ pace: 2 }));
+  await page.waitForFunction(() => window.a2cErrors.length > 0, null, { timeout: 5_000 });
+  assert.deepEqual(await page.evaluate(() => window.a2cErrors), ['pace must be one of 0.5, 1 (times real time), got 2']);
+  assert.equal(await page.locator('a2c-playground [data-ref="playPace"]').inputValue(), '1', 'the pace stays');
+  assert.deepEqual(problems, []);
+  await page.close();
+});
+
+test('on a touch screen the play text names the push buttons, not the arrow keys', TIMEOUT, async () => {
+  const phone = await launch({ width: 390, height: 1600, hasTouch: true, isMobile: true });
+  try {
+    const { page, problems } = await openPage(phone.context, site.server.url);
+    await page.waitForFunction(() => document.querySelector('a2c-playground')?.debugState.config, null, { timeout: 20_000 });
+    await stepN(page, 1);
+    await button(page, 'playYourself').tap();
+    await until(page, (s) => s.policy === 'play', 5_000, 'expected play mode');
+    assert.equal(await shadowText(page, 'cartTitle'), 'You are playing: hold ◀ ▶ below to push the cart');
+    assert.match(await shadowText(page, 'policyHint'), /tap beside the pole.*hold the push buttons/);
+    assert.deepEqual(problems, []);
+    await page.close();
+  } finally {
+    await phone.close();
+  }
 });

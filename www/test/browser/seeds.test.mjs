@@ -56,6 +56,21 @@ test('seeds="3" trains three seeds, draws their bands and summary, each the same
   assert.deepEqual(await page.evaluate(() => window.a2cErrors), ['seeds: expected how many seeds to run, a whole number from 1 to 16, got "17"']);
   assert.equal((await stateOf(page)).seeds.count, 3);
 
+  // Typed into the panel's fields, a wrong count or budget is said beside them at once.
+  const field = (ref) => page.locator(`a2c-playground [data-ref="${ref}"]`);
+  for (const text of ['-1', 'abc', '1e12']) {
+    await field('seedsBudget').fill(text);
+    await field('seedsBudget').press('Enter');
+    assert.equal(await field('seedsErr').textContent(), `env steps per seed: expected how many each seed trains, a whole number from 1,000 to 10,000,000, got "${text}"`);
+  }
+  await field('seedsBudget').fill(String(BUDGET));
+  await field('seedsBudget').press('Enter');
+  assert.equal(await field('seedsErr').textContent(), '');
+  await field('seedsCount').fill('99');
+  await field('seedsCount').press('Enter');
+  assert.equal(await field('seedsErr').textContent(), 'seeds: expected how many seeds to run, a whole number from 1 to 16, got "99"');
+  assert.equal((await stateOf(page)).seeds.count, 3, 'the count stays');
+
   await mkdir(RESULTS, { recursive: true });
   await page.locator('a2c-playground [data-panel="seeds"]').screenshot({ path: `${RESULTS}seeds-desktop.png` });
   await page.screenshot({ path: `${RESULTS}seeds-page.png`, fullPage: true });

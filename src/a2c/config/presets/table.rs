@@ -95,8 +95,8 @@ const SB3: Preset = preset(
 const FAST: Preset = preset(
     "fast",
     "Fast",
-    "Stable-Baselines3's A2C retuned with our learning benchmark to solve CartPole in the fewest steps \
-     (searched over seeds 0–29).",
+    "Stable-Baselines3's A2C with new settings, found by trying many over seeds 0–29 and keeping those that \
+     solve CartPole in the fewest env steps.",
     None,
     || Config {
         n_envs: 12,
@@ -262,9 +262,9 @@ const CRITIC_TOO_FAST_LESSON: Lesson = Lesson {
     cause: "One optimiser step moves both networks on the whole loss L_π + c1·L_V, and its gradient is clipped to a \
         norm of 0.25 as one vector. With c1 at 10,000 the critic's part of that gradient is about a hundred thousand \
         times the actor's (a norm of 10⁵ to 3.5·10⁵ against about 1), so clipping scales every gradient by about \
-        10⁻⁶. RMSprop divides the critic's gradient by its own running size, so the critic still steps at its full \
-        learning rate; what is left of the actor's gradient is far below RMSprop's ε of 1e-5, which then fills its \
-        denominator, and the actor's weights hardly move. Each update goes almost wholly to the critic: it learns the \
+        10⁻⁶. RMSprop divides each gradient by its own running size plus a small ε of 1e-5, so the critic still steps at \
+        its full learning rate; what is left of the actor's gradient is far smaller than that ε, so it is divided by \
+        about ε rather than by its own size, and the actor's weights hardly move. Each update goes almost wholly to the critic: it learns the \
         value of the random policy well, and the policy it judges never changes. No setting of the actor's is touched; \
         the critic's share of the step starves it.",
     remedy: "The tutorial's second strategy: five steps on c1·L_V, then one on L_π (critic_updates 5). Each step clips \
