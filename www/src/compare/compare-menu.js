@@ -25,5 +25,6 @@ export class CompareMenu {
     }
     for (const option of ui.compareChoice.options) option.disabled = verdict.disabled.has(option.value);
     ui.compareBlocked.textContent = verdict.text;
+    ui.compareBlocked.classList.toggle('notice', verdict.warning);
   }
 }

@@ -15,7 +15,7 @@ export class RunCompare {
     // What the menus say: the last wrong text's message, the choices off
     // limits for these settings and why.
     this.error = '';
-    this.verdict = { disabled: new Set(), text: '' };
+    this.verdict = { disabled: new Set(), text: '', warning: false };
   }
 
   // check and companion: the worker's questions, as CompareGate takes them.
@@ -76,14 +76,15 @@ export class RunCompare {
 
   // A choice these settings have no form of is off limits in the menu, with
   // the reason beside it; the one chosen says so, that the next run goes
-  // without it. Choices other than A3C train in "Run N seeds", which the
-  // line beside the menu says.
+  // without it, and only that is a warning. Choices other than A3C train in
+  // "Run N seeds", which the line beside the menu says.
   async check() {
     const { run } = this;
     const { settings, invalid } = run.settings.state;
     const chosen = this.choice;
     const lines = [];
     const disabled = new Set();
+    let warning = false;
     let compared = null;
     // Settings that are wrong themselves say so in the form, once; no
     // comparison repeats it.
@@ -96,10 +97,11 @@ export class RunCompare {
       const reason = found?.reason ?? null;
       if (reason !== null && !isChosen) disabled.add(option.name);
       if (reason !== null) lines.push(`${isChosen ? 'The next run goes without the comparison' : 'Not for these settings'} "${option.menu}": ${reason}.`);
+      if (reason !== null && isChosen) warning = true;
       else if (isChosen && found) compared = found.sides.map((s) => s.label);
       if (isChosen && compared && companionWorkers(choice) === null) lines.push(`"Run N seeds" in the Seeds panel trains ${andList(compared)} on the same seeds.`);
     }
-    this.verdict = { disabled, text: lines.join(' ') };
+    this.verdict = { disabled, text: lines.join(' '), warning };
     this.show();
     run.seeds?.setCompared(compared);
   }

@@ -80,6 +80,10 @@ test('A2C and A3C side by side at equal env steps: two learning curves', TIMEOUT
   // Nothing to compare: one run again, afresh.
   await page.locator('a2c-playground select[data-ref="compareChoice"]').selectOption('none');
   await until(page, (s) => s.compare === null && s.metrics.updates === 0, 10_000, 'expected a single fresh run');
+  // fast has no remedy preset: the menu says so beside it, as a hint, not a warning.
+  const blocked = page.locator('a2c-playground [data-ref="compareBlocked"]');
+  await page.waitForFunction(() => /^Not for these settings "this preset against its remedy"/.test(document.querySelector('a2c-playground').shadowRoot.querySelector('[data-ref="compareBlocked"]').textContent), null, { timeout: 5_000 });
+  assert.equal(await blocked.evaluate((el) => el.classList.contains('notice')), false, 'with nothing chosen, nothing is a warning');
   assert.deepEqual(problems, []);
   await page.close();
 });
