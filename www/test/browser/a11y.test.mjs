@@ -11,7 +11,7 @@ import { readFile, writeFile, mkdir } from 'node:fs/promises';
 import { createRequire } from 'node:module';
 import { fileURLToPath } from 'node:url';
 import { serve } from './serve.mjs';
-import { launch, openPage, stateOf, until } from './browser.mjs';
+import { launch, openPage, stateOf, until, LOAD_TIMEOUT_MS } from './browser.mjs';
 
 const TIMEOUT = { timeout: 180_000 };
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
@@ -38,7 +38,7 @@ async function loaded(page) {
   await page.waitForFunction(() => {
     const all = [...document.querySelectorAll('a2c-playground, a2c-run')];
     return all.length > 0 && all.every((el) => (el.debugState ?? el).config);
-  }, null, { timeout: 30_000 });
+  }, null, { timeout: LOAD_TIMEOUT_MS });
 }
 
 // Runs axe on the page (it looks into open shadow roots); returns the

@@ -17,6 +17,11 @@ const ARGS = [
 
 const BROWSER = { executablePath: CHROMIUM, args: ARGS, headless: true };
 
+// The longest a page may take to load, or a click to be taken, before a test
+// fails: a generous bound, not a wait. On a host busy with other work, pages
+// loading side by side have taken over Playwright's default 30 s.
+export const LOAD_TIMEOUT_MS = 120_000;
+
 // A context's window size and colour scheme, from launch's options; any
 // other option (hasTouch, isMobile) as Playwright takes it.
 function contextOptions({ width = 1280, height = 800, colorScheme = 'light', ...rest } = {}) {
@@ -27,6 +32,7 @@ function contextOptions({ width = 1280, height = 800, colorScheme = 'light', ...
 export async function launch(options) {
   const profile = await mkdtemp(join(tmpdir(), 'a2c-chromium-'));
   const context = await chromium.launchPersistentContext(profile, { ...BROWSER, ...contextOptions(options) });
+  context.setDefaultTimeout(LOAD_TIMEOUT_MS);
   return {
     context,
     close: async () => {
@@ -43,7 +49,11 @@ export async function launch(options) {
 export async function launchBrowser() {
   const browser = await chromium.launch(BROWSER);
   return {
-    context: (options) => browser.newContext(contextOptions(options)),
+    context: async (options) => {
+      const context = await browser.newContext(contextOptions(options));
+      context.setDefaultTimeout(LOAD_TIMEOUT_MS);
+      return context;
+    },
     close: () => browser.close(),
   };
 }

@@ -11,7 +11,7 @@ import assert from 'node:assert/strict';
 import { mkdir, readFile } from 'node:fs/promises';
 import { fileURLToPath } from 'node:url';
 import { serve } from './serve.mjs';
-import { launchBrowser, openPage } from './browser.mjs';
+import { launchBrowser, openPage, LOAD_TIMEOUT_MS } from './browser.mjs';
 
 const TIMEOUT = { timeout: 180_000 };
 const ROOT = new URL('../../../', import.meta.url);
@@ -92,7 +92,7 @@ function started(frame) {
   return frame.waitForFunction(() => {
     const els = [...document.querySelectorAll('a2c-run, a2c-playground, a2c-figure:not([run])')];
     return els.length > 0 && els.every((el) => el.config);
-  }, null, { timeout: 60_000 });
+  }, null, { timeout: LOAD_TIMEOUT_MS });
 }
 
 // The frame the views are in: the snippet's iframe, or the page itself.
@@ -127,7 +127,7 @@ test('every course snippet states the size it is for', () => {
 });
 
 // Layout only, nothing timed: the snippets render side by side.
-describe('the course snippets at their sizes', { concurrency: 3 }, () => {
+describe('the course snippets at their sizes', { concurrency: 2 }, () => {
   for (const snippet of all.filter((s) => s.size)) {
     test(`${snippet.name}: every view lies inside its ${snippet.size.width} × ${snippet.size.height} area, light and dark`, TIMEOUT, async () => {
       await mkdir(RESULTS, { recursive: true });

@@ -1,6 +1,8 @@
 // The session of an engine whose client has pages with evaluate, screenshot
 // and error events (playwright-core and puppeteer-core agree on these).
 
+import { LOAD_TIMEOUT_MS } from '../browser.mjs';
+
 export function pageSession({ newPage, setViewport, close }) {
   let page = null;
   let seen = [];
@@ -17,7 +19,7 @@ export function pageSession({ newPage, setViewport, close }) {
         if (msg.type() === 'error') problems.push(`console error: ${msg.text()}`);
       });
       page.on('pageerror', (err) => problems.push(`page error: ${err.message}`));
-      await page.goto(url);
+      await page.goto(url, { timeout: LOAD_TIMEOUT_MS });
     },
     evaluate: (fn, arg) => page.evaluate(fn, arg),
     async setViewport(w, h) {

@@ -6,6 +6,7 @@ import { spawn } from 'node:child_process';
 import { createServer } from 'node:net';
 import { mkdir, writeFile } from 'node:fs/promises';
 import { dirname } from 'node:path';
+import { LOAD_TIMEOUT_MS } from '../browser.mjs';
 
 export const MINIBROWSER = process.env.MINIBROWSER ?? '/usr/lib/x86_64-linux-gnu/webkit2gtk-4.1/MiniBrowser';
 const DRIVER = process.env.WEBKIT_WEBDRIVER ?? 'WebKitWebDriver';
@@ -35,7 +36,7 @@ export async function launch({ width, height, locale = 'en_US.UTF-8' }) {
       capabilities: { alwaysMatch: { 'webkitgtk:browserOptions': { binary: MINIBROWSER, args: ['--automation'] } } },
     });
     const session = (method, path, body) => call(base, method, `/session/${sessionId}${path}`, body);
-    await session('POST', '/timeouts', { script: SCRIPT_TIMEOUT_MS, pageLoad: 60_000 });
+    await session('POST', '/timeouts', { script: SCRIPT_TIMEOUT_MS, pageLoad: LOAD_TIMEOUT_MS });
     const setViewport = (w, h) => session('POST', '/window/rect', { width: w, height: h });
     await setViewport(width, height);
     return {
