@@ -8,9 +8,10 @@
 // Run: node www/test/fuzz/parsers.mjs [--cases 100000] [--seed 0]
 import { readFileSync } from 'node:fs';
 import { initSync, configFields, checkConfig, presetNames, presetsVersion } from '../../pkg/a2c_playground.js';
-import { configFromPairs, isConfigName } from '../../src/settings/pairs.js';
+import { configFromPairs, isConfigName, unknownAttributes } from '../../src/settings/pairs.js';
 import { layoutFrom, parseList, CHARTS, PANELS, CONTROLS } from '../../src/elements/layout.js';
-import { encodeRun, decodePairs, staleLink } from '../../src/share/link-hash.js';
+import { ELEMENT_ATTRIBUTES } from '../../src/elements/element-attributes.js';
+import { encodeRun, decodePairs, partialLinkNote, unknownLinkKeys, unknownLinkKeysMessage } from '../../src/share/link-hash.js';
 import { parseFieldValue, formatFieldValue } from '../../src/settings/fields.js';
 import { normalizeField } from '../../src/worker/catalog.js';
 import { FormState } from '../../src/settings/form-state.js';
@@ -86,8 +87,11 @@ function hash(g) {
   const pairs = decodePairs(input);
   if (!pairs.every((p) => p.length === 2 && typeof p[0] === 'string' && typeof p[1] === 'string')) throw new Broken('decodePairs gave no [name, text] pairs');
   configHoldsPairs(pairs, configFromPairs(pairs, FIELDS));
-  const stale = staleLink(pairs, FIELDS, g.chance(0.5) ? presetsVersion() : 1 + g.below(3));
-  if (stale !== null && typeof stale !== 'string') throw new Broken('staleLink gave neither null nor a message');
+  const note = partialLinkNote(pairs, FIELDS, g.chance(0.5) ? presetsVersion() : 1 + g.below(3));
+  if (note !== null && (typeof note !== 'string' || note.includes('\n'))) throw new Broken('partialLinkNote gave neither null nor one line');
+  const unknown = unknownLinkKeys(pairs, FIELDS);
+  if (unknown.some((name) => NAMES.includes(name) || name.includes('_'))) throw new Broken('unknownLinkKeys named a field, or a name the validator names');
+  if (unknown.length > 0 && !unknownLinkKeysMessage(unknown, FIELDS).includes(`"${unknown[0]}"`)) throw new Broken('the message does not name the key');
   return 'accepted';
 }
 
@@ -103,7 +107,8 @@ function shareRoundTrip(g) {
     }
   }
   if (back.preset !== preset) throw new Broken('the preset did not come back');
-  if (staleLink(pairs, FIELDS, presetsVersion()) !== null) throw new Broken('a link naming every field is called stale');
+  if (partialLinkNote(pairs, FIELDS, presetsVersion()) !== null) throw new Broken('a link naming every field is called partial');
+  if (unknownLinkKeys(pairs, FIELDS).length > 0) throw new Broken('a share link has a key that is no setting');
   return 'accepted';
 }
 
@@ -119,6 +124,9 @@ function attributes(g) {
   for (const p of panels) if (!PANELS.includes(p)) throw new Broken(`layoutFrom hides ${p}, no panel`);
   for (const f of fields) if (!NAMES.includes(f)) throw new Broken(`layoutFrom hides ${f}, no field`);
   for (const e of errors) if (!/^(controls|charts|hide)\b/.test(e)) throw new Broken(`a layout error names no attribute: ${clip(e)}`);
+  const named = unknownAttributes(randomPairs(g).map(([name]) => name), ELEMENT_ATTRIBUTES, NAMES);
+  const taken = new Set([...NAMES, ...ELEMENT_ATTRIBUTES.map((a) => a.name), 'id', 'class']);
+  if (named.some((name) => taken.has(name) || name.includes('_'))) throw new Broken(`unknownAttributes named one the element takes: ${clip(named.join(' '))}`);
   unpolluted();
   return errors.length > 0 ? 'rejected' : 'accepted';
 }
