@@ -9,9 +9,6 @@ import { compareText } from '../compare/comparisons.js';
 // The playground page, which reads a run from its hash: index.html next to
 // the element's module once built, the site's root in the dev server.
 const PLAYGROUND_PAGE = new URL(import.meta.env.DEV ? '../../index.html' : './index.html', import.meta.url);
-// The attributes besides the config fields that are settings of the run:
-// those a link takes.
-const RUN_SETTINGS = LINK_KEYS;
 
 export class RunLinks {
   constructor(run) {
@@ -56,7 +53,7 @@ export class RunLinks {
     if (!run.catalog) return;
     this.reportUnknown([...names].filter((name) => run.host.hasAttribute(name)));
     const fieldNames = run.catalog.fields.map((f) => f.name);
-    const settings = [...names].filter((n) => RUN_SETTINGS.includes(n) || isConfigName(n, fieldNames));
+    const settings = [...names].filter((n) => LINK_KEYS.includes(n) || isConfigName(n, fieldNames));
     if (settings.length === 0) return;
     // A new preset replaces every field, and the field attributes apply on top of it.
     const pairs = names.has('preset') ? this.attributePairs() : settings.map((n) => [n, run.host.getAttribute(n)]);

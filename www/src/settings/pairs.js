@@ -43,12 +43,12 @@ const HTML_ATTRIBUTES = new Set([
 const HTML_PREFIXES = /^(data-|aria-|on)/;
 
 // The attribute names an element with attribute table `table`
-// (elements/element-attributes.js) does not take: none of the table's, no
-// config field (fieldNames) and not HTML's. A name with "_" is left out: it
-// goes to the validator as a config field (isConfigName), which names it.
+// (elements/element-attributes.js) does not take: none of the table's, not
+// HTML's, and no config name (isConfigName: a field, or a name with "_",
+// which goes to the validator, and it names that one itself).
 export function unknownAttributes(names, table, fieldNames) {
-  const known = new Set([...table.map((a) => a.name), ...fieldNames]);
-  return names.filter((name) => !known.has(name) && !HTML_ATTRIBUTES.has(name) && !HTML_PREFIXES.test(name) && !isConfigName(name, []));
+  const own = new Set(table.map((a) => a.name));
+  return names.filter((name) => !own.has(name) && !HTML_ATTRIBUTES.has(name) && !HTML_PREFIXES.test(name) && !isConfigName(name, fieldNames));
 }
 
 export function unknownAttributesMessage(tag, unknown, table) {

@@ -9,6 +9,8 @@
 // preset, as hand-written links do: they start today's preset values, and
 // the page says so.
 
+import { isConfigName } from '../settings/pairs.js';
+
 // The presets' version (the trainer's presetsVersion()) when links named
 // only what differed from their preset.
 export const DIFF_LINKS_PRESETS_VERSION = 1;
@@ -47,12 +49,12 @@ export function decodePairs(text) {
 // The keys a link takes besides the config fields.
 export const LINK_KEYS = ['preset', 'seed', 'compare', 'seeds'];
 
-// The keys of a link's pairs that are neither a config field nor one of
-// LINK_KEYS, and that the validator would not see: a name with "_" goes to
-// it as a config field, and it names that one itself.
+// The keys of a link's pairs that are neither one of LINK_KEYS nor a config
+// name (isConfigName): a name with "_" goes to the validator as a config
+// field, and it names that one itself.
 export function unknownLinkKeys(pairs, fields) {
-  const known = new Set([...LINK_KEYS, ...fields.map((f) => f.name)]);
-  return [...new Set(pairs.map(([name]) => name))].filter((name) => !known.has(name) && !name.includes('_'));
+  const names = fields.map((f) => f.name);
+  return [...new Set(pairs.map(([name]) => name))].filter((name) => !LINK_KEYS.includes(name) && !isConfigName(name, names));
 }
 
 export function unknownLinkKeysMessage(unknown, fields) {

@@ -1,7 +1,7 @@
-// Watch and play, in the worker: the current policy run at real time (or a
-// fraction of it) on
-// CartPoles of its own (policy.js), with no learning; its env-0 rows go to
-// the session's frame, so the page draws them as it draws training.
+// Watch and play, in the worker: the current policy run at real time, or a
+// fraction of it, on CartPoles of its own (policy.js), with no learning; its
+// env-0 rows go to the session's frame, so the page draws them as it draws
+// training.
 
 import * as wasm from '../../pkg/a2c_playground.js';
 import { PolicyPlayer } from './policy.js';
