@@ -20,7 +20,7 @@ ENSURE := scripts/ensure-tools.sh
 # change; its .wasm file stands for the whole package.
 PKG_DIR := www/pkg
 PKG_WASM := $(PKG_DIR)/a2c_playground_bg.wasm
-RUST_INPUTS := $(shell find src -type f) Cargo.toml Cargo.lock $(wildcard .cargo/config.toml) tools/package-lock.json
+RUST_INPUTS := $(shell find src -type f) bench/claims.json Cargo.toml Cargo.lock $(wildcard .cargo/config.toml) tools/package-lock.json
 
 # Each target's header says what it does.
 HEADER := @printf '\n==> %s\n'

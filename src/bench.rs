@@ -1,6 +1,6 @@
 //! What the benchmark binaries (`bench` and `failure_modes`) share: their
 //! command-line flags, the config of one run, the runs spread over threads,
-//! the solve test on finished episodes, and how numbers are written; and
+//! the solve test, the finished episodes' window means, and how numbers are written; and
 //! the `main` of every binary, `a2c` included.
 use crate::a2c::config::{flag_value, Config};
 use crate::a2c::trainer::Trainer;
@@ -27,9 +27,9 @@ pub fn main_with(help: &str, run: impl FnOnce(&[String]) -> Result<(), String>) 
     }
 }
 
-/// The solve test: the mean of the last `SOLVE_WINDOW` finished episodes
-/// reaches `SOLVE_REWARD` (CartPole-v1's solved threshold, of 500).
-pub const SOLVE_WINDOW: usize = 20;
+/// The solve test, Gymnasium's for CartPole-v1 and the trainer's `solved_at`:
+/// the mean of the last `SOLVE_WINDOW` finished episodes reaches `SOLVE_REWARD`.
+pub const SOLVE_WINDOW: usize = crate::a2c::metrics::RECENT_EPISODES;
 pub const SOLVE_REWARD: f64 = crate::a2c::metrics::SOLVED_MEAN;
 
 /// Walks `--flag value` (or `--flag=value`) pairs and hands each to `take`;
@@ -200,27 +200,27 @@ impl Episodes {
         self.rewards.extend_from_slice(new);
     }
 
-    /// The mean of the last [`SOLVE_WINDOW`] episodes after each episode from
-    /// the window's size on, with that episode's step.
-    pub fn window_means(&self) -> Vec<(u64, f64)> {
+    /// The mean of the last `window` episodes after each episode from the
+    /// window's size on, with that episode's step.
+    pub fn window_means(&self, window: usize) -> Vec<(u64, f64)> {
         let mut means = Vec::new();
         let mut sum = 0.0;
         for (i, (&reward, &step)) in self.rewards.iter().zip(&self.steps).enumerate() {
             sum += reward as f64;
-            if i >= SOLVE_WINDOW {
-                sum -= self.rewards[i - SOLVE_WINDOW] as f64;
+            if i >= window {
+                sum -= self.rewards[i - window] as f64;
             }
-            if i + 1 >= SOLVE_WINDOW {
-                means.push((step, sum / SOLVE_WINDOW as f64));
+            if i + 1 >= window {
+                means.push((step, sum / window as f64));
             }
         }
         means
     }
+}
 
-    /// The env step at which the window's mean first reached [`SOLVE_REWARD`].
-    pub fn solved_at(&self) -> Option<u64> {
-        self.window_means().into_iter().find(|&(_, m)| m >= SOLVE_REWARD).map(|(step, _)| step)
-    }
+/// The env step at which a run was solved ([`SOLVE_WINDOW`], [`SOLVE_REWARD`]), if it was.
+pub fn solved_at(trainer: &Trainer) -> Option<u64> {
+    trainer.metrics().solved_at.map(|step| step as u64)
 }
 
 /// The median of the steps to solve, with a run that never solved counting
@@ -234,10 +234,29 @@ pub fn median_solve(solved_at: impl IntoIterator<Item = Option<u64>>) -> Option<
     (hi != u64::MAX).then(|| (lo as f64 + hi as f64) / 2.0)
 }
 
-/// A whole number with thousands separators: `45,384`.
+/// Where `make bench` keeps the claims (`crate::claims`), and the page's copy.
+const CLAIMS_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/bench/claims.json");
+const PAGE_CLAIMS_PATH: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/www/src/figure/claims.js");
+
+/// Replaces `section` of bench/claims.json with `claims` (name, value), keeping
+/// the other binaries' sections, and writes the page's copy of the table.
+pub fn write_claims(section: &str, claims: Vec<(String, f64)>) -> Result<(), String> {
+    let text = std::fs::read_to_string(CLAIMS_PATH).unwrap_or_else(|_| "{}".into());
+    let mut table: Map<String, Value> = serde_json::from_str(&text).map_err(|e| format!("{CLAIMS_PATH}: {e}"))?;
+    let entries: Map<String, Value> = claims.into_iter().map(|(name, value)| (name, value.into())).collect();
+    table.insert(section.into(), Value::Object(entries));
+    let json = serde_json::to_string_pretty(&table).map_err(|e| e.to_string())?;
+    std::fs::write(CLAIMS_PATH, json + "\n").map_err(|e| format!("{CLAIMS_PATH}: {e}"))?;
+    std::fs::write(PAGE_CLAIMS_PATH, crate::claims::page_module(&table)).map_err(|e| format!("{PAGE_CLAIMS_PATH}: {e}"))?;
+    eprintln!("wrote the {section} claims to {CLAIMS_PATH} and {PAGE_CLAIMS_PATH}");
+    Ok(())
+}
+
+/// A whole number with thousands separators: `45,384`, `-1,200`.
 pub fn thousands(x: f64) -> String {
-    let digits = format!("{:.0}", x.round());
-    let mut out = String::new();
+    let rounded = format!("{:.0}", x.round());
+    let (sign, digits) = rounded.split_at(usize::from(rounded.starts_with('-')));
+    let mut out = sign.to_string();
     for (i, c) in digits.chars().enumerate() {
         if i > 0 && (digits.len() - i) % 3 == 0 {
             out.push(',');

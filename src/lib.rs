@@ -19,5 +19,7 @@ pub mod a2c;
 pub mod wasm;
 // What the benchmark binaries share.
 pub mod bench;
+// The measured outcomes the texts cite, from `make bench`.
+pub mod claims;
 // Several seeds of one setting for the command line (`a2c --seeds`).
 pub mod seeds;

@@ -4,7 +4,7 @@
 //! goes to one file, a `seed` column first.
 use crate::a2c::csv;
 use crate::a2c::trainer::Trainer;
-use crate::bench::{median_solve, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW};
+use crate::bench::{median_solve, seeds_text, solved_at, thousands, Runs, SOLVE_REWARD, SOLVE_WINDOW};
 use serde_json::{Map, Value};
 use std::io::Write;
 
@@ -35,16 +35,14 @@ pub fn run(keys: &Map<String, Value>, seeds: Vec<u64>, total_timesteps: u64, csv
     let results = runs.run_all(|_, config| {
         let seed = config.network.seed;
         let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
-        let mut episodes = Episodes::default();
         let mut lines = Vec::new();
         while trainer.metrics().global_step < total_timesteps {
             let m = trainer.update().map_err(|e| e.to_string())?;
             if want_lines {
                 lines.push(format!("{seed},{}", csv::row(m, 0)));
             }
-            episodes.record(&trainer);
         }
-        Ok(SeedRun { solved_at: episodes.solved_at(), lines })
+        Ok(SeedRun { solved_at: solved_at(&trainer), lines })
     })?;
     let seed_runs = results.into_iter().next().unwrap_or_default();
     if let (Some(f), Some(path)) = (file.as_mut(), csv_path) {

@@ -365,6 +365,12 @@ impl Trainer {
         Ok(Trainer::of(checkpoint_of(&json)?))
     }
 
+    /// The whole run as JSON (config, seed, step count and every state needed
+    /// to resume bit for bit), for `Trainer.fromCheckpoint`.
+    pub fn checkpoint(&self) -> String {
+        self.run().trainer().checkpoint_json()
+    }
+
     /// Starts afresh with the same config.
     pub fn reset(&mut self) -> JsResult<()> {
         self.run.reset().map_err(js_error)
@@ -508,10 +514,18 @@ impl Session {
         Ok(Session::of(RustSession::new(cfg, workers).map_err(js_error)?))
     }
 
-    /// A session that resumes a checkpoint (see `Trainer.fromCheckpoint`), with no companion.
+    /// A session that resumes a checkpoint (`checkpoint()` of a Session or a
+    /// Trainer), with no companion; a Session's brings its charts back too.
     #[wasm_bindgen(js_name = fromCheckpoint)]
     pub fn from_checkpoint(json: JsValue) -> JsResult<Session> {
-        Ok(Session::of(RustSession::of(checkpoint_of(&json)?, None, PAGE_BOUNDS)))
+        Ok(Session::of(RustSession::from_checkpoint_json(&checkpoint_text(&json)?).map_err(js_error)?))
+    }
+
+    /// The whole run as JSON, as `Trainer.checkpoint()` gives it, with the
+    /// charts the page draws (`charts`), so that `Session.fromCheckpoint`
+    /// shows it as it was; `Trainer.fromCheckpoint` reads it too.
+    pub fn checkpoint(&self) -> String {
+        self.session.checkpoint_json()
     }
 
     /// `{config, names, metrics, compare: {config, names, metrics} | null}`:
@@ -652,8 +666,12 @@ fn workers_of(v: &JsValue) -> Option<usize> {
 
 /// The trainer a checkpoint's JSON text resumes.
 fn checkpoint_of(json: &JsValue) -> JsResult<RustTrainer> {
-    let text = json.as_string().ok_or_else(|| err(format!("checkpoint: expected a JSON string, got {}", describe(json))))?;
-    RustTrainer::from_checkpoint_json(&text).map_err(js_error)
+    RustTrainer::from_checkpoint_json(&checkpoint_text(json)?).map_err(js_error)
+}
+
+/// A checkpoint's JSON text, which must be a string.
+fn checkpoint_text(json: &JsValue) -> JsResult<String> {
+    json.as_string().ok_or_else(|| err(format!("checkpoint: expected a JSON string, got {}", describe(json))))
 }
 
 /// A span of time in ms: a number ≥ 0 (Infinity: no limit).
@@ -764,12 +782,6 @@ macro_rules! run_methods {
                 self.run_mut().load_weights_json(&text).map_err(js_error)
             }
 
-            /// The whole run as JSON (config, seed, step count and every state needed
-            /// to resume bit for bit), for `Trainer.fromCheckpoint`.
-            pub fn checkpoint(&self) -> String {
-                self.run().trainer().checkpoint_json()
-            }
-
             /// The last update's batch and losses, each per-sample column a
             /// Float32Array step-major (index t·n_envs + e), or in the mc modes
             /// episode after episode, with `episode_lengths` (a Uint32Array, one per
@@ -868,7 +880,9 @@ pub fn preset_config(name: JsValue) -> JsResult<JsValue> {
 /// `{symptom, cause, remedy, failure_preset, remedy_preset}`.
 #[wasm_bindgen(js_name = presetNotes)]
 pub fn preset_notes() -> JsResult<JsValue> {
-    Ok(from_json(&config::presets_json().map_err(js_error)?))
+    let mut notes = config::presets_json().map_err(js_error)?;
+    crate::claims::fill_json(&mut notes);
+    Ok(from_json(&notes))
 }
 
 /// Every preset name, in the page's order.

@@ -8,6 +8,7 @@
 //! pairs are merged the same way and `span` doubles, so memory is
 //! O(capacity × columns) for any number of points.
 use crate::error::{Error, Result};
+use crate::snapshot::{Reader, Snapshot, Writer};
 
 #[derive(Clone, Debug)]
 pub struct MinMaxSeries {
@@ -116,6 +117,60 @@ impl MinMaxSeries {
             out[1..].iter_mut().zip(ys).for_each(|(col, &y)| col.push(y));
         });
         out
+    }
+}
+
+/// A saved run's chart: the stored points, the open bucket and the span, so
+/// that the series goes on as if it had never stopped. A series loads into
+/// one of the same columns and capacity.
+impl Snapshot for MinMaxSeries {
+    fn save(&self, w: &mut Writer) {
+        w.u64(self.x.len() as u64);
+        for column in std::iter::once(&self.x).chain(&self.y) {
+            column.iter().for_each(|&v| w.f64(v));
+        }
+        w.u64(self.span as u64);
+        w.u64(self.total);
+        let b = &self.bucket;
+        w.u64(b.count as u64);
+        w.f64(b.x_first);
+        w.f64(b.x_last);
+        for j in 0..self.y.len() {
+            w.f64(b.min[j]);
+            w.f64(b.max[j]);
+            w.u64(b.min_at[j] as u64);
+            w.u64(b.max_at[j] as u64);
+        }
+    }
+
+    fn load(&mut self, r: &mut Reader) -> Result<()> {
+        let n = r.len(None, self.capacity - 1)?;
+        let mut columns = vec![Vec::with_capacity(self.capacity); self.y.len() + 1];
+        for column in &mut columns {
+            for _ in 0..n {
+                column.push(r.f64()?);
+            }
+        }
+        let span = r.u64()?;
+        let total = r.u64()?;
+        let count = r.u64()?;
+        if !span.is_power_of_two() || span < 2 || count >= span {
+            return Err(Error::new("checkpoint: charts: a series whose buckets do not fit"));
+        }
+        let mut bucket = Bucket::new(self.y.len());
+        bucket.count = count as usize;
+        bucket.x_first = r.f64()?;
+        bucket.x_last = r.f64()?;
+        for j in 0..self.y.len() {
+            bucket.min[j] = r.f64()?;
+            bucket.max[j] = r.f64()?;
+            bucket.min_at[j] = r.u64()?.min(count) as usize;
+            bucket.max_at[j] = r.u64()?.min(count) as usize;
+        }
+        self.x = columns.remove(0);
+        self.y = columns;
+        (self.span, self.total, self.bucket) = (span as usize, total, bucket);
+        Ok(())
     }
 }
 

@@ -8,6 +8,7 @@ use super::rollout::{FinishedEpisode, KEPT_EPISODES, TRACE_COLUMNS, TRACE_FLAG, 
 use super::trainer::Trainer;
 use crate::autodiff::Tape;
 use crate::env::cartpole::REWARD;
+use crate::error::Result;
 use std::collections::VecDeque;
 
 /// Columns of the page's trace: [`TRACE_COLUMNS`], then env 0's episode
@@ -140,6 +141,16 @@ impl Feed {
     /// it took (none when the update collected in other envs, or none).
     pub fn page_trace(&self) -> &[f32] {
         &self.page_trace
+    }
+
+    /// Env 0 as it stands, one row of [`page_trace_columns`] with π and V
+    /// from the network as it is now: what the cart shows of a run handed
+    /// over between updates (loaded from a file).
+    pub fn present_row(&mut self, trainer: &Trainer) -> Result<Vec<f32>> {
+        let obs = trainer.env0_observation();
+        let (probs, values) = trainer.network().forward(&mut self.tape, obs)?;
+        let row: [f32; TRACE_WIDTH] = [obs[0], obs[1], obs[2], obs[3], probs[0], probs[1], values[0], 0.0];
+        Ok(row.into_iter().chain([self.env0_episode as f32, self.env0_return]).collect())
     }
 
     /// Every episode finished since the last call (since the feed began, at first).

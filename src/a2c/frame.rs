@@ -8,6 +8,8 @@
 use super::downsample::MinMaxSeries;
 use super::feed::{Finished, PAGE_TRACE_WIDTH, SCATTER_WIDTH};
 use super::metrics::{explained_variance, METRIC_FIELDS};
+use crate::error::{Error, Result};
+use crate::snapshot::{Reader, Snapshot, Writer};
 use std::collections::VecDeque;
 
 /// The metric chart's columns after x = global_step: every metric whose
@@ -138,6 +140,35 @@ impl Frames {
     pub fn add_compare(&mut self, finished: &Finished, latest: Vec<f64>) {
         self.compare_changed |= push_episodes(&mut self.compare, finished);
         self.compare_latest = Some(latest);
+    }
+
+    /// The main run's metrics row as it stands, with no new update: what a
+    /// page shows first of a run it has been handed.
+    pub fn show_latest(&mut self, latest: Vec<f64>) {
+        self.latest = Some(latest);
+    }
+
+    /// The main run's charts as a saved run carries them: its metrics and
+    /// episode series and the scatter (the companion's are not saved: a
+    /// loaded run has none).
+    pub fn save_charts(&self, w: &mut Writer) {
+        self.metrics.save(w);
+        self.episodes.save(w);
+        w.f32s(&self.scatter.to_vec());
+    }
+
+    /// Charts [`Frames::save_charts`] wrote, in place of these, all sent with the next frame.
+    pub fn load_charts(&mut self, r: &mut Reader) -> Result<()> {
+        self.metrics.load(r)?;
+        self.episodes.load(r)?;
+        let scatter = r.f32s()?;
+        if scatter.len() % SCATTER_WIDTH != 0 {
+            return Err(Error::new("checkpoint: charts: the scatter's rows are not whole"));
+        }
+        self.scatter.clear();
+        self.scatter.push(&scatter);
+        (self.metrics_changed, self.episodes_changed, self.scatter_changed) = (true, true, true);
+        Ok(())
     }
 
     /// Env-0 rows of [`PAGE_TRACE_WIDTH`], from training or from the policy alone.

@@ -87,6 +87,11 @@ impl Run {
         self.feed.page_trace()
     }
 
+    /// See [`Feed::present_row`].
+    pub fn present_row(&mut self) -> Result<Vec<f32>> {
+        self.feed.present_row(&self.trainer)
+    }
+
     /// See [`Feed::take_finished`].
     pub fn take_finished(&mut self) -> Finished {
         self.feed.take_finished(&self.trainer)

@@ -9,6 +9,11 @@ use super::metrics::Metrics;
 use super::run::Run;
 use super::trainer::Trainer;
 use crate::error::{Error, Result};
+use crate::snapshot::{Reader, Writer};
+use serde_json::Value;
+
+/// The key of a saved run's charts (see [`Session::checkpoint_json`]).
+const CHARTS_KEY: &str = "charts";
 
 /// Window over which [`SPS`] is measured, in ms.
 pub const SPS_WINDOW_MS: f64 = 250.0;
@@ -74,6 +79,34 @@ impl Session {
         let main = Trainer::new(config)?;
         let companion = companion.map(Trainer::new).transpose()?;
         Ok(Session::of(main, companion, PAGE_BOUNDS))
+    }
+
+    /// A session that resumes a saved run ([`Session::checkpoint_json`], or a
+    /// trainer's checkpoint, which has no charts), with no companion: its
+    /// charts as they were saved, its metrics and env 0 in the first frame.
+    pub fn from_checkpoint_json(text: &str) -> Result<Session> {
+        let mut session = Session::of(Trainer::from_checkpoint_json(text)?, None, PAGE_BOUNDS);
+        let saved: Value = serde_json::from_str(text).map_err(|e| Error::new(format!("checkpoint: not valid JSON ({e})")))?;
+        if let Some(charts) = saved.get(CHARTS_KEY) {
+            let charts = charts.as_str().ok_or_else(|| Error::new(format!("checkpoint: \"{CHARTS_KEY}\" must be a string")))?;
+            let mut r = Reader::from_base64(charts)?;
+            session.frames.load_charts(&mut r)?;
+            r.finish()?;
+        }
+        session.frames.show_latest(session.main.metrics_row());
+        let row = session.main.present_row()?;
+        session.frames.add_trace(&row);
+        Ok(session)
+    }
+
+    /// The main run's checkpoint ([`Trainer::checkpoint_json`]) with its
+    /// charts as the page keeps them, so a loaded run looks as it was.
+    pub fn checkpoint_json(&self) -> String {
+        let mut saved: Value = serde_json::from_str(&self.main.trainer().checkpoint_json()).expect("a checkpoint is JSON");
+        let mut w = Writer::default();
+        self.frames.save_charts(&mut w);
+        saved[CHARTS_KEY] = w.into_base64().into();
+        saved.to_string()
     }
 
     /// A session of `main` and `companion` (trainers fresh or resumed) that

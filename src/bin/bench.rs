@@ -16,7 +16,7 @@ use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::trainer::Trainer;
 use a2c_playground::nn::ActorCritic;
 use a2c_playground::bench::{
-    main_with, median_solve, number_flag, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW,
+    main_with, median_solve, number_flag, read_flags, seeds_text, solved_at, thousands, write_claims, Runs, SOLVE_REWARD, SOLVE_WINDOW,
 };
 use serde_json::{Map, Value};
 use std::process::{Command, ExitCode};
@@ -50,6 +50,16 @@ struct Args {
     wasm: bool,
     jax: bool,
     scaling: bool,
+}
+
+impl Args {
+    /// Whether these are the runs whose outcomes the texts cite: the default
+    /// presets, seeds and steps, and no overrides.
+    fn measures_claims(&self) -> bool {
+        parse_args(&[]).is_ok_and(|d| {
+            (&d.runs.presets, &d.runs.seeds, d.steps) == (&self.runs.presets, &self.runs.seeds, self.steps) && self.runs.overrides.is_empty()
+        })
+    }
 }
 
 fn parse_args(args: &[String]) -> Result<Args, String> {
@@ -368,15 +378,18 @@ struct Learning {
 /// Trains for `steps` env steps.
 fn learn(config: Config, steps: u64) -> Result<Learning, String> {
     let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
-    let mut episodes = Episodes::default();
     while trainer.metrics().global_step < steps {
         trainer.update().map_err(|e| e.to_string())?;
-        episodes.record(&trainer);
     }
-    Ok(Learning { solved_at: episodes.solved_at(), final_mean: trainer.metrics().mean_reward })
+    Ok(Learning { solved_at: solved_at(&trainer), final_mean: trainer.metrics().mean_reward })
 }
 
-fn learning_section(args: &Args) -> Result<String, String> {
+/// The learning benchmark's report section and its claims: `steps` (each
+/// run's), `solve_by` ([`SOLVE_BY`]), and by preset: `solve_median`,
+/// `solve_min` and `solve_max` over the seeds that solved, `solved` (within
+/// the steps), `solved_by` (by [`SOLVE_BY`]), `stayed` (solved at the end),
+/// `seeds`, and `final_min` and `final_max`, the 100-episode means at the end.
+fn learning_section(args: &Args) -> Result<(String, Vec<(String, f64)>), String> {
     let started = Instant::now();
     let results = args.runs.run_all(|_, config| learn(config, args.steps))?;
     let mut s = format!(
@@ -388,7 +401,7 @@ fn learning_section(args: &Args) -> Result<String, String> {
         started.elapsed().as_secs_f64(),
         args.runs.threads
     );
-    s += "| preset | seed | steps to 20-ep mean ≥ 475 | 100-ep mean at end |\n|---|---:|---:|---:|\n";
+    s += "| preset | seed | steps to solve | 100-ep mean at end |\n|---|---:|---:|---:|\n";
     for (preset, runs) in args.runs.presets.iter().zip(&results) {
         for (seed, r) in args.runs.seeds.iter().zip(runs) {
             let solved = r.solved_at.map_or(format!("not by {}", thousands(args.steps as f64)), |n| thousands(n as f64));
@@ -402,17 +415,32 @@ fn learning_section(args: &Args) -> Result<String, String> {
         thousands(SOLVE_BY as f64),
         thousands(args.steps as f64)
     );
+    let mut claims = vec![("steps".to_string(), args.steps as f64), ("solve_by".to_string(), SOLVE_BY as f64)];
     for (preset, runs) in args.runs.presets.iter().zip(&results) {
-        let median = median_solve(runs.iter().map(|r| r.solved_at)).map_or(format!("not by {}", thousands(args.steps as f64)), thousands);
+        let median_steps = median_solve(runs.iter().map(|r| r.solved_at));
+        let median = median_steps.map_or(format!("not by {}", thousands(args.steps as f64)), thousands);
         let by = runs.iter().filter(|r| r.solved_at.is_some_and(|n| n <= SOLVE_BY)).count();
         let stayed = runs.iter().filter(|r| r.final_mean.is_some_and(|m| m >= SOLVE_REWARD)).count();
         s += &format!("| {preset} | {median} | {by}/{n} | {stayed}/{n} |\n");
         eprintln!("learning {preset}: median {median}, solved by 150k {by}/{n}, ≥ 475 at end {stayed}/{n}");
+        let solved = runs.iter().filter_map(|r| r.solved_at.map(|n| n as f64));
+        let finals = runs.iter().filter_map(|r| r.final_mean.map(|m| (m * 10.0).round() / 10.0));
+        let mut claim = |name: &str, value: Option<f64>| {
+            if let Some(value) = value {
+                claims.push((format!("{preset}.{name}"), value));
+            }
+        };
+        claim("solve_median", median_steps);
+        claim("solve_min", solved.clone().reduce(f64::min));
+        claim("solve_max", solved.reduce(f64::max));
+        claim("solved", Some(runs.iter().filter(|r| r.solved_at.is_some()).count() as f64));
+        claim("solved_by", Some(by as f64));
+        claim("stayed", Some(stayed as f64));
+        claim("seeds", Some(n as f64));
+        claim("final_min", finals.clone().reduce(f64::min));
+        claim("final_max", finals.reduce(f64::max));
     }
-    s += "| targets for `fast` | ≤ 60,000 | 10/10 | ≥ 9/10 |\n";
-    s += "\nFor scale: SB3 with rl-baselines3-zoo's settings needed about 93,000–105,000 steps on this machine (3 seeds), \
-          and the tutorial's own settings had not solved by 300,000 in 2 of 3 seeds.\n";
-    Ok(s)
+    Ok((s, claims))
 }
 
 /// A line per fact about the machine: the numbers mean little without it.
@@ -434,19 +462,43 @@ fn run(args: Args) -> Result<(), String> {
     if let Some(overrides) = args.runs.overrides_text() {
         report += &overrides;
     }
-    if args.throughput {
-        let section = throughput_section(&args)?;
-        println!("{section}");
-        report += &format!("\n{section}");
-    }
-    if args.learning {
-        let section = learning_section(&args)?;
-        println!("{section}");
-        report += &format!("\n{section}");
-    }
     report += "\nWhere the time goes (profiles of `sb3` and `seed`): bench/profile.md. \
                How the `fast` preset was found: bench/fast_search.md.\n";
+    let mut sections = Vec::new();
+    if args.throughput {
+        sections.push(throughput_section(&args)?);
+    }
+    if args.learning {
+        let (section, claims) = learning_section(&args)?;
+        sections.push(section);
+        if args.measures_claims() {
+            write_claims("learning", claims)?;
+        } else {
+            eprintln!("the learning claims were not written: they come from the default presets, seeds, steps and no overrides");
+        }
+    }
+    for section in &sections {
+        println!("{section}");
+    }
+    // One part alone replaces its own section of an earlier report, so a
+    // report's throughput and learning may come from different runs.
+    let earlier = args.runs.out.as_ref().filter(|_| sections.len() == 1).and_then(|path| std::fs::read_to_string(path).ok());
+    let report = match earlier {
+        Some(earlier) => sections.iter().fold(earlier, |text, section| replace_section(&text, section)),
+        None => sections.iter().fold(report, |text, section| text + "\n" + section),
+    };
     args.runs.write(&report)
+}
+
+/// `report` with the `## ` section that `section` heads replaced by it, or
+/// with it appended when the report has no such section.
+fn replace_section(report: &str, section: &str) -> String {
+    let heading = section.lines().next().unwrap_or_default();
+    let Some(start) = report.find(&format!("\n{heading}\n")).map(|i| i + 1) else {
+        return format!("{report}\n{section}");
+    };
+    let end = report[start + heading.len()..].find("\n## ").map_or(report.len(), |i| start + heading.len() + i + 1);
+    format!("{}{section}{}", &report[..start], if end < report.len() { format!("\n{}", &report[end..]) } else { String::new() })
 }
 
 fn main() -> ExitCode {

@@ -12,7 +12,7 @@
 //! become a preset; a report written with overrides says so.
 use a2c_playground::a2c::config::{preset_names, preset_notes, Config};
 use a2c_playground::a2c::trainer::Trainer;
-use a2c_playground::bench::{main_with, read_flags, seeds_text, thousands, Episodes, Runs};
+use a2c_playground::bench::{main_with, read_flags, seeds_text, solved_at, thousands, Episodes, Runs};
 use serde_json::Map;
 use std::process::ExitCode;
 
@@ -28,6 +28,9 @@ const PAGE_SEED: u64 = 42;
 const STILL_FAILED_BELOW: f64 = 200.0;
 /// The solve test's deadline: the remedies must solve by this many env steps.
 const SOLVE_BY: u64 = 200_000;
+/// The coupling instability's crash is read on the mean of this many episodes,
+/// short enough to fall within a crash (the solve test's 100 would smooth it away).
+const FALL_WINDOW: usize = 20;
 /// A critic too fast for its actor shows by this many env steps.
 const FAST_CRITIC_BY: u64 = 50_000;
 
@@ -40,15 +43,16 @@ struct Point {
     explained_variance: Option<f64>,
 }
 
-/// A whole run: every update's point and every finished episode.
+/// A whole run: every update's point, every finished episode and when it was solved.
 struct Trace {
     points: Vec<Point>,
     episodes: Episodes,
+    solved_at: Option<u64>,
 }
 
 impl Trace {
     fn solved_at(&self) -> Option<u64> {
-        self.episodes.solved_at()
+        self.solved_at
     }
 
     fn solved_in_time(&self) -> bool {
@@ -138,7 +142,7 @@ impl Criterion {
                 "entropy < 0.1 within 50,000 steps while the 100-episode mean < 200, and that mean still < 200 at 200,000 steps"
             }
             (Lesson::EntropyCollapse, true) => {
-                "entropy > 0.2 until the 100-episode mean passes 400, and solved (20-episode mean ≥ 475) by 200,000 steps"
+                "entropy > 0.2 until the 100-episode mean passes 400, and solved (100-episode mean ≥ 475) by 200,000 steps"
             }
             (Lesson::CriticTooSlow, false) => {
                 "explained variance averaged over 40,000–50,000 steps < 0.2, and the 100-episode mean < 200 at 200,000 steps"
@@ -147,7 +151,7 @@ impl Criterion {
             (Lesson::CriticTooFast, false) => {
                 "explained variance averaged over 20,000–50,000 steps ≥ 0.5 while the entropy stays ≥ 0.6, and the 100-episode mean < 100 at 50,000 steps"
             }
-            (Lesson::CriticTooFast, true) => "solved (20-episode mean ≥ 475) by 200,000 steps",
+            (Lesson::CriticTooFast, true) => "solved (100-episode mean ≥ 475) by 200,000 steps",
             (Lesson::Coupling, false) => "within 300,000 steps the 20-episode mean falls from ≥ 400 to ≤ 150 at least once",
             (Lesson::Coupling, true) => "no such fall within 300,000 steps",
             (Lesson::None, _) => "none (how it learns in 200,000 steps)",
@@ -210,7 +214,7 @@ impl Criterion {
             }
             (Lesson::CriticTooFast, true) => (vec![steps_text(solved)], Some(t.solved_in_time())),
             (Lesson::Coupling, fixed) => {
-                let means = t.episodes.window_means();
+                let means = t.episodes.window_means(FALL_WINDOW);
                 let highest = means.iter().map(|&(_, m)| m).reduce(f64::max);
                 let fall = first_fall(&means);
                 (vec![number(highest), steps_text(fall), steps_text(solved)], Some(fall.is_none() == fixed))
@@ -220,7 +224,7 @@ impl Criterion {
     }
 }
 
-/// The env step at which the 20-episode mean first fell to ≤ 150 after having been ≥ 400.
+/// The env step at which the [`FALL_WINDOW`]-episode mean first fell to ≤ 150 after having been ≥ 400.
 fn first_fall(means: &[(u64, f64)]) -> Option<u64> {
     let peak = means.iter().position(|&(_, m)| m >= 400.0)?;
     means[peak..].iter().find(|&&(_, m)| m <= 150.0).map(|&(step, _)| step)
@@ -236,7 +240,7 @@ const CHECK_EVERY: usize = 200;
 /// Trains until the criterion is decided or its budget of env steps is spent.
 fn train(config: Config, criterion: &Criterion) -> Result<Trace, String> {
     let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
-    let mut trace = Trace { points: Vec::new(), episodes: Episodes::default() };
+    let mut trace = Trace { points: Vec::new(), episodes: Episodes::default(), solved_at: None };
     while trainer.metrics().global_step < criterion.steps() {
         let m = trainer.update().map_err(|e| e.to_string())?;
         trace.points.push(Point {
@@ -246,6 +250,7 @@ fn train(config: Config, criterion: &Criterion) -> Result<Trace, String> {
             explained_variance: m.explained_variance,
         });
         trace.episodes.record(&trainer);
+        trace.solved_at = solved_at(&trainer);
         if trace.points.len().is_multiple_of(CHECK_EVERY) && criterion.decided(&trace) {
             break;
         }

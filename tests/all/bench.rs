@@ -3,7 +3,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use a2c_playground::a2c::config::Config;
-use a2c_playground::bench::{parse_seeds, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_WINDOW};
+use a2c_playground::bench::{parse_seeds, read_flags, seeds_text, thousands, Episodes, Runs, SOLVE_REWARD, SOLVE_WINDOW};
 use serde_json::Map;
 
 fn runs(presets: &[&str], seeds: &[u64], threads: usize) -> Runs {
@@ -79,17 +79,19 @@ fn runs_take_their_flags_and_override_config_keys() {
 #[test]
 fn window_means_count_each_episode_at_its_update() {
     let mut episodes = Episodes::default();
-    // Episodes 1..=SOLVE_WINDOW + 1 of reward i, two per update of 10 steps.
-    for i in 1..=SOLVE_WINDOW + 1 {
+    // Episodes 1..=21 of reward i, two per update of 10 steps, in windows of 20.
+    for i in 1..=21_usize {
         episodes.rewards.push(i as f32);
         episodes.steps.push(10 * i.div_ceil(2) as u64);
     }
-    let means = episodes.window_means();
-    assert_eq!(means, [(100, 10.5), (110, 11.5)]);
-    assert_eq!(episodes.solved_at(), None);
-    episodes.rewards.extend([500.0; SOLVE_WINDOW]);
-    episodes.steps.extend([1000; SOLVE_WINDOW]);
-    assert_eq!(episodes.solved_at(), Some(1000));
+    assert_eq!(episodes.window_means(20), [(100, 10.5), (110, 11.5)]);
+    assert_eq!(episodes.window_means(21), [(110, 11.0)]);
+    assert!(episodes.window_means(22).is_empty());
+}
+
+#[test]
+fn the_solve_test_is_gymnasiums_100_episode_mean_of_475() {
+    assert_eq!((SOLVE_WINDOW, SOLVE_REWARD), (100, 475.0));
 }
 
 #[test]

@@ -9,13 +9,13 @@ use a2c_playground::seeds::summary;
 fn the_summary_counts_unsolved_seeds_as_later_than_any_solved_one() {
     assert_eq!(
         summary(&[Some(300), Some(100), None], &[0, 1, 2], 1000),
-        "2 of 3 seeds reached a 20-episode mean of 475; median 300 env steps to reach it; the solved ones took 100 to 300 env steps (seeds 0–2)."
+        "2 of 3 seeds reached a 100-episode mean of 475; median 300 env steps to reach it; the solved ones took 100 to 300 env steps (seeds 0–2)."
     );
     assert_eq!(
         summary(&[Some(300), None, None], &[4, 7, 9], 1000),
-        "1 of 3 seeds reached a 20-episode mean of 475; the median seed did not reach it within 1,000; the solved ones took 300 to 300 env steps (seeds 4, 7, 9)."
+        "1 of 3 seeds reached a 100-episode mean of 475; the median seed did not reach it within 1,000; the solved ones took 300 to 300 env steps (seeds 4, 7, 9)."
     );
-    assert_eq!(summary(&[None], &[5], 2000), "No seed of 1 reached a 20-episode mean of 475 within 2,000 env steps (seeds 5).");
+    assert_eq!(summary(&[None], &[5], 2000), "No seed of 1 reached a 100-episode mean of 475 within 2,000 env steps (seeds 5).");
 }
 
 // Threads and files: native only.

@@ -245,3 +245,56 @@ fn trace_rows_cut_short_are_refused_and_none_added() {
     assert_eq!(refused, format!("rows: expected whole rows of {PAGE_TRACE_WIDTH} numbers (the trace's columns), got {} numbers", 2 * PAGE_TRACE_WIDTH + 3));
     assert_eq!(s.frame(), None);
 }
+
+/// Columns compared bit for bit.
+fn column_bits(columns: &[Vec<f64>]) -> Vec<Vec<u64>> {
+    columns.iter().map(|c| bits(c)).collect()
+}
+
+#[test]
+fn a_saved_session_loads_with_its_charts_and_shows_env_0_from_the_loaded_network_at_once() {
+    // More updates than the metric series keeps points, so it has compacted, and an open bucket.
+    let mut saved = session(json!({"preset": "fast", "seed": 3, "n_envs": 1, "n_steps": 2}), None);
+    saved.advance(2 * PAGE_BOUNDS.series as u64 + 3, f64::INFINITY, &mut ticking(1.0)).unwrap();
+    let drawn = saved.frame().unwrap();
+    let mut loaded = Session::from_checkpoint_json(&saved.checkpoint_json()).unwrap();
+    let first = loaded.frame().expect("a loaded run has a frame to show at once");
+    assert_eq!(column_bits(first.metrics.as_ref().unwrap()), column_bits(drawn.metrics.as_ref().unwrap()));
+    assert_eq!(column_bits(first.episodes.as_ref().unwrap()), column_bits(drawn.episodes.as_ref().unwrap()));
+    assert_eq!(first.scatter, drawn.scatter);
+    assert_eq!(first.scatter_ev.map(f64::to_bits), drawn.scatter_ev.map(f64::to_bits));
+    assert_eq!(bits(first.latest.as_ref().unwrap()), bits(&saved.main().metrics_row()));
+    // Env 0 now, with π and V from the network just loaded.
+    assert_eq!(first.trace.len(), PAGE_TRACE_WIDTH);
+    let trainer = loaded.main().trainer();
+    let obs = trainer.env0_observation().to_vec();
+    let (probs, values) = trainer.network().forward(&mut Default::default(), &obs).unwrap();
+    assert_eq!(first.trace[..7], [obs[0], obs[1], obs[2], obs[3], probs[0], probs[1], values[0]]);
+    // And the charts go on as the saved session's do.
+    for s in [&mut saved, &mut loaded] {
+        s.advance(50, f64::INFINITY, &mut ticking(1.0)).unwrap();
+    }
+    let (a, b) = (saved.frame().unwrap(), loaded.frame().unwrap());
+    assert_eq!(column_bits(&a.episodes.unwrap()), column_bits(&b.episodes.unwrap()));
+    let (a, b) = (a.metrics.unwrap(), b.metrics.unwrap());
+    // The clock's speed column aside, which each session measures for itself.
+    let sps = 1 + CHART_COLUMNS.iter().position(|&c| c == SPS).unwrap();
+    let without_sps = |m: Vec<Vec<f64>>| m.into_iter().enumerate().filter(|&(i, _)| i != sps).map(|(_, c)| c).collect::<Vec<_>>();
+    assert_eq!(column_bits(&without_sps(a)), column_bits(&without_sps(b)));
+}
+
+#[test]
+fn a_trainers_checkpoint_loads_as_a_session_with_empty_charts_and_damaged_charts_are_refused() {
+    let mut trainer = Trainer::new(config(json!({"preset": "fast", "seed": 1}))).unwrap();
+    trainer.train(2_000).unwrap();
+    let mut loaded = Session::from_checkpoint_json(&trainer.checkpoint_json()).unwrap();
+    let first = loaded.frame().unwrap();
+    assert!(first.metrics.is_none() && first.episodes.is_none() && first.scatter.is_none());
+    assert_eq!(first.trace.len(), PAGE_TRACE_WIDTH);
+    let mut saved: Value = serde_json::from_str(&loaded.checkpoint_json()).unwrap();
+    saved["charts"] = json!(12);
+    let error = Session::from_checkpoint_json(&saved.to_string()).unwrap_err();
+    assert_eq!(error.0, "checkpoint: \"charts\" must be a string");
+    saved["charts"] = json!("AAAA");
+    assert!(Session::from_checkpoint_json(&saved.to_string()).unwrap_err().0.starts_with("checkpoint:"));
+}

@@ -111,6 +111,11 @@ impl Trainer {
         self.collectors.iter_mut().flat_map(|c| c.observers.finished.drain(..)).collect()
     }
 
+    /// Env 0's observation, the one it acts on next.
+    pub fn env0_observation(&self) -> &[f32] {
+        &self.collectors[0].envs.observations()[..OBS_DIM]
+    }
+
     pub fn env_state(&self, i: usize) -> Result<[f64; OBS_DIM]> {
         self.collectors[0].envs.state(i)
     }

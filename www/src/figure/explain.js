@@ -1,7 +1,10 @@
 // What the page says about each of its panels ("What am I seeing?") and
 // where this playground departs from the tutorial, in the tutorial's names.
 // The element's template shows these; README.md's "Differences from the
-// tutorial" says the same for readers of the repository.
+// tutorial" says the same for readers of the repository. Measured outcomes
+// come from the claims `make bench` wrote, never typed here.
+
+import { CLAIMS } from './claims.js';
 
 export const EXPLAIN = {
   cartpole:
@@ -17,7 +20,7 @@ export const EXPLAIN = {
   seeds:
     "One seed's curve proves little: the same settings on the next seeds may solve twice as fast, or not at all. " +
     'Run N seeds trains the settings above on seed, seed + 1, …, each in a worker of its own, and draws the mean of each ' +
-    "seed's last 20 episodes against env steps (thin lines), the median over seeds (the thick line), the middle half of the seeds " +
+    "seed's last 100 episodes (the solve test's window) against env steps (thin lines), the median over seeds (the thick line), the middle half of the seeds " +
     '(the dark band) and all of them (the light band). Healthy: a narrow band that reaches 475; a wide one says the result hangs on luck.',
   losses:
     'policy_loss L_π = −mean(log π(a_t|s_t)·Â_t) over the batch (left axis) and value_loss L_V = mean((R_t − V(s_t))²) ' +
@@ -74,6 +77,28 @@ export const EXPLAIN = {
     'the discounted return to the episode\'s end, and Â_t is G_t (REINFORCE) or G_t − V(s_t) (with baseline); δ_t is shown for comparison.',
 };
 
+// How the tutorial's settings (preset seed) fare against its promise, in
+// the numbers of the last `make bench`.
+function tutorialSettings() {
+  const seeds = claim('learning.seed.seeds');
+  const solved = claim('learning.seed.solved');
+  const steps = claim('learning.steps');
+  const solves = solved === '0' ? `no seed solves (0 of ${seeds})` : `${solved} of ${seeds} seeds solve`;
+  return {
+    title: solved === '0' ? `The tutorial's settings do not solve CartPole in ${steps} steps` : `The tutorial's settings solve CartPole in ${solved} of ${seeds} seeds`,
+    text: `The tutorial promises about 500 within 100,000–200,000 steps with its settings (preset seed). Measured over ${seeds} seeds, ` +
+      `its 100-episode mean reward at ${steps} steps is ${claim('learning.seed.final_min')}–${claim('learning.seed.final_max')}, and ${solves}. ` +
+      `The preset fast solves ${claim('learning.fast.solved')} of ${claim('learning.fast.seeds')} seeds, in a median of ${claim('learning.fast.solve_median')} env steps ` +
+      '(a 100-episode mean of 475).',
+  };
+}
+
+// A measured outcome as the texts write it; a name the last `make bench` did not write is a bug.
+function claim(name) {
+  if (!Object.hasOwn(CLAIMS, name)) throw new Error(`no claim "${name}" in bench/claims.json: run make bench`);
+  return CLAIMS[name];
+}
+
 // Where this playground departs from the tutorial, and why.
 export const DIFFERENCES = [
   {
@@ -97,12 +122,7 @@ export const DIFFERENCES = [
     text: "The tutorial initialises only its shared network orthogonally (gain √2, heads 0.01 and 1) and leaves its separate and hybrid " +
       "networks at PyTorch's default. Here all three architectures start from that orthogonal initialisation, so comparing them compares architectures, not initialisations.",
   },
-  {
-    title: "The tutorial's settings do not solve CartPole in 200,000 steps",
-    text: "The tutorial promises about 500 within 100,000–200,000 steps with its settings (preset seed). Measured over 10 seeds, " +
-      'its 100-episode mean reward at 200,000 steps is only 29–114, and no seed solves (0 of 10). The preset fast does solve: ' +
-      'all 10 seeds, in a median of about 45,000 env steps.',
-  },
+  tutorialSettings(),
 ];
 
 const ESCAPES = { '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' };

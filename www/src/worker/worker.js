@@ -154,6 +154,9 @@ function startRun(fresh) {
   policy.reset();
   session?.free();
   session = fresh;
+  // A loaded run has a frame at once (its charts, env 0): sent after this
+  // answer, so the page has put the run in place before it draws it.
+  queueMicrotask(flush);
   return session.described();
 }
 

@@ -75,8 +75,8 @@ test('compare="remedy": two band sets and two summary lines; each setting\'s see
   assert.equal(state.seeds.seedLines, 4, 'a thin line per seed of each setting');
   const lines = state.seeds.summary.split('\n');
   assert.equal(lines.length, 2, state.seeds.summary);
-  assert.match(lines[0], /^reinforce: (No seed of 2 reached|\d of 2 seeds reached) a 20-episode mean of 475/);
-  assert.match(lines[1], /^reinforce-baseline: (No seed of 2 reached|\d of 2 seeds reached) a 20-episode mean of 475/);
+  assert.match(lines[0], /^reinforce: (No seed of 2 reached|\d of 2 seeds reached) a 100-episode mean of 475/);
+  assert.match(lines[1], /^reinforce-baseline: (No seed of 2 reached|\d of 2 seeds reached) a 100-episode mean of 475/);
   await mkdir(RESULTS, { recursive: true });
   await shadow(page, '[data-panel="seeds"]').screenshot({ path: `${RESULTS}compare-seeds-desktop.png` });
 

@@ -370,13 +370,22 @@ test('metrics CSV: a header of metric names and one row per update', TIMEOUT, as
   await page.close();
 });
 
-test('a saved run resumes exactly where it was saved', TIMEOUT, async () => {
+test('a saved run resumes exactly where it was saved, and looks as it did', TIMEOUT, async () => {
   const { page } = await open(server.url);
   await stepN(page, 20);
   const saved = await page.evaluate(() => document.querySelector('a2c-playground').exportRun());
+  // Every chart of the updates drawn to the last (the views redraw in turns).
+  const drawn = (s) => s.chartPoints.reward > 0 && s.scatterPoints > 0 && Object.entries(s.chartPoints).every(([id, n]) => ['reward', 'coupling', 'compare'].includes(id) || n === 20);
+  const atSave = await until(page, drawn, 10_000, 'expected every chart drawn');
   const straight = await stepN(page, 10);
   await page.evaluate((json) => document.querySelector('a2c-playground').importRun(json), saved);
-  await until(page, (s) => s.metrics.updates === 20, 10_000, 'expected the saved run back at 20 updates');
+  const loaded = await until(
+    page,
+    (s) => s.metrics.updates === 20 && JSON.stringify(s.chartPoints) === JSON.stringify(atSave.chartPoints) && s.scatterPoints === atSave.scatterPoints,
+    10_000,
+    `expected the saved run back at 20 updates, every chart and the scatter as they were when saved (${JSON.stringify(atSave.chartPoints)}, ${atSave.scatterPoints} points)`,
+  );
+  assert.ok(loaded.envRow && JSON.stringify(loaded.envRow) !== JSON.stringify(straight.envRow), "the cart shows env 0 from the loaded run at once, not the last run's");
   const resumed = await stepN(page, 10);
   assert.deepEqual(exact(resumed.metrics), exact(straight.metrics));
   const rejected = await page.evaluate(() => document.querySelector('a2c-playground').importRun('{"not": "a run"}').then(() => null, (e) => e.message));

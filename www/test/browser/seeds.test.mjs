@@ -11,8 +11,9 @@ import { siteAndBrowser, collectErrors, exact } from './site.mjs';
 
 const RESULTS = fileURLToPath(new URL('../../test-results/', import.meta.url));
 const TIMEOUT = { timeout: 60_000 };
-// Small, so three seeds train in a few seconds on a busy machine.
-const BUDGET = 4000;
+// Small, so three seeds train in a few seconds on a busy machine, but each
+// seed finishes the 100 episodes its window mean needs.
+const BUDGET = 16000;
 
 const site = siteAndBrowser();
 
@@ -38,7 +39,7 @@ test('seeds="3" trains three seeds, draws their bands and summary, each the same
   const state = await until(page, (s) => s.seeds.done && s.seeds.bandPoints > 0, 5_000, 'expected the bands drawn');
   assert.equal(await page.locator('a2c-playground [data-ref="seedsBudget"]').inputValue(), String(BUDGET), 'the budget shown is the one run');
   assert.equal(state.seeds.seedLines, 3, 'a thin line per seed');
-  assert.match(state.seeds.summary, /(No seed of 3 reached|\d of 3 seeds reached) a 20-episode mean of 475/);
+  assert.match(state.seeds.summary, /(No seed of 3 reached|\d of 3 seeds reached) a 100-episode mean of 475/);
   assert.equal(state.metrics.global_step, 0, 'the element\'s own run did not move');
 
   // The element's own run at the first seed, one update at a time, to the same step.

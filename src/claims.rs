@@ -1,0 +1,111 @@
+//! The measured outcomes that the page's and the README's words cite, as
+//! `make bench` last wrote them to `bench/claims.json`: each bench binary
+//! writes its own section, and a text names a claim as `{section.name}`, so
+//! no outcome is typed by hand. A text is filled when it is shown.
+use serde_json::{Map, Value};
+use std::sync::OnceLock;
+
+/// The table as the build found it.
+const CLAIMS_JSON: &str = include_str!("../bench/claims.json");
+
+/// Every claim by its full name, `section.name`.
+pub fn claims() -> &'static Map<String, Value> {
+    static CLAIMS: OnceLock<Map<String, Value>> = OnceLock::new();
+    CLAIMS.get_or_init(|| {
+        let table: Map<String, Value> = serde_json::from_str(CLAIMS_JSON).expect("bench/claims.json is an object (tests/all/claims.rs)");
+        flatten(&table)
+    })
+}
+
+/// The table's sections `{section: {name: value}}` as one map of `section.name`.
+pub fn flatten(table: &Map<String, Value>) -> Map<String, Value> {
+    let mut flat = Map::new();
+    for (section, entries) in table {
+        for (name, value) in entries.as_object().into_iter().flatten() {
+            flat.insert(format!("{section}.{name}"), value.clone());
+        }
+    }
+    flat
+}
+
+/// The page's copy of the table, as www/src/figure/claims.js holds it: each
+/// claim's [`claim_text`] by its full name, so the page fills its texts with
+/// the words the learner would.
+pub fn page_module(table: &Map<String, Value>) -> String {
+    let texts: Map<String, Value> =
+        flatten(table).into_iter().filter_map(|(name, value)| Some((name, claim_text(value.as_f64()?).into()))).collect();
+    let json = serde_json::to_string_pretty(&Value::Object(texts)).expect("strings serialise");
+    format!(
+        "// Written by `make bench` from bench/claims.json (src/claims.rs): the measured\n\
+         // outcomes the page's texts cite as {{section.name}}, as the texts read them.\n\
+         export const CLAIMS = {json};\n"
+    )
+}
+
+/// How a claim reads in a text: a whole number with thousands separators
+/// (45,384), anything else with two decimals (0.83).
+pub fn claim_text(value: f64) -> String {
+    if value.fract() == 0.0 {
+        crate::bench::thousands(value)
+    } else {
+        format!("{value:.2}")
+    }
+}
+
+/// `text` with each `{section.name}` replaced by that claim's [`claim_text`];
+/// a name the table lacks is left as it is, for [`unknown_claims`] to report.
+pub fn fill(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut rest = text;
+    while let Some(open) = rest.find('{') {
+        out.push_str(&rest[..open]);
+        let after = &rest[open..];
+        match after.find('}').map(|close| (&after[1..close], close)) {
+            Some((name, close)) if is_name(name) => {
+                match claims().get(name).and_then(Value::as_f64) {
+                    Some(value) => out.push_str(&claim_text(value)),
+                    None => out.push_str(&after[..=close]),
+                }
+                rest = &after[close + 1..];
+            }
+            _ => {
+                out.push('{');
+                rest = &after[1..];
+            }
+        }
+    }
+    out.push_str(rest);
+    out
+}
+
+/// Every string inside `value` [`fill`]ed.
+pub fn fill_json(value: &mut Value) {
+    match value {
+        Value::String(text) => *text = fill(text),
+        Value::Array(items) => items.iter_mut().for_each(fill_json),
+        Value::Object(entries) => entries.values_mut().for_each(fill_json),
+        _ => {}
+    }
+}
+
+/// The `{section.name}` placeholders in `text` that name no claim.
+pub fn unknown_claims(text: &str) -> Vec<String> {
+    let mut unknown = Vec::new();
+    let mut rest = text;
+    while let Some(open) = rest.find('{') {
+        let after = &rest[open + 1..];
+        if let Some(name) = after.find('}').map(|close| &after[..close]).filter(|n| is_name(n)) {
+            if claims().get(name).and_then(Value::as_f64).is_none() {
+                unknown.push(name.to_string());
+            }
+        }
+        rest = after;
+    }
+    unknown
+}
+
+/// A claim's name: a section and a name, of lower-case letters, digits, `_` and `-`.
+fn is_name(name: &str) -> bool {
+    let ok = |part: &str| !part.is_empty() && part.chars().all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_' || c == '-');
+    name.split_once('.').is_some_and(|(section, rest)| ok(section) && rest.split('.').all(ok))
+}
