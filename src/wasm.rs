@@ -623,9 +623,10 @@ impl Session {
 
     /// Whole updates of the run alone, undrawn, until it has `env_steps`
     /// env steps or `budget_ms` have passed on `now`: `{latest:
-    /// metricsArray(), steps, rewards}`, each episode finished on the way
-    /// with the env step of its update (Float64Arrays). One run of a page's
-    /// several seeds.
+    /// metricsArray(), steps, rewards, pg_steps, pg_variance}`, each episode
+    /// finished on the way with the env step of its update, and each
+    /// `pg_variance` measured on the way with its env step (Float64Arrays).
+    /// One run of a page's several seeds.
     pub fn train(&mut self, env_steps: JsValue, budget_ms: JsValue, now: JsValue) -> JsResult<JsValue> {
         let target = match env_steps.as_f64() {
             Some(x) if x.fract() == 0.0 && (1.0..=MAX_SAFE_INTEGER as f64).contains(&x) => x as u64,
@@ -634,7 +635,14 @@ impl Session {
         let budget = budget_of(&budget_ms)?;
         let trained = self.session.train(target, budget, &mut clock_of(&now)?).map_err(js_error)?;
         let obj = Object::new();
-        for (key, xs) in [("latest", &trained.latest), ("steps", &trained.steps), ("rewards", &trained.rewards)] {
+        let columns = [
+            ("latest", &trained.latest),
+            ("steps", &trained.steps),
+            ("rewards", &trained.rewards),
+            ("pg_steps", &trained.pg_steps),
+            ("pg_variance", &trained.pg_variance),
+        ];
+        for (key, xs) in columns {
             set(&obj, key, &Float64Array::from(&xs[..]).into());
         }
         Ok(obj.into())

@@ -57,6 +57,10 @@ pub struct Trained {
     pub steps: Vec<f64>,
     /// Each finished episode's return.
     pub rewards: Vec<f64>,
+    /// For each update that measured `pg_variance` (every
+    /// `diagnostics_every`-th), its global step and that variance.
+    pub pg_steps: Vec<f64>,
+    pub pg_variance: Vec<f64>,
 }
 
 #[derive(Clone, Debug)]
@@ -200,14 +204,17 @@ impl Session {
     /// several seeds train. The companion waits.
     pub fn train(&mut self, target: u64, budget_ms: f64, clock: &mut dyn FnMut() -> Result<f64>) -> Result<Trained> {
         let start = clock()?;
-        let (mut steps, mut rewards) = (Vec::new(), Vec::new());
+        let (mut steps, mut rewards, mut pg_steps, mut pg_variance) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         while self.global_step() < target && clock()? - start < budget_ms {
-            self.main.update()?;
+            if let Some(variance) = self.main.update()?.pg_variance {
+                pg_steps.push(self.global_step() as f64);
+                pg_variance.push(variance);
+            }
             let finished = self.main.take_finished();
             steps.extend(finished.rewards.iter().map(|_| finished.global_step as f64));
             rewards.extend(finished.rewards);
         }
-        Ok(Trained { latest: self.main.metrics_row(), steps, rewards })
+        Ok(Trained { latest: self.main.metrics_row(), steps, rewards, pg_steps, pg_variance })
     }
 
     fn global_step(&self) -> u64 {

@@ -221,6 +221,17 @@ fn training_undrawn_reaches_its_target_and_leaves_the_frame_alone() {
     assert_eq!(trained.steps.len(), rewards.len());
     let end = global_step(s.main()) as f64;
     assert!(trained.steps.windows(2).all(|w| w[0] <= w[1]) && trained.steps.iter().all(|&x| x <= end));
+    // pg_variance as each diagnostics update measured it, with that update's step.
+    let mut straight = Run::new(Trainer::new(config(json!({"preset": "fast", "seed": 9}))).unwrap());
+    let (mut pg_steps, mut pg_variance) = (Vec::new(), Vec::new());
+    while global_step(&straight) < 3000 {
+        if let Some(v) = straight.update().unwrap().pg_variance {
+            pg_steps.push(global_step(&straight) as f64);
+            pg_variance.push(v);
+        }
+    }
+    assert!(pg_steps.len() >= 5, "fast measures pg_variance every 10th update");
+    assert_eq!((&trained.pg_steps, bits(&trained.pg_variance)), (&pg_steps, bits(&pg_variance)));
     // The budget ends it early: a reading of 1 ms before each update, 4 ms allowed.
     let mut s = session(json!({"preset": "fast"}), None);
     s.train(1_000_000, 4.0, &mut ticking(1.0)).unwrap();

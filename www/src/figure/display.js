@@ -61,6 +61,7 @@ export class Display {
       beforeRun: () => run.act('pause'),
       emitError: (message) => run.emitError(message),
       onCount: () => run.links.writeHash(),
+      tryPreset: (name) => run.choosePreset(name) && run.act('restart'),
     }) : null;
     this.controls = ui.train ? new ControlsPart(ui, run) : null;
     this.compareMenu = ui.compareChoice ? new CompareMenu(ui, run) : null;

@@ -216,6 +216,10 @@ export const SEEDS = `
   <p class="hint" data-ref="seedsCompared" aria-live="polite" hidden></p>
   <canvas class="bands" data-ref="seedsCanvas" role="img" aria-label="The median, interquartile and min–max bands of the seeds' mean reward against env steps, each seed a thin line"></canvas>
   <p class="hint seeds-summary" data-ref="seedsSummary" aria-live="polite"></p>
+  <h3 data-ref="seedsVarianceTitle" hidden>pg_variance over seeds (log scale): lower is a steadier gradient</h3>
+  <canvas class="bands" data-ref="seedsVariance" role="img" aria-label="The median and interquartile bands of each setting's pg_variance over seeds against env steps, on a log scale, each seed a thin line" hidden></canvas>
+  <p class="hint" data-ref="seedsVerdict" aria-live="polite" hidden></p>
+  <button type="button" data-ref="seedsTryPreset" hidden></button>
   ${explainHtml('seeds')}
 </div>`;
 

@@ -1,8 +1,8 @@
 // Several seeds of one or more settings on one chart: for each setting, in
 // a colour of its own, the min–max band, the interquartile band and the
-// median of the solve test's window mean over seeds against env steps, each
-// seed as a thin line under them; the solve threshold dashed and, when
-// settings are compared, a legend naming each. Drawn by hand, since uPlot
+// median over seeds against env steps of the solve test's window mean (or of
+// pg_variance, on a log axis), each seed as a thin line under them; the
+// solve threshold dashed and, when settings are compared, a legend naming each. Drawn by hand, since uPlot
 // has no bands over a varying number of series.
 
 import { fitCanvas } from '../ui/canvas.js';
@@ -16,16 +16,31 @@ const TOP = 500;
 // and purple stay apart for every kind of colour blindness, light or dark.
 export const SET_COLORS = ['accent', 'second', 'third'];
 
+// The reward's axis, 0 to 500, with the solve threshold `reward` dashed.
+export function rewardAxis(reward) {
+  return { ticks: niceTicks(0, TOP, 5), at: (v) => v / TOP, label: String, ref: { value: reward, text: `solved (${reward})` } };
+}
+
+// A log axis over the positive values of `rows` (bands() rows), for
+// readings that span orders of magnitude (pg_variance); ticks at powers of 10.
+export function logAxis(sets) {
+  const values = sets.flatMap(({ rows }) => rows.flatMap((r) => r.slice(1))).filter((v) => v > 0);
+  const lo = Math.floor(Math.log10(Math.min(...values, 1)));
+  const hi = Math.max(lo + 1, Math.ceil(Math.log10(Math.max(...values, 10))));
+  const ticks = Array.from({ length: hi - lo + 1 }, (_, i) => 10 ** (lo + i));
+  return { ticks, at: (v) => (Math.log10(Math.max(v, 10 ** lo)) - lo) / (hi - lo), label: formatNumber, ref: null };
+}
+
 // canvas: the chart's; sets: one per setting, {label, rows: bands() rows
-// [x, min, q1, median, q3, max], curves: its seeds' SeedCurves}; budget: env
-// steps per seed; reward: the solve threshold. Returns what it drew:
+// [x, min, q1, median, q3, max], curves: its seeds' StepCurves}; budget: env
+// steps per seed; axis: rewardAxis() or logAxis(). Returns what it drew:
 // {bandPoints, seedLines, bandSets}, the points and lines summed over sets.
-export function drawBands(canvas, { sets, budget, reward }, colors) {
+export function drawBands(canvas, { sets, budget, axis }, colors) {
   const ctx = canvas.getContext('2d');
   const { width, height } = fitCanvas(canvas, ctx);
   const plot = { x: PAD.left, y: PAD.top, w: width - PAD.left - PAD.right, h: height - PAD.top - PAD.bottom };
   const px = (v) => plot.x + (v / budget) * plot.w;
-  const py = (v) => plot.y + plot.h - (v / TOP) * plot.h;
+  const py = (v) => plot.y + plot.h - axis.at(v) * plot.h;
 
   ctx.font = '11px system-ui, sans-serif';
   ctx.lineWidth = 1;
@@ -33,23 +48,25 @@ export function drawBands(canvas, { sets, budget, reward }, colors) {
   ctx.fillStyle = colors.muted;
   ctx.textAlign = 'right';
   ctx.textBaseline = 'middle';
-  for (const y of niceTicks(0, TOP, 5)) {
+  for (const y of axis.ticks) {
     line(ctx, [[plot.x, py(y)], [plot.x + plot.w, py(y)]]);
-    ctx.fillText(String(y), plot.x - 4, py(y));
+    ctx.fillText(axis.label(y), plot.x - 4, py(y));
   }
   ctx.textAlign = 'center';
   ctx.textBaseline = 'top';
   for (const x of niceTicks(0, budget, Math.max(2, Math.floor(plot.w / 80)))) ctx.fillText(formatNumber(x), px(x), plot.y + plot.h + 4);
   ctx.fillText('env steps', plot.x + plot.w / 2, plot.y + plot.h + 16);
 
-  ctx.strokeStyle = colors.ref;
-  ctx.setLineDash([4, 3]);
-  line(ctx, [[plot.x, py(reward)], [plot.x + plot.w, py(reward)]]);
-  ctx.setLineDash([]);
-  ctx.fillStyle = colors.ref;
-  ctx.textAlign = 'right';
-  ctx.textBaseline = 'bottom';
-  ctx.fillText(`solved (${reward})`, plot.x + plot.w, py(reward) - 2);
+  if (axis.ref) {
+    ctx.strokeStyle = colors.ref;
+    ctx.setLineDash([4, 3]);
+    line(ctx, [[plot.x, py(axis.ref.value)], [plot.x + plot.w, py(axis.ref.value)]]);
+    ctx.setLineDash([]);
+    ctx.fillStyle = colors.ref;
+    ctx.textAlign = 'right';
+    ctx.textBaseline = 'bottom';
+    ctx.fillText(axis.ref.text, plot.x + plot.w, py(axis.ref.value) - 2);
+  }
 
   // One setting alone keeps its seeds grey, so the median stands out; compared, each seed takes its setting's colour.
   const single = sets.length === 1;

@@ -5,7 +5,7 @@
 // to reset and train; this gathers what they answer.
 
 import { WorkerClient } from '../run/client.js';
-import { SeedCurve } from './seed-stats.js';
+import { SeedCurve, StepCurve } from './seed-stats.js';
 import { metricsObject } from '../run/metrics.js';
 
 export class SeedRuns {
@@ -16,7 +16,8 @@ export class SeedRuns {
     this.budget = budget;
     this.solve = solve;
     this.onChange = onChange;
-    // One per setting, each with one run per seed in seed order: {seed, metrics, curve}.
+    // One per setting, each with one run per seed in seed order: {seed,
+  // metrics, curve, variance}, variance the pg_variance readings.
     this.sets = sides.map(({ label, settings }) => ({
       label,
       settings,
@@ -26,6 +27,7 @@ export class SeedRuns {
         name: sides.length > 1 ? `${label}, seed ${settings.seed + i}` : `seed ${settings.seed + i}`,
         metrics: null,
         curve: new SeedCurve(solve),
+        variance: new StepCurve(),
       })),
     }));
     this.runs = this.sets[0].runs;
@@ -86,10 +88,11 @@ export class SeedRuns {
       const stepAt = names.indexOf('global_step');
       let step = 0;
       while (step < this.budget) {
-        const { latest, steps, rewards } = await client.request('train', this.budget);
+        const { latest, steps, rewards, pg_steps, pg_variance } = await client.request('train', this.budget);
         step = latest[stepAt];
         run.metrics = metricsObject(names, latest);
         run.curve.add(steps, rewards, step);
+        run.variance.add(pg_steps, pg_variance, step);
         this.onChange();
       }
     } catch (error) {

@@ -1,19 +1,43 @@
 // What several seeds' runs of one setting say together: each seed's curve of
-// the solve test's window mean against env steps, the bands over seeds (the
+// the solve test's window mean (and of pg_variance) against env steps, the bands over seeds (the
 // median, the interquartile range, the minimum and maximum) and the summary
 // under the chart. The solve test itself, {window, reward}, is the trainer's
 // solveTest(), so the page and the benchmarks judge a run alike.
 
-// One seed's finished episodes, as its worker's train replies bring them.
-export class SeedCurve {
-  constructor({ window }) {
-    this.window = window;
-    this.rewards = [];
-    // [env step, mean of the last `window` episodes] after each episode from the window's size on.
+// One seed's readings of something against env steps: [env step, value]
+// pairs, oldest first, and how far the seed has trained.
+export class StepCurve {
+  constructor() {
     this.means = [];
-    this.sum = 0;
     // Env steps trained so far (the curve reaches this far).
     this.step = 0;
+  }
+
+  // steps[k], values[k]: reading k's env step and value; globalStep: the
+  // run's env steps after the last of them.
+  add(steps, values, globalStep) {
+    for (let k = 0; k < values.length; k++) this.means.push([steps[k], values[k]]);
+    this.step = globalStep;
+  }
+
+  // The reading at env step x: the last one taken by then, or null before
+  // the first (or past where this seed has trained).
+  at(x, from = 0) {
+    if (x > this.step) return { value: null, index: from };
+    let i = from;
+    while (i < this.means.length && this.means[i][0] <= x) i++;
+    return { value: i === 0 ? null : this.means[i - 1][1], index: i };
+  }
+}
+
+// One seed's finished episodes, as its worker's train replies bring them,
+// read as the mean of the last `window` episodes after each episode.
+export class SeedCurve extends StepCurve {
+  constructor({ window }) {
+    super();
+    this.window = window;
+    this.rewards = [];
+    this.sum = 0;
   }
 
   // steps[k], rewards[k]: episode k's update's env step and its return;
@@ -27,15 +51,6 @@ export class SeedCurve {
       if (i + 1 >= this.window) this.means.push([steps[k], this.sum / this.window]);
     }
     this.step = globalStep;
-  }
-
-  // The window mean at env step x: the last one reached by then, or null
-  // before the first (or past where this seed has trained).
-  at(x, from = 0) {
-    if (x > this.step) return { value: null, index: from };
-    let i = from;
-    while (i < this.means.length && this.means[i][0] <= x) i++;
-    return { value: i === 0 ? null : this.means[i - 1][1], index: i };
   }
 
   // The env step at which the window mean first reached `reward`, or null.

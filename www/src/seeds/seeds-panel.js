@@ -1,10 +1,13 @@
 // The element's "Seeds" panel: how many seeds and how many env steps each,
 // the "Run N seeds" button, the bands chart (bands.js), one set of
 // bands per setting compared, and the solve summary under it, a line per
-// setting. The runs themselves are seed-runs.js's.
+// setting; when REINFORCE is compared, pg_variance's bands and whether they
+// bear the tutorial's argument out (variance-lesson.js). The runs themselves
+// are seed-runs.js's.
 
 import { SeedRuns } from './seed-runs.js';
-import { drawBands } from './bands.js';
+import { drawBands, logAxis, rewardAxis } from './bands.js';
+import { varianceLesson, VARIANCE_PRESET } from './variance-lesson.js';
 import { setText } from '../ui/text.js';
 import { bands, solveSummary } from './seed-stats.js';
 import { parseSeedCount, parseSeedBudget, SEED_BUDGET } from './seed-counts.js';
@@ -18,7 +21,8 @@ export class SeedsPanel {
   // settings alone), alone: why the comparison was left out, or null}, solve(): the
   // trainer's solveTest() or null before it has loaded, colors(), parallel(),
   // beforeRun() (the element's own run pauses), emitError(message),
-  // onCount() (the count changed: the link keeps it)}.
+  // onCount() (the count changed: the link keeps it), tryPreset(name) (the
+  // element's own run starts afresh on that preset)}.
   constructor(ui, host) {
     this.ui = ui;
     this.host = host;
@@ -26,7 +30,7 @@ export class SeedsPanel {
     // The labels of the settings the Compare menu's choice trains, or null.
     this.compared = null;
     this.runs = null;
-    this.drawn = { bandPoints: 0, seedLines: 0, sets: [], done: false };
+    this.drawn = { bandPoints: 0, seedLines: 0, sets: [], done: false, variance: null };
     // Whether a drawing is due, and when the last one was.
     this.pending = false;
     this.drawnAt = -Infinity;
@@ -35,7 +39,10 @@ export class SeedsPanel {
     // A wrong budget is said at once, not only when Run is pressed.
     ui.seedsBudget.addEventListener('change', () => setText(ui.seedsErr, parseSeedBudget(ui.seedsBudget.value).error ?? ''));
     ui.seedsRun.addEventListener('click', () => (this.running ? this.stop('stopped') : this.run().catch(() => {})));
-    new ResizeObserver(() => this.redraw()).observe(ui.seedsCanvas);
+    ui.seedsTryPreset.addEventListener('click', () => host.tryPreset(VARIANCE_PRESET));
+    const resized = new ResizeObserver(() => this.redraw());
+    resized.observe(ui.seedsCanvas);
+    resized.observe(ui.seedsVariance);
     this.showCount();
   }
 
@@ -152,9 +159,30 @@ export class SeedsPanel {
     setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds${sets.length > 1 ? `: ${labels.join(' against ')}` : ''}`);
     // What was drawn, and whether from finished runs: the drawing trails
     // the runs by an animation frame.
-    this.drawn = { ...drawBands(ui.seedsCanvas, { sets, budget: runs.budget, reward: runs.solve.reward }, this.host.colors()), sets: labels, done: runs.done };
+    const colors = this.host.colors();
+    this.drawn = { ...drawBands(ui.seedsCanvas, { sets, budget: runs.budget, axis: rewardAxis(runs.solve.reward) }, colors), sets: labels, done: runs.done, variance: null };
     const lines = sets.map(({ label, curves }) => summaryText(solveSummary(curves, runs.solve.reward), runs, curves));
     setText(ui.seedsSummary, sets.length === 1 ? lines[0] : lines.map((line, i) => `${labels[i]}: ${line}`).join('\n'));
+    this.drawVariance(colors);
+  }
+
+  // pg_variance's bands and the verdict, when REINFORCE is compared.
+  drawVariance(colors) {
+    const { runs, ui } = this;
+    const lesson = varianceLesson(runs.sets);
+    for (const el of [ui.seedsVarianceTitle, ui.seedsVariance, ui.seedsVerdict]) el.hidden = lesson === null;
+    const offer = lesson !== null && !lesson.holds && runs.sets[0].settings.preset !== VARIANCE_PRESET;
+    ui.seedsTryPreset.hidden = !offer;
+    if (lesson === null) return;
+    const sets = runs.sets.map(({ label, runs: seeds }) => {
+      const curves = seeds.map((r) => r.variance);
+      return { label, curves, rows: bands(curves, runs.budget) };
+    });
+    const drawn = drawBands(ui.seedsVariance, { sets, budget: runs.budget, axis: logAxis(sets) }, colors);
+    const offered = offer ? ` The ${VARIANCE_PRESET} preset's settings show it.` : '';
+    setText(ui.seedsVerdict, `${runs.done ? '' : 'So far: '}${lesson.text}${offered}`);
+    setText(ui.seedsTryPreset, `Try the ${VARIANCE_PRESET} preset`);
+    this.drawn.variance = { bandPoints: drawn.bandPoints, holds: lesson.holds, offered: offer, verdict: ui.seedsVerdict.textContent };
   }
 
   get debugState() {

@@ -30,7 +30,7 @@ export const REQUESTS = [
   'debugMemory', //  → {wasmBytes}: the size of the trainer's wasm memory (make soak watches it)
   'lastUpdate', //   → the trainer's lastUpdate(): the last update's batch and losses, or null
   'stateMap', //     {plane, fixed, size} → the trainer's stateMap(): V(s) and π(right|s) over a grid of states
-  'train', //        env steps → {latest: metricsArray(), steps, rewards: Float64Array}: updates towards that many in all, undrawn (one of several seeds' runs)
+  'train', //        env steps → {latest: metricsArray(), steps, rewards, pg_steps, pg_variance: Float64Array}: updates towards that many in all, undrawn (one of several seeds' runs)
 ];
 // A run, as reset and importRun answer (the session's described()):
 // {config, names, metrics, compare: {config, names, metrics} | null}, where

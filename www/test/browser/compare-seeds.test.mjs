@@ -103,6 +103,14 @@ test('compare="reinforce": REINFORCE, REINFORCE with baseline and A2C as three b
   const state = await until(page, (s) => s.seeds.done && s.seeds.bandSets === 3, 5_000, 'expected three band sets drawn');
   assert.deepEqual(state.seeds.sets, ['REINFORCE', 'REINFORCE with baseline', 'A2C']);
   assert.equal(state.seeds.summary.split('\n').length, 3, state.seeds.summary);
+  // pg_variance beside the rewards, and a verdict that follows from the numbers it names.
+  const { variance } = state.seeds;
+  assert.ok(variance && variance.bandPoints > 0, 'pg_variance drawn over seeds');
+  const medians = [...variance.verdict.matchAll(/(REINFORCE|REINFORCE with baseline|A2C) ([\d.e+-]+k?)[,.]/g)].map((m) => [m[1], m[2]]);
+  assert.deepEqual(medians.map(([label]) => label), ['REINFORCE', 'REINFORCE with baseline', 'A2C'], variance.verdict);
+  assert.match(variance.verdict, variance.holds ? /Each is below REINFORCE's/ : /do not bear the tutorial's argument out/);
+  assert.equal(variance.offered, false, 'on the reinforce preset itself, nothing to offer');
+  assert.equal(await shadow(page, '[data-ref="seedsVariance"]').isVisible(), true);
   await mkdir(RESULTS, { recursive: true });
   await shadow(page, '[data-panel="seeds"]').screenshot({ path: `${RESULTS}compare-reinforce.png` });
   assert.deepEqual(await page.evaluate(() => window.a2cErrors), []);
@@ -183,4 +191,23 @@ test('two settings over seeds on a phone in the dark', TIMEOUT, async () => {
   } finally {
     await phone.close();
   }
+});
+
+test('compare="reinforce" on fast: when its seeds do not bear the argument out, the page says so and offers the reinforce preset', TIMEOUT, async () => {
+  const { page, problems } = await open(`${site.server.url}#preset=fast&seed=1&compare=reinforce`);
+  await page.evaluate((steps) => document.querySelector('a2c-playground').runSeeds({ steps }), BUDGET);
+  const { seeds } = await until(page, (s) => s.seeds.done && s.seeds.variance !== null, 5_000, 'expected the verdict');
+  const button = shadow(page, '[data-ref="seedsTryPreset"]');
+  assert.equal(seeds.variance.offered, !seeds.variance.holds, seeds.variance.verdict);
+  assert.equal(await button.isVisible(), seeds.variance.offered);
+  if (seeds.variance.offered) {
+    assert.match(seeds.variance.verdict, /do not bear the tutorial's argument out\. The reinforce preset's settings show it\.$/);
+    await button.click();
+    await until(page, (s) => s.config?.advantage === 'mc' && s.note === 'REINFORCE', 10_000, 'expected the reinforce preset in place');
+    assert.equal(await page.evaluate(() => document.querySelector('a2c-playground').shadowRoot.querySelector('[data-ref="preset"]').value), 'reinforce');
+  } else {
+    assert.match(seeds.variance.verdict, /Each is below REINFORCE's/);
+  }
+  assert.deepEqual(problems, []);
+  await page.close();
 });
