@@ -388,7 +388,7 @@ fn learn(config: Config, steps: u64) -> Result<Learning, String> {
 /// run's), `solve_by` ([`SOLVE_BY`]), and by preset: `solve_median`,
 /// `solve_min` and `solve_max` over the seeds that solved, `solved` (within
 /// the steps), `solved_by` (by [`SOLVE_BY`]), `stayed` (solved at the end),
-/// `seeds`, and `final_min` and `final_max`, the 100-episode means at the end.
+/// `seeds`, and `final_min` and `final_max`, the 100-episode means at the end (rounded).
 fn learning_section(args: &Args) -> Result<(String, Vec<(String, f64)>), String> {
     let started = Instant::now();
     let results = args.runs.run_all(|_, config| learn(config, args.steps))?;
@@ -424,7 +424,7 @@ fn learning_section(args: &Args) -> Result<(String, Vec<(String, f64)>), String>
         s += &format!("| {preset} | {median} | {by}/{n} | {stayed}/{n} |\n");
         eprintln!("learning {preset}: median {median}, solved by 150k {by}/{n}, ≥ 475 at end {stayed}/{n}");
         let solved = runs.iter().filter_map(|r| r.solved_at.map(|n| n as f64));
-        let finals = runs.iter().filter_map(|r| r.final_mean.map(|m| (m * 10.0).round() / 10.0));
+        let finals = runs.iter().filter_map(|r| r.final_mean.map(f64::round));
         let mut claim = |name: &str, value: Option<f64>| {
             if let Some(value) = value {
                 claims.push((format!("{preset}.{name}"), value));

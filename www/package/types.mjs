@@ -245,9 +245,9 @@ export interface A2cPlayground extends HTMLElement {
   exportWeights(): Promise<string>;
   /** Weights saved from a run with the same network settings; all or nothing. */
   importWeights(json: string): Promise<void>;
-  /** Settings, seed and every state needed to resume exactly, as JSON text. */
+  /** Settings, seed, every state needed to resume exactly and the charts as drawn, as JSON text. */
   exportRun(): Promise<string>;
-  /** Resume a run saved by exportRun() exactly where it was saved. */
+  /** Resume a run saved by exportRun() (or a Trainer's checkpoint()) exactly where it was saved, its charts redrawn as they were. */
   importRun(json: string): Promise<void>;
   /** The last "Run N seeds": one entry per seed in seed order, each seed's latest metrics (null before it starts); null before any. */
   readonly seedRuns: { seed: number; metrics: Metrics | null }[] | null;

@@ -2,7 +2,7 @@
 // outcomes the page's texts cite as {section.name}, as the texts read them.
 export const CLAIMS = {
   "learning.fast.final_max": "500",
-  "learning.fast.final_min": "493.20",
+  "learning.fast.final_min": "493",
   "learning.fast.seeds": "10",
   "learning.fast.solve_max": "92,832",
   "learning.fast.solve_median": "80,640",
@@ -11,7 +11,7 @@ export const CLAIMS = {
   "learning.fast.solved_by": "10",
   "learning.fast.stayed": "10",
   "learning.sb3.final_max": "500",
-  "learning.sb3.final_min": "346.30",
+  "learning.sb3.final_min": "346",
   "learning.sb3.seeds": "10",
   "learning.sb3.solve_max": "175,880",
   "learning.sb3.solve_median": "146,180",
@@ -19,8 +19,8 @@ export const CLAIMS = {
   "learning.sb3.solved": "10",
   "learning.sb3.solved_by": "7",
   "learning.sb3.stayed": "9",
-  "learning.seed.final_max": "114.10",
-  "learning.seed.final_min": "29.20",
+  "learning.seed.final_max": "114",
+  "learning.seed.final_min": "29",
   "learning.seed.seeds": "10",
   "learning.seed.solved": "0",
   "learning.seed.solved_by": "0",
