@@ -133,12 +133,14 @@ export const SHAPES = [
   },
   {
     name: 'Trained',
-    doc: 'What session.train() trained, undrawn: the run\'s latest metrics and the episodes it finished on the way, in order.',
+    doc: 'What session.train() trained, undrawn: the run\'s latest metrics, the episodes it finished on the way, in order, and the pg_variance readings it took.',
     sample: ({ trained }) => trained,
     fields: {
       latest: ['Float64Array', 'The run\'s metricsArray() after its last update.'],
       steps: ['Float64Array', 'For each finished episode, the global step of the update it ended in.'],
       rewards: ['Float64Array', 'Each finished episode\'s return.'],
+      pg_steps: ['Float64Array', 'For each update that measured pg_variance (every diagnostics_every-th), its global step.'],
+      pg_variance: ['Float64Array', 'That update\'s pg_variance, beside its step in pg_steps.'],
     },
   },
 ];

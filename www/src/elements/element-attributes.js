@@ -26,7 +26,7 @@ export const ELEMENT_ATTRIBUTES = [
 ];
 
 // A run's settings, which <a2c-run> and a figure with a run of its own take as <a2c-playground> does.
-const RUN_SETTINGS = ELEMENT_ATTRIBUTES.filter((a) => !['controls', 'charts', 'hide'].includes(a.name));
+export const RUN_SETTINGS = ELEMENT_ATTRIBUTES.filter((a) => !['controls', 'charts', 'hide'].includes(a.name));
 
 export const RUN_ATTRIBUTES = [
   ...RUN_SETTINGS,
@@ -35,7 +35,7 @@ export const RUN_ATTRIBUTES = [
 
 export const FIGURE_ATTRIBUTES = [
   { name: 'show', values: VIEW_NAMES, doc: 'The view the figure shows (read when it first connects).' },
-  { name: 'run', values: null, doc: 'The id of the <a2c-run> whose run the figure shows (read when it first connects). Absent: the figure trains a run of its own, from its own attributes, as <a2c-run> takes them.' },
+  { name: 'run', values: null, doc: 'The id of the <a2c-run> whose run the figure shows (read when it first connects); the run\'s settings are then that element\'s, and one set on the figure is refused. Absent: the figure trains a run of its own, from its own attributes, as <a2c-run> takes them.' },
   ...RUN_SETTINGS,
   { name: 'controls', values: CONTROLS, doc: '"full" (default) or "minimal" (Train/Pause and Reset, nothing else) for the controls the view holds; "none": none.' },
 ];

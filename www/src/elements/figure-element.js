@@ -10,7 +10,8 @@ import { A2cRun } from './run-element.js';
 import { Run } from '../run/run.js';
 import { RunHost } from './run-host.js';
 import { Display } from '../figure/display.js';
-import { FIGURE_ATTRIBUTES } from './element-attributes.js';
+import { FIGURE_ATTRIBUTES, RUN_SETTINGS } from './element-attributes.js';
+import { isConfigName } from '../settings/pairs.js';
 import { styleSheet } from './styles.js';
 import { viewMarkup, unknownView } from '../figure/views.js';
 import { ERROR } from '../figure/markup.js';
@@ -55,7 +56,8 @@ export class A2cFigure extends RunHost {
     const id = this.getAttribute('run');
     const runEl = id === null ? null : document.getElementById(id);
     const why = markup === null ? unknownView(this.getAttribute('show'))
-      : id !== null && !(runEl instanceof A2cRun) ? `run="${id}": no <a2c-run id="${id}"> on this page` : null;
+      : id !== null && !(runEl instanceof A2cRun) ? `run="${id}": no <a2c-run id="${id}"> on this page`
+      : id !== null ? settingsBesideRun(this, runEl) : null;
     if (why) {
       if (document.readyState !== 'loading') this.fail(why);
       return false;
@@ -95,3 +97,13 @@ export class A2cFigure extends RunHost {
 }
 
 if (!customElements.get('a2c-figure')) customElements.define('a2c-figure', A2cFigure);
+
+// A figure that shows another element's run has no settings of its own: a
+// run setting on it would be ignored, so it is refused, saying where it goes.
+function settingsBesideRun(figure, runEl) {
+  const fields = runEl.session?.catalog?.fields.map((f) => f.name) ?? [];
+  const names = figure.getAttributeNames().filter((name) => RUN_SETTINGS.some((a) => a.name === name) || isConfigName(name, fields));
+  if (names.length === 0) return null;
+  const id = runEl.id;
+  return `run="${id}": this figure shows <a2c-run id="${id}">'s run, which its own attributes set; ${names.join(', ')} on the figure would be ignored: put ${names.length === 1 ? 'it' : 'them'} on <a2c-run id="${id}">`;
+}

@@ -77,12 +77,14 @@ test('a figure without run trains a run of its own, from its own attributes', TI
   await page.close();
 });
 
-test('a figure naming no view or no run says so and fires a2c-error', TIMEOUT, async () => {
-  const { page } = await partsPage('<a2c-figure show="rewards"></a2c-figure><a2c-figure run="nope" show="reward"></a2c-figure>');
-  await page.waitForFunction(() => window.a2cErrors.length === 2, null, { timeout: 10_000 });
+test('a figure naming no view or no run, or setting what its run sets, says so and fires a2c-error', TIMEOUT, async () => {
+  const { page } = await partsPage(`<a2c-figure show="rewards"></a2c-figure><a2c-figure run="nope" show="reward"></a2c-figure>
+    <a2c-run id="r"></a2c-run><a2c-figure run="r" show="reward" preset="seed" n_envs="4"></a2c-figure>`);
+  await page.waitForFunction(() => window.a2cErrors.length === 3, null, { timeout: 10_000 });
   const errors = await page.evaluate(() => window.a2cErrors);
   assert.match(errors[0], /^show must be one of cartpole, reward, .*got "rewards"$/);
   assert.match(errors[1], /^run="nope": no <a2c-run id="nope"> on this page$/);
+  assert.equal(errors[2], 'run="r": this figure shows <a2c-run id="r">\'s run, which its own attributes set; preset, n_envs on the figure would be ignored: put them on <a2c-run id="r">');
   assert.equal(await page.locator('a2c-figure >> .error').first().isVisible(), true);
   await page.close();
 });
