@@ -7,7 +7,7 @@
 // where the element's module is blocked: keep it self-contained.
 
 export function originProblem({ origin, protocol }) {
-  const single = 'a2c-playground.html (the single-file version, in the same folder)';
+  const single = 'a2c-playground.html (the single-file version, beside the site\'s index.html)';
   if (protocol === 'file:') {
     return `This page was opened from disk (file://), where the browser does not let it start the figure's worker. Serve the folder over http (e.g. python3 -m http.server), or open ${single}, which works from disk.`;
   }
