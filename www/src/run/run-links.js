@@ -51,7 +51,7 @@ export class RunLinks {
     // Speed applies at once; the worker queues it until it has loaded.
     if (names.has('speed')) run.setSpeed(run.host.getAttribute('speed') ?? 'max');
     if (!run.catalog) return;
-    this.reportUnknown([...names].filter((name) => run.host.hasAttribute(name)));
+    this.reportUnknown([...names]);
     const fieldNames = run.catalog.fields.map((f) => f.name);
     const settings = [...names].filter((n) => LINK_KEYS.includes(n) || isConfigName(n, fieldNames));
     if (settings.length === 0) return;
@@ -60,12 +60,17 @@ export class RunLinks {
     this.applySettings(pairs, { base: names.has('preset'), then: null });
   }
 
-  // Attributes the host does not take are named; nothing else comes of them.
-  reportUnknown(names) {
-    const { host, catalog } = this.run;
+  // Attributes the host does not take are named, in an a2c-error as each
+  // is set and on the status line while any is there; nothing else comes of them.
+  reportUnknown(changed) {
+    const { run } = this;
+    const { host, catalog } = run;
     const table = host.constructor.attributeTable;
-    const unknown = unknownAttributes(names, table, catalog.fields.map((f) => f.name));
-    if (unknown.length > 0) this.run.emitError(unknownAttributesMessage(host.localName, unknown, table));
+    const unknown = unknownAttributes(host.getAttributeNames(), table, catalog.fields.map((f) => f.name));
+    run.own.attributeWarning = unknown.length > 0 ? unknownAttributesMessage(host.localName, unknown, table) : null;
+    const fresh = unknown.filter((name) => changed.includes(name));
+    if (fresh.length > 0) run.emitError(unknownAttributesMessage(host.localName, fresh, table));
+    run.refresh();
   }
 
   onHashChange() {

@@ -67,7 +67,7 @@ export class Run {
     this.newMetrics = false;
     // nextRunNotice: what the status line says of the next run put in place
     // (a link's note), which becomes its runNotice.
-    this.own = { suspended: false, linkWarning: null, runNotice: null, nextRunNotice: null };
+    this.own = { suspended: false, linkWarning: null, attributeWarning: null, runNotice: null, nextRunNotice: null };
   }
 
   connect() {
@@ -455,7 +455,7 @@ export class Run {
       noRun: blocked || !run,
       policy: trainer.policy,
       speed: this.speed,
-      status: blocked ? null : this.own.linkWarning ?? (form.status(run) || (this.own.runNotice ?? '')),
+      status: blocked ? null : this.own.linkWarning ?? (form.status(run) || (this.own.attributeWarning ?? this.own.runNotice ?? '')),
       presetFailed: Boolean(form?.errors.preset),
     };
   }

@@ -243,10 +243,15 @@ test('an attribute the element does not take is named in an a2c-error, and nothi
   assert.deepEqual(await page.evaluate(() => window.a2cErrors), [
     '<a2c-playground> takes no attribute "bogus": it takes preset, seed, speed, autoplay, controls, charts, hide, compare, seeds, sync-hash, each config field by its name (e.g. n_envs, lr) and HTML\'s own (id, class, style, data-*, aria-*, …). It is ignored.',
   ]);
-  // Set later, it is named too.
+  assert.match(await statusLine(page), /^<a2c-playground> takes no attribute "bogus":/, 'the status line says it too');
+  // Set later, it is named too; removed, the status line lets it go.
   await page.evaluate(() => document.querySelector('a2c-playground').setAttribute('colour', 'red'));
   await page.waitForFunction(() => window.a2cErrors.length === 2, null, { timeout: 10_000 });
   assert.match((await page.evaluate(() => window.a2cErrors))[1], /^<a2c-playground> takes no attribute "colour":/);
+  assert.match(await statusLine(page), /^<a2c-playground> takes no attribute "bogus", "colour":/);
+  await page.evaluate(() => ['bogus', 'colour'].forEach((name) => document.querySelector('a2c-playground').removeAttribute(name)));
+  await page.waitForFunction(() => !document.querySelector('a2c-playground').shadowRoot.querySelector('[data-ref="status"]')?.textContent.includes('takes no attribute'), null, { timeout: 10_000 });
+  assert.equal((await page.evaluate(() => window.a2cErrors)).length, 2, 'removing them reports nothing');
   assert.deepEqual(problems, []);
   await page.close();
 });
