@@ -228,11 +228,13 @@ impl Metrics {
         self.save_layer_norms(w);
     }
 
-    /// From a checkpoint's state of `version` (3: the metrics of [`V3_ORDER`]
-    /// without names); a metric the state does not hold keeps its value.
+    /// From a checkpoint's state of `version`: 1 and 2 hold the metrics of
+    /// [`V3_ORDER`] but `grad_clip_fraction`, and the layer norms of the
+    /// policy step alone; 3 those of [`V3_ORDER`]; neither has names. A metric
+    /// the state does not hold keeps its value.
     pub fn load(&mut self, r: &mut Reader, version: u64) -> Result<()> {
-        if version == 3 {
-            for name in V3_ORDER {
+        if version <= 3 {
+            for name in V3_ORDER.into_iter().filter(|&name| version == 3 || name != "grad_clip_fraction") {
                 self.reading_mut(name).expect("every version-3 metric is a metric").load(r)?;
             }
         } else {
@@ -245,7 +247,7 @@ impl Metrics {
                 }
             }
         }
-        self.load_layer_norms(r)
+        self.load_layer_norms(r, if version <= 2 { 1 } else { 2 })
     }
 
     fn save_layer_norms(&self, w: &mut Writer) {
@@ -258,8 +260,9 @@ impl Metrics {
         }
     }
 
-    fn load_layer_norms(&mut self, r: &mut Reader) -> Result<()> {
-        for norms in [&mut self.layer_grad_norms, &mut self.value_layer_grad_norms] {
+    /// The first `lists` of the policy step's and the last value step's layer norms.
+    fn load_layer_norms(&mut self, r: &mut Reader, lists: usize) -> Result<()> {
+        for norms in [&mut self.layer_grad_norms, &mut self.value_layer_grad_norms].into_iter().take(lists) {
             let n = r.len(None, 1 << 16)?;
             *norms = (0..n).map(|_| Ok((r.str()?, r.f32()?))).collect::<Result<_>>()?;
         }

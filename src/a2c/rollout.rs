@@ -468,7 +468,7 @@ impl Collector {
     }
 }
 
-impl Snapshot for FinishedEpisode {
+impl FinishedEpisode {
     fn save(&self, w: &mut Writer) {
         w.f32s(&self.values);
         w.f32s(&self.rewards);
@@ -476,12 +476,14 @@ impl Snapshot for FinishedEpisode {
         w.bool(self.final_state.is_some());
         self.final_state.iter().flatten().for_each(|&s| w.f64(s));
     }
-    fn load(&mut self, r: &mut Reader) -> Result<()> {
+    /// `with_final_state`: the state holds the flag and state written after
+    /// `truncated` (checkpoints before version 2 have neither).
+    fn load(&mut self, r: &mut Reader, with_final_state: bool) -> Result<()> {
         self.values = r.f32s()?;
         self.rewards = r.f32s()?;
         self.truncated = r.bool()?;
         self.final_state = None;
-        if r.bool()? {
+        if with_final_state && r.bool()? {
             let mut state = [0.0; OBS_DIM];
             for s in &mut state {
                 *s = r.f64()?;
@@ -494,8 +496,8 @@ impl Snapshot for FinishedEpisode {
 
 /// Envs, the action sampler, and what the page is shown, so that a resumed
 /// run also shows the episodes that were under way.
-impl Snapshot for Collector {
-    fn save(&self, w: &mut Writer) {
+impl Collector {
+    pub fn save(&self, w: &mut Writer) {
         self.envs.save(w);
         self.rng.save(w);
         w.f32s(&self.observers.env0_trace);
@@ -503,7 +505,8 @@ impl Snapshot for Collector {
         w.u64(self.observers.finished.len() as u64);
         self.observers.finished.iter().for_each(|e| e.save(w));
     }
-    fn load(&mut self, r: &mut Reader) -> Result<()> {
+    /// `with_final_states`: see [`FinishedEpisode::load`].
+    pub fn load(&mut self, r: &mut Reader, with_final_states: bool) -> Result<()> {
         self.envs.load(r)?;
         self.rng.load(r)?;
         // Whole episodes leave a trace as long as env 0's last episode, at
@@ -514,13 +517,13 @@ impl Snapshot for Collector {
         }
         self.observers.env0_trace = trace;
         for e in &mut self.observers.running {
-            e.load(r)?;
+            e.load(r, with_final_states)?;
         }
         let n = r.len(None, KEPT_EPISODES)?;
         self.observers.finished = (0..n)
             .map(|_| {
                 let mut e = FinishedEpisode::default();
-                e.load(r).map(|_| e)
+                e.load(r, with_final_states).map(|_| e)
             })
             .collect::<Result<_>>()?;
         Ok(())

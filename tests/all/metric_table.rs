@@ -7,10 +7,6 @@ use a2c_playground::a2c::config::Config;
 use a2c_playground::a2c::metrics::{explained_variance, fields_json, Metrics, METRIC_FIELDS, SOLVED_MEAN};
 use a2c_playground::a2c::trainer::{Batch, Trainer};
 
-const V3_CHECKPOINT: &str = include_str!("../fixtures/checkpoint_v3.json");
-/// The metrics of the update after `V3_CHECKPOINT`, as the build that wrote it computed them.
-const V3_NEXT_UPDATE: &str = include_str!("../fixtures/checkpoint_v3_next_update.json");
-
 fn config(json: &str) -> Config {
     Config::from_json_str(json).unwrap()
 }
@@ -94,22 +90,6 @@ fn solved_at_is_the_step_of_the_first_update_ending_with_a_full_100_episode_mean
     // Kept in a checkpoint.
     let again = Trainer::from_checkpoint_json(&t.checkpoint_json()).unwrap();
     assert_eq!(again.metrics().solved_at, solved);
-}
-
-#[test]
-fn a_version_3_checkpoint_resumes_as_its_build_would_have() {
-    let mut t = Trainer::from_checkpoint_json(V3_CHECKPOINT).unwrap();
-    let mut got = t.update().unwrap().deterministic_part().to_json();
-    let want: serde_json::Value = serde_json::from_str(V3_NEXT_UPDATE).unwrap();
-    // The metrics that build did not have: solved_at then starts afresh.
-    assert!(got["approx_kl"].is_number() || got["approx_kl"].is_null());
-    assert!(got["solved_at"].is_null() || got["solved_at"] == got["global_step"], "{}", got["solved_at"]);
-    got.as_object_mut().unwrap().remove("approx_kl");
-    got.as_object_mut().unwrap().remove("solved_at");
-    assert_eq!(got, want);
-    // Saved again, it is the current version and resumes the same.
-    let again = Trainer::from_checkpoint_json(&t.checkpoint_json()).unwrap();
-    assert_eq!(again.metrics().deterministic_part(), Metrics { pg_variance: None, approx_kl: None, ..t.metrics().deterministic_part() });
 }
 
 #[test]

@@ -2,20 +2,22 @@
 //! binary state inside it.
 use super::Trainer;
 use crate::a2c::config::Config;
+use crate::a2c::metrics::{mean_rewards_since, RECENT_EPISODES, SOLVED_MEAN};
 use crate::error::{Error, Result};
 use crate::snapshot::{Reader, Snapshot, Writer};
 use serde_json::{json, Value};
 
 /// What a checkpoint's JSON says it is, so another file is refused by name.
 const CHECKPOINT_FORMAT: &str = "a2c-playground checkpoint";
+/// 1: the first.
 /// 2: a finished episode cut by the time limit keeps the state it ended in.
 /// 3: the clipping of the latest optimiser steps (`grad_clip_fraction`) and
 /// the last value step's layer norms are kept.
 /// 4: the metrics are kept by name, so that a new metric needs no new version.
 const CHECKPOINT_VERSION: u64 = 4;
-/// The versions this build reads: version 3 differs only in its metrics, and
-/// versions 1 and 2 hold no record of the optimiser steps' clipping.
-const READABLE_VERSIONS: [u64; 2] = [3, CHECKPOINT_VERSION];
+/// Every version written reads: what an older state lacks starts afresh, and
+/// [`Trainer::load_note`] says which of it the run had.
+const READABLE_VERSIONS: [u64; 4] = [1, 2, 3, CHECKPOINT_VERSION];
 
 impl Trainer {
     /// The whole run as JSON: `format`, `version`, the full `config` (seed
@@ -46,8 +48,10 @@ impl Trainer {
         }
         let version = v.get("version").and_then(Value::as_u64).filter(|v| READABLE_VERSIONS.contains(v));
         let Some(version) = version else {
+            let accepted: Vec<String> = READABLE_VERSIONS.iter().map(u64::to_string).collect();
             return Err(Error::new(format!(
-                "checkpoint: \"version\" must be 3 or {CHECKPOINT_VERSION}, got {}",
+                "checkpoint: \"version\" must be one of {}, got {}",
+                accepted.join(", "),
                 v.get("version").unwrap_or(&Value::Null)
             )));
         };
@@ -61,7 +65,27 @@ impl Trainer {
         if v.get("global_step").and_then(Value::as_u64) != Some(trainer.metrics.global_step) {
             return Err(Error::new("checkpoint: \"global_step\" does not match the state"));
         }
+        trainer.load_note = trainer.started_afresh(version);
         Ok(trainer)
+    }
+
+    /// The one line that says what of the run a checkpoint of an older
+    /// `version` could not restore; none when it restored everything the run had.
+    fn started_afresh(&self, version: u64) -> Option<String> {
+        let trained = self.metrics.updates > 0;
+        let cut_episode = self.collectors.iter().flat_map(|c| &c.observers.finished).any(|e| e.truncated);
+        let solved = mean_rewards_since(&self.episode_rewards, RECENT_EPISODES - 1).iter().any(|&m| m >= SOLVED_MEAN);
+        let lost = [
+            (version < 2 && cut_episode, "the state the time limit cut the latest episodes in (the scatter shows their returns uncompleted)"),
+            (version < 3 && trained, "the clipping record of the last optimiser steps"),
+            (version < 3 && trained && self.config.critic_updates > 1, "the last value step's layer norms"),
+            (version < 4 && solved, "when the run first solved CartPole (solved_at)"),
+        ];
+        let lost: Vec<&str> = lost.iter().filter(|(l, _)| *l).map(|(_, what)| *what).collect();
+        let (last, rest) = lost.split_last()?;
+        let parts = if rest.is_empty() { last.to_string() } else { format!("{} and {last}", rest.join(", ")) };
+        let verb = if lost.len() == 1 { "starts" } else { "start" };
+        Some(format!("This run was saved by an older version (checkpoint version {version}): {parts} {verb} afresh."))
     }
 }
 
@@ -89,11 +113,13 @@ impl Trainer {
         }
         self.optimizer.load(r)?;
         for c in &mut self.collectors {
-            c.load(r)?;
+            c.load(r, version >= 2)?;
         }
         self.metrics.load(r, version)?;
         self.recent.load(r)?;
-        self.clips.load(r)?;
+        if version >= 3 {
+            self.clips.load(r)?;
+        }
         self.episode_rewards = r.f32s()?;
         self.seconds_training = r.f64()?;
         let diverged = r.bool()?;

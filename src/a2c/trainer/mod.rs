@@ -44,6 +44,8 @@ pub struct Trainer {
     seconds_training: f64,
     /// Set when an update met a non-finite loss or gradient: training stops until `reset`.
     diverged: Option<String>,
+    /// What a checkpoint of an older version could not restore (see [`Trainer::load_note`]).
+    load_note: Option<String>,
 }
 
 impl Trainer {
@@ -70,6 +72,7 @@ impl Trainer {
             episode_rewards: Vec::new(),
             seconds_training: 0.0,
             diverged: None,
+            load_note: None,
         })
     }
 
@@ -89,6 +92,13 @@ impl Trainer {
 
     pub fn metrics(&self) -> &Metrics {
         &self.metrics
+    }
+
+    /// For a trainer resumed from a checkpoint of an older version, one line
+    /// naming what of the run it could not restore and starts afresh; none
+    /// for a fresh run or one restored whole.
+    pub fn load_note(&self) -> Option<&str> {
+        self.load_note.as_deref()
     }
 
     /// The optimiser, for reading its per-parameter step counts.
