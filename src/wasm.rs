@@ -528,9 +528,9 @@ impl Session {
         self.session.checkpoint_json()
     }
 
-    /// `{config, names, metrics, compare: {config, names, metrics} | null}`:
+    /// `{config, names, metrics, loadNote, compare: {config, names, metrics} | null}`:
     /// each run's full config, its `metricNames()` and its current
-    /// `metricsArray()`.
+    /// `metricsArray()`, and the run's `loadNote()`.
     pub fn described(&self) -> JsValue {
         let describe_run = |run: &Run| {
             let obj = Object::new();
@@ -540,6 +540,7 @@ impl Session {
             obj
         };
         let obj = describe_run(self.session.main());
+        set(&obj, "loadNote", &load_note_of(self.session.main()));
         set(&obj, "compare", &self.session.companion().map_or(JsValue::NULL, |c| describe_run(c).into()));
         obj.into()
     }
@@ -672,6 +673,11 @@ fn workers_of(v: &JsValue) -> Option<usize> {
     v.as_f64().filter(|x| x.fract() == 0.0 && (1.0..=MAX_A3C_WORKERS as f64).contains(x)).map(|x| x as usize)
 }
 
+/// What [`RustTrainer::load_note`] says of a run, or null.
+fn load_note_of(run: &Run) -> JsValue {
+    run.trainer().load_note().map_or(JsValue::NULL, JsValue::from_str)
+}
+
 /// The trainer a checkpoint's JSON text resumes.
 fn checkpoint_of(json: &JsValue) -> JsResult<RustTrainer> {
     RustTrainer::from_checkpoint_json(&checkpoint_text(json)?).map_err(js_error)
@@ -788,6 +794,13 @@ macro_rules! run_methods {
             pub fn load_weights(&mut self, json: JsValue) -> JsResult<()> {
                 let text = json.as_string().ok_or_else(|| err(format!("weights: expected a JSON string, got {}", describe(&json))))?;
                 self.run_mut().load_weights_json(&text).map_err(js_error)
+            }
+
+            /// For a run resumed from a checkpoint of an older version, the one
+            /// line that says what of it starts afresh; null otherwise.
+            #[wasm_bindgen(js_name = loadNote)]
+            pub fn load_note(&self) -> JsValue {
+                load_note_of(self.run())
             }
 
             /// The last update's batch and losses, each per-sample column a

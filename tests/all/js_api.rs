@@ -402,7 +402,16 @@ fn a_session_hands_over_one_frame_of_typed_arrays() {
     // The run's own methods, as Trainer's.
     assert!(s.forward(Float32Array::from(&[0.0f32; 4][..]).into()).is_ok());
     assert!(s.metrics_csv().lines().count() > 1);
-    assert!(Session::from_checkpoint(JsValue::from_str(&s.checkpoint())).unwrap().described().is_object());
+    let resumed = Session::from_checkpoint(JsValue::from_str(&s.checkpoint())).unwrap();
+    assert!(resumed.described().is_object());
+    assert!(resumed.load_note().is_null() && get(&resumed.described(), "loadNote").is_null(), "restored whole: no note");
+    // What a checkpoint of an older version could not restore is said on both.
+    let v1 = include_str!("../fixtures/checkpoint_v1.json");
+    let (old, old_trainer) = (Session::from_checkpoint(JsValue::from_str(v1)).unwrap(), Trainer::from_checkpoint(JsValue::from_str(v1)).unwrap());
+    let note = old.load_note().as_string().expect("a note");
+    assert!(note.starts_with("This run was saved by an older version (checkpoint version 1)"), "{note}");
+    assert_eq!(get(&old.described(), "loadNote").as_string(), Some(note.clone()));
+    assert_eq!(old_trainer.load_note().as_string(), Some(note));
     // Bad input is named.
     assert_js_error(Session::new(obj(r#"{"preset": "fast"}"#), JsValue::from(0)), "compare");
     assert_js_error(Session::new(obj(r#"{"preset": "fast", "critic_updates": 2}"#), JsValue::from(2)), "critic_updates");

@@ -128,6 +128,7 @@ export const SHAPES = [
     doc: 'A Session\'s run and its companion (session.described()).',
     sample: ({ described }) => described,
     fields: {
+      loadNote: ['string | null', 'Its loadNote(): for a run resumed from a checkpoint of an older version, what of it starts afresh; null otherwise.'],
       compare: ['DescribedRun | null', 'The companion trained beside it; null for none.'],
     },
   },
@@ -165,6 +166,7 @@ const RUN_METHODS = {
   forward: { params: OBS, returns: FORWARD },
   loadWeights: { params: 'json: string' },
   lastUpdate: { returns: 'LastUpdate | null' },
+  loadNote: { returns: 'string | null' },
   stateMap: { params: 'spec: StateMapSpec', returns: 'StateMap' },
 };
 const runMethods = (cls) => Object.fromEntries(Object.entries(RUN_METHODS).map(([name, r]) => [`${cls}.${name}`, r]));

@@ -247,8 +247,8 @@ export interface A2cPlayground extends HTMLElement {
   importWeights(json: string): Promise<void>;
   /** Settings, seed, every state needed to resume exactly and the charts as drawn, as JSON text. */
   exportRun(): Promise<string>;
-  /** Resume a run saved by exportRun() (or a Trainer's checkpoint()) exactly where it was saved, its charts redrawn as they were. */
-  importRun(json: string): Promise<void>;
+  /** Resume a run saved by exportRun() (or a Trainer's checkpoint()) exactly where it was saved, its charts redrawn as they were; resolves to what of a file of an older version starts afresh, or null. */
+  importRun(json: string): Promise<string | null>;
   /** The last "Run N seeds": one entry per seed in seed order, each seed's latest metrics (null before it starts); null before any. */
   readonly seedRuns: { seed: number; metrics: Metrics | null }[] | null;
   /** The last "Run N seeds" when the compare attribute chose a comparison: one entry per setting, the current settings first (their runs are seedRuns), each with the same seeds; null otherwise. */

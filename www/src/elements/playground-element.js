@@ -20,7 +20,7 @@
 //   sync-hash           keep the run's settings in the page's URL hash and start from it
 // Methods: play(), pause(), reset(), step() (one update), watch({greedy}),
 //   playYourself({pace}) (0.5, default, or 1 × real time), stopPolicy(), poke(direction), restart() (a fresh worker); promises: forward(obs),
-//   exportWeights(), importWeights(json), exportRun(), importRun(json), metricsCsv(),
+//   exportWeights(), importWeights(json), exportRun(), importRun(json) (resolves to what of a run saved by an older version starts afresh, or null), metricsCsv(),
 //   lastUpdate() (the trainer's lastUpdate(): the batch the "Inside one update" panel shows),
 //   runSeeds({steps}) (trains the seeds, each to `steps` env steps; resolves to seedRuns), stopSeeds().
 // Properties: metrics (the latest metrics object, in the learner's names),

@@ -390,10 +390,13 @@ export class Run {
     }
   }
 
-  // Resolves once the saved run is in place, after any action asked for before.
+  // Resolves once the saved run is in place, after any action asked for
+  // before, to its loadNote (see worker/protocol.js).
   importRun(json) {
     return this.queue(async () => {
-      this.showRun(await this.client.request('importRun', json), this.form.ui.preset.value, null);
+      const run = await this.client.request('importRun', json);
+      this.showRun(run, this.form.ui.preset.value, null);
+      return run.loadNote;
     });
   }
 

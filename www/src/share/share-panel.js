@@ -66,16 +66,17 @@ export class SharePanel {
     }
   }
 
-  // imported(text): a promise that the file is in place.
+  // imported(text): a promise that the file is in place; for a run, it
+  // resolves to what a file of an older version could not restore, or null.
   async load(input, imported, what) {
     let name = 'the file';
     try {
       const file = await chosenText(input);
       name = file.name;
-      await imported(file.text);
+      const note = await imported(file.text);
       this.say(what === 'weights'
         ? `Loaded the weights from ${name}; training goes on from them with a fresh optimiser. A copied link still describes a fresh run of these settings.`
-        : `Resumed the run from ${name}.`);
+        : `Resumed the run from ${name}.${note ? ` ${note}` : ''}`);
     } catch (error) {
       const message = `Could not load ${name}: ${error.message}. Nothing was changed.`;
       this.say(message, true);

@@ -33,9 +33,10 @@ export const REQUESTS = [
   'train', //        env steps → {latest: metricsArray(), steps, rewards, pg_steps, pg_variance: Float64Array}: updates towards that many in all, undrawn (one of several seeds' runs)
 ];
 // A run, as reset and importRun answer (the session's described()):
-// {config, names, metrics, compare: {config, names, metrics} | null}, where
+// {config, names, metrics, loadNote, compare: {config, names, metrics} | null}, where
 // metrics is a Float64Array in the order of names (the trainer's
-// metricNames(), sent once per run).
+// metricNames(), sent once per run) and loadNote says what a checkpoint of
+// an older version could not restore (null for none).
 
 export const NOTICES = [
   'pause', //   {}

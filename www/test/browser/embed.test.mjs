@@ -378,7 +378,8 @@ test('a saved run resumes exactly where it was saved, and looks as it did', TIME
   const drawn = (s) => s.chartPoints.reward > 0 && s.scatterPoints > 0 && Object.entries(s.chartPoints).every(([id, n]) => ['reward', 'coupling', 'compare'].includes(id) || n === 20);
   const atSave = await until(page, drawn, 10_000, 'expected every chart drawn');
   const straight = await stepN(page, 10);
-  await page.evaluate((json) => document.querySelector('a2c-playground').importRun(json), saved);
+  const note = await page.evaluate((json) => document.querySelector('a2c-playground').importRun(json), saved);
+  assert.equal(note, null, 'a run of this version is restored whole');
   const loaded = await until(
     page,
     (s) => s.metrics.updates === 20 && JSON.stringify(s.chartPoints) === JSON.stringify(atSave.chartPoints) && s.scatterPoints === atSave.scatterPoints,
@@ -391,5 +392,16 @@ test('a saved run resumes exactly where it was saved, and looks as it did', TIME
   const rejected = await page.evaluate(() => document.querySelector('a2c-playground').importRun('{"not": "a run"}').then(() => null, (e) => e.message));
   assert.ok(rejected, 'a bad run file is rejected');
   assert.equal((await stateOf(page)).metrics.updates, 30, 'and changes nothing');
+  // Through the page's own button, a run saved by an older version resumes,
+  // and the message says what of it starts afresh, in the learner's words.
+  const v1 = readFileSync(new URL('../../../tests/fixtures/checkpoint_v1.json', import.meta.url));
+  const old = pkg.Trainer.fromCheckpoint(v1.toString());
+  const v1Note = old.loadNote();
+  old.free();
+  assert.match(v1Note, /^This run was saved by an older version/);
+  await page.locator('a2c-playground >> details.share summary').click();
+  await page.locator('a2c-playground >> input[data-ref="runFile"]').setInputFiles({ name: 'v1.json', mimeType: 'application/json', buffer: v1 });
+  await page.waitForFunction(() => /^Resumed/.test(document.querySelector('a2c-playground').shadowRoot.querySelector('[data-ref="shareStatus"]').textContent));
+  assert.equal(await page.locator('a2c-playground >> [data-ref="shareStatus"]').textContent(), `Resumed the run from v1.json. ${v1Note}`);
   await page.close();
 });
