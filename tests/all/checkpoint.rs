@@ -8,7 +8,7 @@ use a2c_playground::a2c::trainer::Trainer;
 use serde_json::Value;
 
 /// A checkpoint of every version ever written, each by a build of its time
-/// (version 1: 7209710, 2: 1f2ef65, 3: the one before 9492f71, 4: this one) after
+/// (version 1: 7209710, 2: 1f2ef65, 3: the one before 9492f71, 4: ef0af43) after
 /// ten or eleven updates of a four-unit network, with the metrics of the next
 /// update as that build computed them, and what loading it says starts afresh.
 struct Fixture {
