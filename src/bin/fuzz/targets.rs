@@ -26,7 +26,8 @@ pub type Case = Result<Outcome, String>;
 
 /// The valid inputs the cases start from: small runs of each architecture
 /// and option (so a case costs microseconds), trained a few updates, with
-/// their weights and checkpoints, and sessions of some, with a companion or none.
+/// their weights and checkpoints (and one of each older checkpoint version),
+/// and sessions of some, with a companion or none.
 pub struct Fixtures {
     configs: Vec<Value>,
     runs: Vec<Run>,
@@ -34,6 +35,13 @@ pub struct Fixtures {
     checkpoints: Vec<String>,
     sessions: Vec<Session>,
 }
+
+/// A checkpoint of each older version, as tests/all/checkpoint.rs has them.
+const OLDER_CHECKPOINTS: [&str; 3] = [
+    include_str!("../../../tests/fixtures/checkpoint_v1.json"),
+    include_str!("../../../tests/fixtures/checkpoint_v2.json"),
+    include_str!("../../../tests/fixtures/checkpoint_v3.json"),
+];
 
 impl Fixtures {
     pub fn new() -> Fixtures {
@@ -75,7 +83,7 @@ impl Fixtures {
         Fixtures {
             configs,
             weights: runs.iter().map(|r| parse(&r.trainer().network().weights_json())).collect(),
-            checkpoints: runs.iter().map(|r| r.trainer().checkpoint_json()).collect(),
+            checkpoints: runs.iter().map(|r| r.trainer().checkpoint_json()).chain(OLDER_CHECKPOINTS.map(String::from)).collect(),
             runs,
             sessions,
         }
