@@ -8,9 +8,10 @@ use a2c_playground::a2c::trainer::Trainer;
 use serde_json::Value;
 
 /// A checkpoint of every version ever written, each by a build of its time
-/// (version 1: 7209710, 2: 1f2ef65, 3: the one before 9492f71, 4: ef0af43) after
-/// ten or eleven updates of a four-unit network, with the metrics of the next
-/// update as that build computed them, and what loading it says starts afresh.
+/// (version 1: 7209710, 2: 1f2ef65, 3: the one before 9492f71, 4: ef0af43),
+/// all but the last after ten or eleven updates of a four-unit network, with
+/// the metrics of the next update as that build computed them, and what
+/// loading it says starts afresh.
 struct Fixture {
     version: u64,
     checkpoint: &'static str,
@@ -20,7 +21,7 @@ struct Fixture {
     computed_otherwise: &'static [&'static str],
 }
 
-const FIXTURES: [Fixture; 4] = [
+const FIXTURES: [Fixture; 5] = [
     Fixture {
         version: 1,
         // critic_updates 2, so that the last update had a value step of its own.
@@ -50,6 +51,17 @@ const FIXTURES: [Fixture; 4] = [
         checkpoint: include_str!("../fixtures/checkpoint_v4.json"),
         next_update: include_str!("../fixtures/checkpoint_v4_next_update.json"),
         note: None,
+        computed_otherwise: &[],
+    },
+    Fixture {
+        version: 1,
+        // Trained (sb3, eight units, one env) until it had solved and an
+        // episode the time limit cut was waiting to be shown, the finished
+        // episodes taken before each update as the page takes them.
+        checkpoint: include_str!("../fixtures/checkpoint_v1_solved.json"),
+        next_update: include_str!("../fixtures/checkpoint_v1_solved_next_update.json"),
+        note: Some("This run was saved by an older version (checkpoint version 1): the state the time limit cut the latest episodes in (the scatter shows their returns uncompleted), the clipping record of the last optimiser steps and when the run first solved CartPole (solved_at) start afresh."),
+        // Its next update's losses are all 0, whatever the order of the sum.
         computed_otherwise: &[],
     },
 ];

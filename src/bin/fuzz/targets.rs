@@ -37,8 +37,9 @@ pub struct Fixtures {
 }
 
 /// A checkpoint of each older version, as tests/all/checkpoint.rs has them.
-const OLDER_CHECKPOINTS: [&str; 3] = [
+const OLDER_CHECKPOINTS: [&str; 4] = [
     include_str!("../../../tests/fixtures/checkpoint_v1.json"),
+    include_str!("../../../tests/fixtures/checkpoint_v1_solved.json"),
     include_str!("../../../tests/fixtures/checkpoint_v2.json"),
     include_str!("../../../tests/fixtures/checkpoint_v3.json"),
 ];
