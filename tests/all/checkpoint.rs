@@ -21,49 +21,44 @@ struct Fixture {
     computed_otherwise: &'static [&'static str],
 }
 
+/// The fixture `tests/fixtures/<name>.json` and its `<name>_next_update.json`.
+macro_rules! fixture {
+    ($version:expr, $name:literal, $note:expr, $computed_otherwise:expr) => {
+        Fixture {
+            version: $version,
+            checkpoint: include_str!(concat!("../fixtures/", $name, ".json")),
+            next_update: include_str!(concat!("../fixtures/", $name, "_next_update.json")),
+            note: $note,
+            computed_otherwise: $computed_otherwise,
+        }
+    };
+}
+
+/// The note of a version-1 or -2 file, which starts the same.
+macro_rules! older {
+    ($version:literal, $parts:literal) => {
+        Some(concat!("This run was saved by an older version (checkpoint version ", $version, "): ", $parts, " afresh."))
+    };
+}
+
 const FIXTURES: [Fixture; 5] = [
-    Fixture {
-        version: 1,
-        // critic_updates 2, so that the last update had a value step of its own.
-        checkpoint: include_str!("../fixtures/checkpoint_v1.json"),
-        next_update: include_str!("../fixtures/checkpoint_v1_next_update.json"),
-        note: Some("This run was saved by an older version (checkpoint version 1): the clipping record of the last optimiser steps and the last value step's layer norms start afresh."),
-        // Later builds sum total_loss in the tutorial's order, which moves its last bits.
-        computed_otherwise: &["total_loss"],
-    },
-    Fixture {
-        version: 2,
-        checkpoint: include_str!("../fixtures/checkpoint_v2.json"),
-        next_update: include_str!("../fixtures/checkpoint_v2_next_update.json"),
-        note: Some("This run was saved by an older version (checkpoint version 2): the clipping record of the last optimiser steps starts afresh."),
-        computed_otherwise: &[],
-    },
-    Fixture {
-        version: 3,
-        checkpoint: include_str!("../fixtures/checkpoint_v3.json"),
-        next_update: include_str!("../fixtures/checkpoint_v3_next_update.json"),
-        // Nothing it lacks did this run have: it never solved, so solved_at is none.
-        note: None,
-        computed_otherwise: &[],
-    },
-    Fixture {
-        version: 4,
-        checkpoint: include_str!("../fixtures/checkpoint_v4.json"),
-        next_update: include_str!("../fixtures/checkpoint_v4_next_update.json"),
-        note: None,
-        computed_otherwise: &[],
-    },
-    Fixture {
-        version: 1,
-        // Trained (sb3, eight units, one env) until it had solved and an
-        // episode the time limit cut was waiting to be shown, the finished
-        // episodes taken before each update as the page takes them.
-        checkpoint: include_str!("../fixtures/checkpoint_v1_solved.json"),
-        next_update: include_str!("../fixtures/checkpoint_v1_solved_next_update.json"),
-        note: Some("This run was saved by an older version (checkpoint version 1): the state the time limit cut the latest episodes in (the scatter shows their returns uncompleted), the clipping record of the last optimiser steps and when the run first solved CartPole (solved_at) start afresh."),
-        // Its next update's losses are all 0, whatever the order of the sum.
-        computed_otherwise: &[],
-    },
+    // critic_updates 2, so that the last update had a value step of its own.
+    // Later builds sum its total_loss in the tutorial's order, which moves its last bits.
+    fixture!(1, "checkpoint_v1", older!(1, "the clipping record of the last optimiser steps and the last value step's layer norms start"), &["total_loss"]),
+    fixture!(2, "checkpoint_v2", older!(2, "the clipping record of the last optimiser steps starts"), &[]),
+    // Nothing it lacks did this run have: it never solved, so solved_at is none.
+    fixture!(3, "checkpoint_v3", None, &[]),
+    fixture!(4, "checkpoint_v4", None, &[]),
+    // Trained (sb3, eight units, one env) until it had solved and an episode
+    // the time limit cut was waiting to be shown, the finished episodes taken
+    // before each update as the page takes them. Its next update's losses are
+    // all 0, whatever the order of the sum.
+    fixture!(
+        1,
+        "checkpoint_v1_solved",
+        older!(1, "the state the time limit cut the latest episodes in (the scatter shows their returns uncompleted), the clipping record of the last optimiser steps and when the run first solved CartPole (solved_at) start"),
+        &[]
+    ),
 ];
 
 /// The weights `Trainer::network().weights_json()` wrote at 7209710, of the
