@@ -371,6 +371,13 @@ impl Trainer {
         self.run().trainer().checkpoint_json()
     }
 
+    /// For a run resumed from a checkpoint of an older version, the one
+    /// line that says what of it starts afresh; null otherwise.
+    #[wasm_bindgen(js_name = loadNote)]
+    pub fn load_note(&self) -> JsValue {
+        note_value(self.run().trainer().load_note())
+    }
+
     /// Starts afresh with the same config.
     pub fn reset(&mut self) -> JsResult<()> {
         self.run.reset().map_err(js_error)
@@ -528,6 +535,14 @@ impl Session {
         self.session.checkpoint_json()
     }
 
+    /// For a run loaded from a file, the one line that says what of it
+    /// starts afresh (an older version's missing parts, or charts the file
+    /// does not hold); null otherwise.
+    #[wasm_bindgen(js_name = loadNote)]
+    pub fn load_note(&self) -> JsValue {
+        note_value(self.session.load_note())
+    }
+
     /// `{config, names, metrics, loadNote, compare: {config, names, metrics} | null}`:
     /// each run's full config, its `metricNames()` and its current
     /// `metricsArray()`, and the run's `loadNote()`.
@@ -540,7 +555,7 @@ impl Session {
             obj
         };
         let obj = describe_run(self.session.main());
-        set(&obj, "loadNote", &load_note_of(self.session.main()));
+        set(&obj, "loadNote", &self.load_note());
         set(&obj, "compare", &self.session.companion().map_or(JsValue::NULL, |c| describe_run(c).into()));
         obj.into()
     }
@@ -673,9 +688,9 @@ fn workers_of(v: &JsValue) -> Option<usize> {
     v.as_f64().filter(|x| x.fract() == 0.0 && (1.0..=MAX_A3C_WORKERS as f64).contains(x)).map(|x| x as usize)
 }
 
-/// What [`RustTrainer::load_note`] says of a run, or null.
-fn load_note_of(run: &Run) -> JsValue {
-    run.trainer().load_note().map_or(JsValue::NULL, JsValue::from_str)
+/// A load note as JS: the line, or null.
+fn note_value(note: Option<&str>) -> JsValue {
+    note.map_or(JsValue::NULL, JsValue::from_str)
 }
 
 /// The trainer a checkpoint's JSON text resumes.
@@ -794,13 +809,6 @@ macro_rules! run_methods {
             pub fn load_weights(&mut self, json: JsValue) -> JsResult<()> {
                 let text = json.as_string().ok_or_else(|| err(format!("weights: expected a JSON string, got {}", describe(&json))))?;
                 self.run_mut().load_weights_json(&text).map_err(js_error)
-            }
-
-            /// For a run resumed from a checkpoint of an older version, the one
-            /// line that says what of it starts afresh; null otherwise.
-            #[wasm_bindgen(js_name = loadNote)]
-            pub fn load_note(&self) -> JsValue {
-                load_note_of(self.run())
             }
 
             /// The last update's batch and losses, each per-sample column a

@@ -42,6 +42,10 @@ pub const SPS: &str = "sps";
 /// episode ended in (the page's EPISODE_COLUMNS, checked likewise).
 pub const EPISODE_COLUMNS: [&str; 2] = ["reward", "mean100"];
 
+/// The layout of a saved run's charts ([`Frames::save_charts`]): a change to
+/// it, or to the series' bounds, needs a new version.
+const CHARTS_VERSION: u64 = 1;
+
 /// How much of each part a [`Frames`] keeps.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Bounds {
@@ -152,6 +156,7 @@ impl Frames {
     /// episode series and the scatter (the companion's are not saved: a
     /// loaded run has none).
     pub fn save_charts(&self, w: &mut Writer) {
+        w.u64(CHARTS_VERSION);
         self.metrics.save(w);
         self.episodes.save(w);
         w.f32s(&self.scatter.to_vec());
@@ -159,6 +164,10 @@ impl Frames {
 
     /// Charts [`Frames::save_charts`] wrote, in place of these, all sent with the next frame.
     pub fn load_charts(&mut self, r: &mut Reader) -> Result<()> {
+        let version = r.u64()?;
+        if version != CHARTS_VERSION {
+            return Err(Error::new(format!("checkpoint: charts: version {version} is not one this build reads ({CHARTS_VERSION})")));
+        }
         self.metrics.load(r)?;
         self.episodes.load(r)?;
         let scatter = r.f32s()?;

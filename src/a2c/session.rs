@@ -73,6 +73,8 @@ pub struct Session {
     chart_sources: [Option<usize>; CHART_COLUMNS.len()],
     /// Env 0's steps in the last drawn update; `None` before the first.
     env0_steps: Option<u64>,
+    /// What loading the run could not restore (see [`Session::load_note`]).
+    load_note: Option<String>,
 }
 
 impl Session {
@@ -91,16 +93,32 @@ impl Session {
     pub fn from_checkpoint_json(text: &str) -> Result<Session> {
         let mut session = Session::of(Trainer::from_checkpoint_json(text)?, None, PAGE_BOUNDS);
         let saved: Value = serde_json::from_str(text).map_err(|e| Error::new(format!("checkpoint: not valid JSON ({e})")))?;
-        if let Some(charts) = saved.get(CHARTS_KEY) {
-            let charts = charts.as_str().ok_or_else(|| Error::new(format!("checkpoint: \"{CHARTS_KEY}\" must be a string")))?;
-            let mut r = Reader::from_base64(charts)?;
-            session.frames.load_charts(&mut r)?;
-            r.finish()?;
-        }
+        let charts_note = match saved.get(CHARTS_KEY) {
+            Some(charts) => {
+                let charts = charts.as_str().ok_or_else(|| Error::new(format!("checkpoint: \"{CHARTS_KEY}\" must be a string")))?;
+                let mut r = Reader::from_base64(charts)?;
+                session.frames.load_charts(&mut r)?;
+                r.finish()?;
+                None
+            }
+            None => Some("The file holds no charts (a trainer's checkpoint, or a run saved before runs kept them): they start from here."),
+        };
+        let trainer_note = session.main.trainer().load_note();
+        session.load_note = match (trainer_note, charts_note) {
+            (Some(a), Some(b)) => Some(format!("{a} {b}")),
+            (a, b) => a.or(b).map(String::from),
+        };
         session.frames.show_latest(session.main.metrics_row());
         let row = session.main.present_row()?;
         session.frames.add_trace(&row);
         Ok(session)
+    }
+
+    /// For a run loaded from a file, the one line that says what of it
+    /// starts afresh ([`Trainer::load_note`], and the charts when the file
+    /// has none); none otherwise.
+    pub fn load_note(&self) -> Option<&str> {
+        self.load_note.as_deref()
     }
 
     /// The main run's checkpoint ([`Trainer::checkpoint_json`]) with its
@@ -127,6 +145,7 @@ impl Session {
             speed: Speed::default(),
             chart_sources,
             env0_steps: None,
+            load_note: None,
         }
     }
 

@@ -408,10 +408,15 @@ fn a_session_hands_over_one_frame_of_typed_arrays() {
     // What a checkpoint of an older version could not restore is said on both.
     let v1 = include_str!("../fixtures/checkpoint_v1.json");
     let (old, old_trainer) = (Session::from_checkpoint(JsValue::from_str(v1)).unwrap(), Trainer::from_checkpoint(JsValue::from_str(v1)).unwrap());
-    let note = old.load_note().as_string().expect("a note");
+    let note = old_trainer.load_note().as_string().expect("a note");
     assert!(note.starts_with("This run was saved by an older version (checkpoint version 1)"), "{note}");
-    assert_eq!(get(&old.described(), "loadNote").as_string(), Some(note.clone()));
-    assert_eq!(old_trainer.load_note().as_string(), Some(note));
+    // The session's says too that a file from before runs kept their charts has none.
+    let charts = "The file holds no charts (a trainer's checkpoint, or a run saved before runs kept them): they start from here.";
+    assert_eq!(old.load_note().as_string(), Some(format!("{note} {charts}")));
+    assert_eq!(get(&old.described(), "loadNote").as_string(), Some(format!("{note} {charts}")));
+    let v4 = include_str!("../fixtures/checkpoint_v4.json");
+    assert_eq!(Session::from_checkpoint(JsValue::from_str(v4)).unwrap().load_note().as_string().as_deref(), Some(charts));
+    assert!(Trainer::from_checkpoint(JsValue::from_str(v4)).unwrap().load_note().is_null());
     // Bad input is named.
     assert_js_error(Session::new(obj(r#"{"preset": "fast"}"#), JsValue::from(0)), "compare");
     assert_js_error(Session::new(obj(r#"{"preset": "fast", "critic_updates": 2}"#), JsValue::from(2)), "critic_updates");

@@ -308,4 +308,7 @@ fn a_trainers_checkpoint_loads_as_a_session_with_empty_charts_and_damaged_charts
     assert_eq!(error.0, "checkpoint: \"charts\" must be a string");
     saved["charts"] = json!("AAAA");
     assert!(Session::from_checkpoint_json(&saved.to_string()).unwrap_err().0.starts_with("checkpoint:"));
+    // A layout this build does not know: the version, a u64 of 2, then nothing.
+    saved["charts"] = json!("AgAAAAAAAAA=");
+    assert_eq!(Session::from_checkpoint_json(&saved.to_string()).unwrap_err().0, "checkpoint: charts: version 2 is not one this build reads (1)");
 }

@@ -400,10 +400,10 @@ test('a saved run resumes exactly where it was saved, and looks as it did', TIME
   // Through the page's own button, a run saved by an older version resumes,
   // and the message says what of it starts afresh, in the learner's words.
   const v1 = readFileSync(new URL('../../../tests/fixtures/checkpoint_v1.json', import.meta.url));
-  const old = pkg.Trainer.fromCheckpoint(v1.toString());
+  const old = pkg.Session.fromCheckpoint(v1.toString());
   const v1Note = old.loadNote();
   old.free();
-  assert.match(v1Note, /^This run was saved by an older version/);
+  assert.match(v1Note, /^This run was saved by an older version.* The file holds no charts/);
   await page.locator('a2c-playground >> details.share summary').click();
   await page.locator('a2c-playground >> input[data-ref="runFile"]').setInputFiles({ name: 'v1.json', mimeType: 'application/json', buffer: v1 });
   await page.waitForFunction(() => /^Resumed/.test(document.querySelector('a2c-playground').shadowRoot.querySelector('[data-ref="shareStatus"]').textContent));

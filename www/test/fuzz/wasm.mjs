@@ -783,7 +783,9 @@ function sessionFromCheckpoint(g) {
   const s = r.value;
   try {
     if (alone.error) throw new Broken(`loaded a checkpoint Trainer.fromCheckpoint refuses: ${clip(alone.error.message)}`);
-    if (s.checkpoint() !== alone.value.checkpoint()) throw new Broken('the session resumes otherwise than the trainer');
+    // A session's checkpoint is its trainer's with the page's charts beside it.
+    const { charts, ...run } = JSON.parse(s.checkpoint());
+    if (typeof charts !== 'string' || JSON.stringify(run) !== JSON.stringify(JSON.parse(alone.value.checkpoint()))) throw new Broken('the session resumes otherwise than the trainer');
     if (s.described().compare !== null) throw new Broken('a resumed session has a companion');
     const u = attempt(() => s.step());
     if (u.error) rejectedNaming(u.error, ['diverged']);
