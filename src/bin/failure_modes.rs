@@ -12,7 +12,7 @@
 //! become a preset; a report written with overrides says so.
 use a2c_playground::a2c::config::{preset_names, preset_notes, Config};
 use a2c_playground::a2c::trainer::Trainer;
-use a2c_playground::bench::{main_with, read_flags, seeds_text, solved_at, thousands, Episodes, Runs};
+use a2c_playground::bench::{main_with, read_flags, seeds_text, solved_at, thousands, write_claims, Episodes, Runs};
 use serde_json::Map;
 use std::process::ExitCode;
 
@@ -274,7 +274,7 @@ fn lesson_presets() -> Vec<String> {
 fn parse_args(args: &[String]) -> Result<Runs, String> {
     let mut runs = Runs {
         presets: lesson_presets(),
-        seeds: (0..10).chain([PAGE_SEED]).collect(),
+        seeds: default_seeds(),
         threads: 2,
         out: Some("bench/failure_modes.md".into()),
         overrides: Map::new(),
@@ -352,7 +352,62 @@ fn run(args: Runs) -> Result<(), String> {
     let traces = args.run_all(|preset, config| train(config, &Criterion::of(preset)))?;
     let text = report(&args, &traces)?;
     println!("{text}");
-    args.write(&text)
+    args.write(&text)?;
+    if args.overrides.is_empty() && args.presets == lesson_presets() && args.seeds == default_seeds() {
+        write_claims("failure_modes", claims(&args, &traces))
+    } else {
+        eprintln!("the failure_modes claims were not written: they come from every lesson preset, seeds {}, and no overrides", seeds_text(&default_seeds()));
+        Ok(())
+    }
+}
+
+/// The claims the lessons' notes cite, by preset and column of its table:
+/// `<preset>.<column>.min`, `.max` and `.median` over the seeds other than
+/// [`PAGE_SEED`] of every number the column holds, `.page` at [`PAGE_SEED`],
+/// and `<preset>.met` and `<preset>.seeds`, how many of those seeds met the
+/// criterion.
+fn claims(args: &Runs, traces: &[Vec<Trace>]) -> Vec<(String, f64)> {
+    let mut claims = Vec::new();
+    for (preset, runs) in args.presets.iter().zip(traces) {
+        let criterion = Criterion::of(preset);
+        let judged: Vec<(u64, (Vec<String>, Option<bool>))> = args.seeds.iter().zip(runs).map(|(&seed, trace)| (seed, criterion.judge(trace))).collect();
+        let others = || judged.iter().filter(|(seed, _)| *seed != PAGE_SEED).map(|(_, judged)| judged);
+        if criterion.lesson != Lesson::None {
+            claims.push((format!("{preset}.met"), others().filter(|(_, verdict)| *verdict == Some(true)).count() as f64));
+        }
+        claims.push((format!("{preset}.seeds"), others().count() as f64));
+        for (c, column) in criterion.columns().iter().enumerate() {
+            let key = format!("{preset}.{}", claim_key(column));
+            let mut values: Vec<f64> = others().filter_map(|(cells, _)| cell_number(&cells[c])).collect();
+            values.sort_by(f64::total_cmp);
+            if let (Some(&min), Some(&max)) = (values.first(), values.last()) {
+                let n = values.len();
+                claims.push((format!("{key}.min"), min));
+                claims.push((format!("{key}.max"), max));
+                claims.push((format!("{key}.median"), (values[(n - 1) / 2] + values[n / 2]) / 2.0));
+            }
+            if let Some(page) = judged.iter().find(|(seed, _)| *seed == PAGE_SEED).and_then(|(_, (cells, _))| cell_number(&cells[c])) {
+                claims.push((format!("{key}.page"), page));
+            }
+        }
+    }
+    claims
+}
+
+/// A column's header as a claim's name: "100-ep mean > 400 at" is `100_ep_mean_400_at`.
+fn claim_key(column: &str) -> String {
+    let words: Vec<String> = column.split(|c: char| !c.is_ascii_alphanumeric()).filter(|w| !w.is_empty()).map(str::to_ascii_lowercase).collect();
+    words.join("_")
+}
+
+/// The number a table cell shows ("45,384", "0.83"); none for "–" or "not by 200,000".
+fn cell_number(cell: &str) -> Option<f64> {
+    cell.replace(',', "").parse().ok()
+}
+
+/// Seeds 0–9 and the page's.
+fn default_seeds() -> Vec<u64> {
+    (0..10).chain([PAGE_SEED]).collect()
 }
 
 fn main() -> ExitCode {
