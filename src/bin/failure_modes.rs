@@ -30,14 +30,27 @@ const STILL_FAILED_BELOW: f64 = 200.0;
 const SOLVE_BY: u64 = 200_000;
 /// A critic too fast for its actor shows by this many env steps.
 const FAST_CRITIC_BY: u64 = 50_000;
+/// Env-0 steps per second at the playground page's default speed: index.html
+/// starts it at speed "5", 250 in SPEEDS (www/src/worker/protocol.js). An
+/// update steps every env as far as env 0, so the page shows
+/// `PAGE_PACE × n_envs` env steps a second.
+const PAGE_PACE: u64 = 250;
+/// A student watching the coupling preset at the page's default speed sees
+/// its collapse within this many seconds of pressing Train, and its remedy
+/// solve and stay up for as long.
+const COLLAPSE_WITHIN_S: u64 = 60;
 
-/// What one update leaves for the criteria.
+/// What one update leaves for the criteria and the coupling's signatures.
 struct Point {
     step: u64,
     entropy: f32,
     /// The 100-episode mean reward.
     mean_reward: Option<f64>,
     explained_variance: Option<f64>,
+    value_loss: f32,
+    grad_norm: f32,
+    /// Only on the updates that measure it (every `diagnostics_every`).
+    grad_cosine: Option<f64>,
 }
 
 /// A whole run: every update's point and every finished episode.
@@ -90,10 +103,12 @@ enum Lesson {
 struct Criterion {
     lesson: Lesson,
     fixed: bool,
+    /// The run's envs, which set how many env steps the page shows a second.
+    n_envs: usize,
 }
 
 impl Criterion {
-    fn of(preset: &str) -> Criterion {
+    fn of(preset: &str, config: &Config) -> Criterion {
         // A remedy is judged by its lesson's failure; `entropy-collapse` has two remedies.
         let lesson = preset_notes(preset).and_then(|n| n.lesson);
         let fixed = lesson.is_some_and(|l| l.remedy_preset == preset);
@@ -104,7 +119,17 @@ impl Criterion {
             "coupling-instability" => Lesson::Coupling,
             _ => Lesson::None,
         };
-        Criterion { lesson, fixed }
+        Criterion { lesson, fixed, n_envs: config.n_envs }
+    }
+
+    /// The env steps the page shows a second at its default speed.
+    fn page_steps_per_second(&self) -> u64 {
+        PAGE_PACE * self.n_envs as u64
+    }
+
+    /// The env steps the page shows in [`COLLAPSE_WITHIN_S`] at its default speed.
+    fn collapse_budget(&self) -> u64 {
+        COLLAPSE_WITHIN_S * self.page_steps_per_second()
     }
 
     /// Env steps a run needs for the criterion to be decided.
@@ -115,7 +140,7 @@ impl Criterion {
             (Lesson::CriticTooSlow | Lesson::None, _) => SOLVE_BY,
             (Lesson::CriticTooFast, false) => FAST_CRITIC_BY,
             (Lesson::CriticTooFast, true) => SOLVE_BY,
-            (Lesson::Coupling, _) => 300_000,
+            (Lesson::Coupling, _) => self.collapse_budget(),
         }
     }
 
@@ -132,8 +157,8 @@ impl Criterion {
         }
     }
 
-    fn text(&self) -> &'static str {
-        match (self.lesson, self.fixed) {
+    fn text(&self) -> String {
+        let text = match (self.lesson, self.fixed) {
             (Lesson::EntropyCollapse, false) => {
                 "entropy < 0.1 within 50,000 steps while the 100-episode mean < 200, and that mean still < 200 at 200,000 steps"
             }
@@ -148,10 +173,23 @@ impl Criterion {
                 "explained variance averaged over 20,000–50,000 steps ≥ 0.5 while the entropy stays ≥ 0.6, and the 100-episode mean < 100 at 50,000 steps"
             }
             (Lesson::CriticTooFast, true) => "solved (20-episode mean ≥ 475) by 200,000 steps",
-            (Lesson::Coupling, false) => "within 300,000 steps the 20-episode mean falls from ≥ 400 to ≤ 150 at least once",
-            (Lesson::Coupling, true) => "no such fall within 300,000 steps",
+            (Lesson::Coupling, false) => {
+                return format!(
+                    "within {COLLAPSE_WITHIN_S} s at the page's default speed ({} env steps: {PAGE_PACE} env-0 steps/s × {} envs) \
+                     the 20-episode mean falls from ≥ 400 to ≤ 150 at least once",
+                    thousands(self.collapse_budget() as f64),
+                    self.n_envs
+                )
+            }
+            (Lesson::Coupling, true) => {
+                return format!(
+                    "solved (20-episode mean ≥ 475) and no such fall within the same {COLLAPSE_WITHIN_S} s ({} env steps)",
+                    thousands(self.collapse_budget() as f64)
+                );
+            }
             (Lesson::None, _) => "none (how it learns in 200,000 steps)",
-        }
+        };
+        text.into()
     }
 
     fn columns(&self) -> &'static [&'static str] {
@@ -162,7 +200,7 @@ impl Criterion {
             (Lesson::CriticTooSlow, true) => &["mean explained variance 40k–50k", "solved at"],
             (Lesson::CriticTooFast, false) => &["mean explained variance 20k–50k", "min entropy to 50k", "100-ep mean at 50k"],
             (Lesson::CriticTooFast, true) => &["solved at"],
-            (Lesson::Coupling, _) => &["highest 20-ep mean", "fall ≥ 400 → ≤ 150 at", "solved at"],
+            (Lesson::Coupling, _) => &["highest 20-ep mean", "fall ≥ 400 → ≤ 150 at", "s after Train at the page's speed", "solved at"],
             (Lesson::None, _) => &["solved at", "100-ep mean at end"],
         }
     }
@@ -212,8 +250,10 @@ impl Criterion {
             (Lesson::Coupling, fixed) => {
                 let means = t.episodes.window_means();
                 let highest = means.iter().map(|&(_, m)| m).reduce(f64::max);
-                let fall = first_fall(&means);
-                (vec![number(highest), steps_text(fall), steps_text(solved)], Some(fall.is_none() == fixed))
+                let fall = first_fall(&means).filter(|&f| f <= self.steps());
+                let seconds = fall.map_or("–".into(), |f| format!("{:.0}", f as f64 / self.page_steps_per_second() as f64));
+                let met = if fixed { fall.is_none() && solved.is_some() } else { fall.is_some() };
+                (vec![number(highest), steps_text(fall), seconds, steps_text(solved)], Some(met))
             }
             (Lesson::None, _) => (vec![steps_text(solved), number(t.points.last().and_then(|p| p.mean_reward))], None),
         }
@@ -226,6 +266,115 @@ fn first_fall(means: &[(u64, f64)]) -> Option<u64> {
     means[peak..].iter().find(|&&(_, m)| m <= 150.0).map(|&(step, _)| step)
 }
 
+/// The stretches of a coupling run its signatures compare, in seconds at the
+/// page's default speed before the fall: `before` from 4 s to 1 s, `around`
+/// the last second, whose updates the student sees as the crash.
+const SIGNATURE_WINDOWS_S: [(&str, u64, u64); 2] = [("before", 4, 1), ("around", 1, 0)];
+
+/// The statistics of a stretch the signatures report, as quantiles.
+const SIGNATURE_QUANTILES: [(&str, f64); 5] =
+    [("lowest", 0.0), ("10th percentile", 0.1), ("median", 0.5), ("90th percentile", 0.9), ("highest", 1.0)];
+
+/// A metric the coupling's signatures read, by the name metrics.rs gives it.
+const SIGNATURES: [(&str, fn(&Point) -> Option<f64>); 5] = [
+    ("value_loss", |p| Some(p.value_loss as f64)),
+    ("grad_norm", |p| Some(p.grad_norm as f64)),
+    ("grad_cosine", |p| p.grad_cosine),
+    ("explained_variance", |p| p.explained_variance),
+    ("entropy", |p| Some(p.entropy as f64)),
+];
+
+/// The `q` quantile (0 to 1) of `xs`, by the nearest rank; none when empty.
+fn quantile(mut xs: Vec<f64>, q: f64) -> Option<f64> {
+    xs.sort_by(f64::total_cmp);
+    let last = xs.len().checked_sub(1)?;
+    Some(xs[(q * last as f64).round() as usize])
+}
+
+/// What sets the collapse apart, if anything: each metric's quantiles over
+/// the updates of each of [`SIGNATURE_WINDOWS_S`] in every run that falls,
+/// per seed, then over the seeds: the range of each, and in how many seeds
+/// it is higher around the fall than before.
+fn coupling_signatures(criterion: &Criterion, seeds: &[u64], runs: &[Trace]) -> String {
+    let per_second = criterion.page_steps_per_second();
+    let statistics: Vec<&str> = SIGNATURE_QUANTILES.iter().map(|&(name, _)| name).collect();
+    let stretches: Vec<String> =
+        SIGNATURE_WINDOWS_S.iter().map(|(name, from, to)| format!("**{name}**, from {from} s to {to} s before it")).collect();
+    let mut s = format!(
+        "\nSignatures: each metric's {} over the updates of two stretches before the fall, timed at the page's default \
+         speed: {} (grad_cosine only on the updates that measure it).\n\n| seed | stretch | env steps |",
+        statistics.join(" / "),
+        stretches.join(", and ")
+    );
+    for (name, _) in SIGNATURES {
+        s += &format!(" {name} |");
+    }
+    s += "\n|---:|---|---:|";
+    s += &"---:|".repeat(SIGNATURES.len());
+    s += "\n";
+    // Per metric, per seed that falls: the quantiles of each stretch.
+    let mut all: Vec<Vec<[[f64; SIGNATURE_QUANTILES.len()]; 2]>> = vec![Vec::new(); SIGNATURES.len()];
+    for (&seed, t) in seeds.iter().zip(runs) {
+        let Some(fall) = first_fall(&t.episodes.window_means()) else { continue };
+        let mut rows = [String::new(), String::new()];
+        let mut got = vec![[[f64::NAN; SIGNATURE_QUANTILES.len()]; 2]; SIGNATURES.len()];
+        for (w, &(stretch, from_s, to_s)) in SIGNATURE_WINDOWS_S.iter().enumerate() {
+            let (from, to) = (fall.saturating_sub(from_s * per_second), fall - to_s * per_second);
+            rows[w] = format!("| {seed} | {stretch} | {}–{} |", thousands(from as f64), thousands(to as f64));
+            for (k, (_, read)) in SIGNATURES.iter().enumerate() {
+                let xs: Vec<f64> = t.between(from, to).filter_map(read).collect();
+                let qs = SIGNATURE_QUANTILES.map(|(_, q)| quantile(xs.clone(), q).unwrap_or(f64::NAN));
+                rows[w] += &format!(" {} |", qs.map(short).join(" / "));
+                got[k][w] = qs;
+            }
+        }
+        s += &format!("{}\n{}\n", rows[0], rows[1]);
+        for (k, q) in got.into_iter().enumerate() {
+            all[k].push(q);
+        }
+    }
+    s += &format!(
+        "\nOver the {} seeds that fall: the range (lowest – highest) of each seed's statistic, in how many seeds it is \
+         higher around the fall than before, and the range of around ÷ before.\n\n\
+         | metric | statistic | before | around | higher around | around ÷ before |\n|---|---|---:|---:|---:|---:|\n",
+        all[0].len()
+    );
+    for ((name, _), per_seed) in SIGNATURES.iter().zip(&all) {
+        for (i, (statistic, _)) in SIGNATURE_QUANTILES.iter().enumerate() {
+            let range = |xs: Vec<f64>| {
+                let xs: Vec<f64> = xs.into_iter().filter(|x| x.is_finite()).collect();
+                match (quantile(xs.clone(), 0.0), quantile(xs, 1.0)) {
+                    (Some(lo), Some(hi)) => format!("{} – {}", short(lo), short(hi)),
+                    _ => "–".into(),
+                }
+            };
+            let before: Vec<f64> = per_seed.iter().map(|q| q[0][i]).collect();
+            let around: Vec<f64> = per_seed.iter().map(|q| q[1][i]).collect();
+            let higher = per_seed.iter().filter(|q| q[1][i] > q[0][i]).count();
+            // A ratio says something only where every value is positive (not grad_cosine's).
+            let positive = before.iter().chain(&around).all(|&x| x > 0.0);
+            let ratio: Vec<f64> = if positive { per_seed.iter().map(|q| q[1][i] / q[0][i]).collect() } else { Vec::new() };
+            s += &format!(
+                "| {name} | {statistic} | {} | {} | {higher} of {} | {} |\n",
+                range(before),
+                range(around),
+                per_seed.len(),
+                range(ratio)
+            );
+        }
+    }
+    s
+}
+
+/// About three significant digits, enough to read a signature off.
+fn short(x: f64) -> String {
+    if !x.is_finite() {
+        return "–".into();
+    }
+    let decimals = (2 - x.abs().log10().floor() as i32).clamp(0, 3) as usize;
+    format!("{x:.decimals$}")
+}
+
 fn number(x: Option<f64>) -> String {
     x.map_or("–".into(), |x| format!("{x:.2}"))
 }
@@ -235,15 +384,20 @@ const CHECK_EVERY: usize = 200;
 
 /// Trains until the criterion is decided or its budget of env steps is spent.
 fn train(config: Config, criterion: &Criterion) -> Result<Trace, String> {
+    let every = config.diagnostics_every;
     let mut trainer = Trainer::new(config).map_err(|e| e.to_string())?;
     let mut trace = Trace { points: Vec::new(), episodes: Episodes::default() };
     while trainer.metrics().global_step < criterion.steps() {
         let m = trainer.update().map_err(|e| e.to_string())?;
+        let measured = (m.updates - 1).is_multiple_of(every);
         trace.points.push(Point {
             step: m.global_step,
             entropy: m.entropy,
             mean_reward: m.mean_reward,
             explained_variance: m.explained_variance,
+            value_loss: m.value_loss,
+            grad_norm: m.grad_norm,
+            grad_cosine: m.grad_cosine.filter(|_| measured),
         });
         trace.episodes.record(&trainer);
         if trace.points.len().is_multiple_of(CHECK_EVERY) && criterion.decided(&trace) {
@@ -308,9 +462,10 @@ fn report(args: &Runs, traces: &[Vec<Trace>]) -> Result<String, String> {
     }
     let mut summary = String::from("\n## Summary\n\n| preset | criterion | seeds met | holds |\n|---|---|---:|---|\n");
     for (preset, runs) in args.presets.iter().zip(traces) {
-        let criterion = Criterion::of(preset);
+        let config = args.config(preset, 0)?;
+        let criterion = Criterion::of(preset, &config);
         let title = preset_notes(preset).map_or(String::new(), |n| format!(": {}", n.title));
-        s += &format!("\n## `{preset}`{title}\n\nSettings (changed from the tutorial's): {}.\n\n", settings_text(&args.config(preset, 0)?));
+        s += &format!("\n## `{preset}`{title}\n\nSettings (changed from the tutorial's): {}.\n\n", settings_text(&config));
         s += &format!("Criterion: {}.\n\n| seed | {} | met |\n|---:|", criterion.text(), criterion.columns().join(" | "));
         s += &"---:|".repeat(criterion.columns().len());
         s += "---|\n";
@@ -326,6 +481,9 @@ fn report(args: &Runs, traces: &[Vec<Trace>]) -> Result<String, String> {
             }
             let mark = verdict.map_or("–", |v| if v { "yes" } else { "no" });
             s += &format!("| {seed} | {} | {mark} |\n", cells.join(" | "));
+        }
+        if criterion.lesson == Lesson::Coupling && !criterion.fixed {
+            s += &coupling_signatures(&criterion, &args.seeds, runs);
         }
         let share_met = met * MIN_SHARE_MET.1 >= counted * MIN_SHARE_MET.0;
         let holds = if criterion.lesson == Lesson::None {
@@ -344,7 +502,10 @@ fn report(args: &Runs, traces: &[Vec<Trace>]) -> Result<String, String> {
 }
 
 fn run(args: Runs) -> Result<(), String> {
-    let traces = args.run_all(|preset, config| train(config, &Criterion::of(preset)))?;
+    let traces = args.run_all(|preset, config| {
+        let criterion = Criterion::of(preset, &config);
+        train(config, &criterion)
+    })?;
     let text = report(&args, &traces)?;
     println!("{text}");
     args.write(&text)

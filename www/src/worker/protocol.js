@@ -125,7 +125,8 @@ export function transferables(message) {
 
 // Env-0 steps per second for each speed setting: real time is 1 / tau with
 // CartPole's tau = 0.02 s. ×5 is the playground page's first pace, at which
-// the default preset's learning takes about half a minute to watch.
+// the default preset's learning takes about half a minute to watch; the
+// failure_modes bench times the coupling lesson's collapse at it (PAGE_PACE).
 export const SPEEDS = { 1: 50, 5: 250, 10: 500, 100: 5000, max: Infinity };
 export const REAL_TIME = SPEEDS[1];
 
