@@ -76,7 +76,7 @@ fn presets_fingerprint() -> u64 {
 fn preset_values_change_only_with_the_presets_version() {
     assert_eq!(
         (PRESETS_VERSION, presets_fingerprint()),
-        (3, 0x1b5a_7d73_069c_75db),
+        (4, 0xe74e_d44b_a4e5_6733),
         "a preset's values changed: bump PRESETS_VERSION (old run links made from preset diffs then say they cannot replay) and update this constant"
     );
 }

@@ -18,7 +18,7 @@ export const DIFF_LINKS_PRESETS_VERSION = 1;
 // The presets whose values have changed since then (the trainer's
 // presets_version history: 2 gave critic-too-slow's critic 1e-6 instead of
 // 1e-5; 3 retuned entropy-collapse and coupling-instability, whose remedies
-// are built on them). A link of that time naming only what differed from
+// are built on them; 4 gave coupling-instability 64 envs). A link of that time naming only what differed from
 // any other preset, or naming no preset at all (it then means fast,
 // unchanged), still replays exactly.
 export const CHANGED_SINCE_DIFF_LINKS = [

@@ -17,7 +17,11 @@ use crate::nn::{Activation, Architecture};
 /// solved); `coupling-instability` (and so its remedy) learns at 2.5e-3 with
 /// no entropy bonus and counts time-outs as failures (at 3e-3, bonus 0.01
 /// and bootstrapped time-outs, two seeds in ten never crashed).
-pub const PRESETS_VERSION: u32 = 3;
+/// 4: `coupling-instability` (and so its remedy) runs 64 envs (it was 8, with
+/// which most seeds crashed only after the page's first minute at its default
+/// speed, and some never in 300,000 steps): the page shows eight times the
+/// env steps a second, and every seed crashes within that minute.
+pub const PRESETS_VERSION: u32 = 4;
 
 const fn preset(
     name: &'static str,
@@ -331,6 +335,7 @@ const COUPLING_INSTABILITY: Preset = preset(
     "One shared trunk, a large learning rate and no clipping: fast learning, then crashes; watch grad_cosine.",
     Some(&COUPLING_INSTABILITY_LESSON),
     || Config {
+        n_envs: 64,
         lr: 2.5e-3,
         max_grad_norm: NO_CLIPPING,
         entropy_coef: 0.0,
