@@ -308,23 +308,28 @@ const CRITIC_TOO_FAST_FIXED: Preset = preset(
 );
 
 const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
-    symptom: "The reward climbs to the 500-step limit or near it, then crashes: episodes fall back from 500 steps to \
-        below 150, the 100-episode mean drops with them, and it takes tens of thousands of steps to come back. The value \
-        loss and the gradient norm stay in the hundreds to thousands all along.",
+    symptom: "The reward climbs to the 500-step limit or near it, then crashes: episodes that had lasted 400 steps or \
+        more on average last 150 or fewer, 23 to 52 s after Train at the page's first speed (×5) over seeds 0–9 and 42, \
+        and the 100-episode mean drops with them. From 4 s to 1 s before that fall most updates have a small value loss and \
+        a gradient norm of a few tens (medians of 0.48 to 4.8 and of 15 to 40 over the seeds), with single updates in the \
+        hundreds (peaks of 133 to 683 and of 144 to 800). In the last second before the fall the gradient norm grows in most \
+        seeds: its 90th percentile is higher than before in 10 seeds of 11 (51 to 192, against 32 to 98), with peaks of up \
+        to 1,909, and the explained variance's median is lower in 8 of 11.",
     cause: "Actor and critic are two heads on one trunk of 128 ReLU units, trained at lr 2.5e-3 (about eight times the \
-        tutorial's) with neither gradient clipping nor an entropy bonus, and, as in the tutorial's code, the 500-step \
-        time-out counts as a failure. So V must predict a return of 0 at the time-out from a state that looks like any \
-        other, and the better the policy, the more of its batches hold such a surprise: value errors near 100, a value \
-        loss in the hundreds. The gradient of that loss, with a norm of hundreds to thousands, goes unclipped into the \
-        shared trunk and rewrites the features the policy head reads, so the actor loses what it had learned. The \
-        diagnostic grad_cosine, the cosine between the actor's and the critic's gradients on the shared weights, shows \
-        the conflict: it hovers near 0, with single readings down to about -0.3, while the reward holds, and readings \
-        of -0.6 to -0.7 appear around the crash, the critic's step pointing against the actor's.",
+        tutorial's) with neither gradient clipping nor an entropy bonus, on 64 envs × 5 steps, and, as in the tutorial's \
+        code, the 500-step time-out counts as a failure. So V must predict a return of 0 at the time-out from a state that \
+        looks like those from which the episode goes on, worth up to 1/(1 − γ) = 100, and the better the policy, the more of its batches \
+        hold such a surprise. The gradient of that value loss goes unclipped into the shared trunk and rewrites the features \
+        the policy head reads, so the actor loses what it had learned. The diagnostic grad_cosine, the cosine between the \
+        actor's and the critic's gradients on the shared weights, does not pick out the crash here: its readings stay \
+        between -0.56 and 0.59 from 4 s before the fall to the fall, and its median is higher in the last second than \
+        before in 6 seeds of 11, lower in 5.",
     remedy: "Separate actor and critic networks of the same size, so no weight receives both gradients; the gradient \
         norm clipped at 0.5, so no single update moves far; and lr 1e-4. A separate critic at 1e-4 learns too slowly to \
         be a useful baseline (see \"Critic too slow\"), so the critic gets 1e-3 and five steps per update.",
-    remedy_shows: "The reward climbs to the 500-step limit and stays there: no crash within 300,000 steps, and the \
-        gradient norm, clipped at 0.5, stays small. grad_cosine has nothing to measure: no weight is shared.",
+    remedy_shows: "The reward climbs to the 500-step limit, solved after 177,000 to 220,000 env steps (11 to 14 s at \
+        ×5), and stays there through the minute in which the failure crashes: no fall in seeds 0–9 and 42 but seed 8, \
+        which falls once after 912,000 steps (57 s). grad_cosine has nothing to measure: no weight is shared.",
     failure_preset: "coupling-instability",
     remedy_preset: "coupling-instability-fixed",
 };
@@ -332,7 +337,7 @@ const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
 const COUPLING_INSTABILITY: Preset = preset(
     "coupling-instability",
     "Actor-critic coupling instability",
-    "One shared trunk, a large learning rate and no clipping: fast learning, then crashes; watch grad_cosine.",
+    "One shared trunk, a large learning rate and no clipping: it learns, then crashes within a minute at ×5.",
     Some(&COUPLING_INSTABILITY_LESSON),
     || Config {
         n_envs: 64,
