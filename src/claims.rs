@@ -42,11 +42,14 @@ pub fn page_module(table: &Map<String, Value>) -> String {
     )
 }
 
-/// How a claim reads in a text: a whole number with thousands separators
-/// (45,384), anything else with two decimals (0.83).
+/// How a claim reads in a text, to about three significant digits: a whole
+/// number, or any from 100 up, with thousands separators (45,384), one from 10
+/// with one decimal (15.3), a smaller one with two (0.83).
 pub fn claim_text(value: f64) -> String {
-    if value.fract() == 0.0 {
+    if value.fract() == 0.0 || value.abs() >= 100.0 {
         crate::bench::thousands(value)
+    } else if value.abs() >= 10.0 {
+        format!("{value:.1}")
     } else {
         format!("{value:.2}")
     }

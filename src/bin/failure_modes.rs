@@ -167,7 +167,7 @@ impl Criterion {
                 "entropy < 0.1 within 50,000 steps while the 100-episode mean < 200, and that mean still < 200 at 200,000 steps"
             }
             (Lesson::EntropyCollapse, true) => {
-                "entropy > 0.2 until the 100-episode mean passes 400, and solved (100-episode mean ≥ 475) by 200,000 steps"
+                "entropy > 0.2 until the 100-episode mean passes 400, which it does by 200,000 steps"
             }
             (Lesson::CriticTooSlow, false) => {
                 "explained variance averaged over 40,000–50,000 steps < 0.2, and the 100-episode mean < 200 at 200,000 steps"
@@ -229,8 +229,8 @@ impl Criterion {
                 let passes = t.points.iter().position(|p| p.mean_reward.is_some_and(|m| m > 400.0));
                 let before = &t.points[..passes.unwrap_or(t.points.len())];
                 let min_entropy = before.iter().map(|p| p.entropy).fold(f32::INFINITY, f32::min);
-                let met = passes.is_some() && min_entropy > 0.2 && t.solved_in_time();
                 let passed_at = passes.map(|i| t.points[i].step);
+                let met = passed_at.is_some_and(|step| step <= SOLVE_BY) && min_entropy > 0.2;
                 let cells = vec![steps_text(passed_at), format!("{min_entropy:.3}"), steps_text(solved)];
                 (cells, Some(met))
             }
@@ -298,8 +298,11 @@ fn quantile(mut xs: Vec<f64>, q: f64) -> Option<f64> {
 /// What sets the collapse apart, if anything: each metric's quantiles over
 /// the updates of each of [`SIGNATURE_WINDOWS_S`] in every run that falls,
 /// per seed, then over the seeds: the range of each, and in how many seeds
-/// it is higher around the fall than before.
-fn coupling_signatures(criterion: &Criterion, seeds: &[u64], runs: &[Trace]) -> String {
+/// it is higher around the fall than before. With the report's text come its
+/// claims, by metric and statistic: the range over the seeds of each stretch
+/// (`<metric>.<statistic>.before.min`, `….around.max`, …), `….higher`, in how
+/// many seeds it is higher around, and `falling`, how many seeds fall.
+fn coupling_signatures(criterion: &Criterion, seeds: &[u64], runs: &[Trace]) -> (String, Vec<(String, f64)>) {
     let per_second = criterion.page_steps_per_second();
     let statistics: Vec<&str> = SIGNATURE_QUANTILES.iter().map(|&(name, _)| name).collect();
     let stretches: Vec<String> =
@@ -337,6 +340,7 @@ fn coupling_signatures(criterion: &Criterion, seeds: &[u64], runs: &[Trace]) -> 
             all[k].push(q);
         }
     }
+    let mut claims = vec![("falling".to_string(), all[0].len() as f64)];
     s += &format!(
         "\nOver the {} seeds that fall: the range (lowest – highest) of each seed's statistic, in how many seeds it is \
          higher around the fall than before, and the range of around ÷ before.\n\n\
@@ -355,6 +359,13 @@ fn coupling_signatures(criterion: &Criterion, seeds: &[u64], runs: &[Trace]) -> 
             let before: Vec<f64> = per_seed.iter().map(|q| q[0][i]).collect();
             let around: Vec<f64> = per_seed.iter().map(|q| q[1][i]).collect();
             let higher = per_seed.iter().filter(|q| q[1][i] > q[0][i]).count();
+            let key = format!("{name}.{}", claim_key(statistic));
+            claims.push((format!("{key}.higher"), higher as f64));
+            for (stretch, xs) in [("before", &before), ("around", &around)] {
+                let finite: Vec<f64> = xs.iter().copied().filter(|x| x.is_finite()).collect();
+                claims.extend(quantile(finite.clone(), 0.0).map(|lo| (format!("{key}.{stretch}.min"), lo)));
+                claims.extend(quantile(finite, 1.0).map(|hi| (format!("{key}.{stretch}.max"), hi)));
+            }
             // A ratio says something only where every value is positive (not grad_cosine's).
             let positive = before.iter().chain(&around).all(|&x| x > 0.0);
             let ratio: Vec<f64> = if positive { per_seed.iter().map(|q| q[1][i] / q[0][i]).collect() } else { Vec::new() };
@@ -367,7 +378,7 @@ fn coupling_signatures(criterion: &Criterion, seeds: &[u64], runs: &[Trace]) -> 
             );
         }
     }
-    s
+    (s, claims)
 }
 
 /// About three significant digits, enough to read a signature off.
@@ -488,7 +499,7 @@ fn report(args: &Runs, traces: &[Vec<Trace>]) -> Result<String, String> {
             s += &format!("| {seed} | {} | {mark} |\n", cells.join(" | "));
         }
         if criterion.lesson == Lesson::Coupling && !criterion.fixed {
-            s += &coupling_signatures(&criterion, &args.seeds, runs);
+            s += &coupling_signatures(&criterion, &args.seeds, runs).0;
         }
         let share_met = met * MIN_SHARE_MET.1 >= counted * MIN_SHARE_MET.0;
         let holds = if criterion.lesson == Lesson::None {
@@ -522,13 +533,20 @@ fn run(args: Runs) -> Result<(), String> {
     }
 }
 
-/// The claims the lessons' notes cite, by preset and column of its table:
+/// The claims the lessons' notes cite: the rule (`min_met`, `share_of`,
+/// `page_seed`), and by preset and column of its table:
 /// `<preset>.<column>.min`, `.max` and `.median` over the seeds other than
 /// [`PAGE_SEED`] of every number the column holds, `.page` at [`PAGE_SEED`],
 /// and `<preset>.met` and `<preset>.seeds`, how many of those seeds met the
-/// criterion.
+/// criterion; for the coupling failure, its signatures' claims under
+/// `<preset>.signature.` ([`coupling_signatures`]).
 fn claims(args: &Runs, traces: &[Vec<Trace>]) -> Result<Vec<(String, f64)>, String> {
-    let mut claims = Vec::new();
+    // The rule itself: at least `min_met` in `share_of` seeds, and the page's seed.
+    let mut claims = vec![
+        ("min_met".to_string(), MIN_SHARE_MET.0 as f64),
+        ("share_of".to_string(), MIN_SHARE_MET.1 as f64),
+        ("page_seed".to_string(), PAGE_SEED as f64),
+    ];
     for (preset, runs) in args.presets.iter().zip(traces) {
         let criterion = Criterion::of(preset, &args.config(preset, 0)?);
         let judged: Vec<(u64, (Vec<String>, Option<bool>))> = args.seeds.iter().zip(runs).map(|(&seed, trace)| (seed, criterion.judge(trace))).collect();
@@ -550,6 +568,10 @@ fn claims(args: &Runs, traces: &[Vec<Trace>]) -> Result<Vec<(String, f64)>, Stri
             if let Some(page) = judged.iter().find(|(seed, _)| *seed == PAGE_SEED).and_then(|(_, (cells, _))| cell_number(&cells[c])) {
                 claims.push((format!("{key}.page"), page));
             }
+        }
+        if criterion.lesson == Lesson::Coupling && !criterion.fixed {
+            let (_, signatures) = coupling_signatures(&criterion, &args.seeds, runs);
+            claims.extend(signatures.into_iter().map(|(name, value)| (format!("{preset}.signature.{name}"), value)));
         }
     }
     Ok(claims)

@@ -10,7 +10,7 @@
 //! differs, and each runs the same env steps. A config key flag overrides
 //! that key in all three; a report written with overrides says so.
 use a2c_playground::a2c::trainer::Trainer;
-use a2c_playground::bench::{main_with, number_flag, read_flags, seeds_text, thousands, Runs};
+use a2c_playground::bench::{main_with, number_flag, read_flags, seeds_text, thousands, write_claims, Runs};
 use serde_json::{Map, Value};
 use std::process::ExitCode;
 
@@ -61,10 +61,29 @@ fn mean_text(x: Option<f64>) -> String {
     x.map_or("—".to_string(), |x| format!("{x:.1}"))
 }
 
+/// The runs the texts cite: these seeds, each this many env steps.
+const DEFAULT_SEEDS: std::ops::Range<u64> = 0..5;
+const DEFAULT_STEPS: u64 = 100_000;
+
+/// The claims the REINFORCE lesson cites: `steps` and `seeds`, and by
+/// advantage (`mc`, `mc_baseline`, `gae`) the medians over seeds of
+/// `pg_variance` and of the final 100-episode `mean` (rounded), and
+/// `variance_share`, its pg_variance over REINFORCE's.
+fn claims(medians: &[(&str, Option<f64>, Option<f64>)], seeds: usize, steps: u64) -> Vec<(String, f64)> {
+    let mut claims = vec![("steps".to_string(), steps as f64), ("seeds".to_string(), seeds as f64)];
+    let reinforce = medians[0].1;
+    for (&(_, advantage), &(_, spread, mean)) in SETTINGS.iter().zip(medians) {
+        claims.extend(spread.map(|v| (format!("{advantage}.pg_variance"), v)));
+        claims.extend(mean.map(|m| (format!("{advantage}.mean"), m.round())));
+        claims.extend(spread.zip(reinforce).map(|(v, r)| (format!("{advantage}.variance_share"), v / r)));
+    }
+    claims
+}
+
 fn main() -> ExitCode {
     main_with(USAGE, |args| {
-        let mut runs = Runs { presets: vec![BASE_PRESET.into()], seeds: (0..5).collect(), threads: 2, out: None, overrides: Map::new() };
-        let mut steps = 100_000u64;
+        let mut runs = Runs { presets: vec![BASE_PRESET.into()], seeds: DEFAULT_SEEDS.collect(), threads: 2, out: None, overrides: Map::new() };
+        let mut steps = DEFAULT_STEPS;
         read_flags(args, USAGE, &[], |flag, value| {
             let value = value.unwrap_or_default();
             match flag {
@@ -75,6 +94,7 @@ fn main() -> ExitCode {
             Ok(())
         })?;
         let given_overrides = runs.overrides_text();
+        let measures_claims = given_overrides.is_none() && runs.seeds == DEFAULT_SEEDS.collect::<Vec<_>>() && steps == DEFAULT_STEPS;
         let mut report = format!(
             "# REINFORCE, REINFORCE with baseline and A2C\n\n\
              Written by `make bench` (`cargo run --release --bin reinforce`). The `{BASE_PRESET}` preset with `advantage` \
@@ -115,10 +135,15 @@ fn main() -> ExitCode {
             medians.push((name, median(&mut spreads), median(&mut means)));
         }
         report.push_str("\nMedians over the seeds:\n\n| setting | pg_variance | mean |\n|---|---|---|\n");
-        for (name, spread, mean) in medians {
+        for &(name, spread, mean) in &medians {
             report.push_str(&format!("| {name} | {} | {} |\n", sci(spread), mean_text(mean)));
         }
         print!("{report}");
-        runs.write(&report)
+        runs.write(&report)?;
+        if !measures_claims {
+            eprintln!("the reinforce claims were not written: they come from seeds {} and {} steps, with no overrides", seeds_text(&DEFAULT_SEEDS.collect::<Vec<_>>()), thousands(DEFAULT_STEPS as f64));
+            return Ok(());
+        }
+        write_claims("reinforce", claims(&medians, runs.seeds.len(), steps))
     })
 }

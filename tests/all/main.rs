@@ -6,6 +6,7 @@ mod autodiff;
 mod bench;
 mod cartpole;
 mod checkpoint;
+mod claims;
 mod cli;
 mod completion;
 mod config;

@@ -26,7 +26,7 @@ export const EXPLAIN = {
     'policy_loss L_π = −mean(log π(a_t|s_t)·Â_t) over the batch (left axis) and value_loss L_V = mean((R_t − V(s_t))²) ' +
     '(right axis), two of the three terms of L = L_π + c1·L_V − c2·H. With normalised advantages L_π stays near 0 and says little on its own; ' +
     'L_V falls, rises again as episodes (and so returns) grow, then settles. A value_loss that never comes down is a critic that is not learning; ' +
-    'a jump by orders of magnitude is the coupling instability crashing.',
+    'spikes far above its usual size, unclipped into a shared trunk, are what the coupling instability crashes on.',
   entropy:
     "The policy's entropy H = mean over the batch of −Σ_a π(a|s)·log π(a|s), at most ln 2 ≈ 0.69 nats for two actions " +
     '(a coin flip) and 0 for a policy that always does the same thing. Healthy: it starts near ln 2 and drifts down as the reward rises. ' +
@@ -60,7 +60,7 @@ export const EXPLAIN = {
     'of L_π − c2·H and of c1·L_V on the parameters the actor and critic share. Healthy: the explained variance climbs towards 1 and the ' +
     'cosine stays near 0. Near 0 for long while the episodes are short: a critic too slow. Once solved (the dotted line), the returns ' +
     'barely vary, so it swings to 0 and below even for a good critic: read the scatter then. A cosine near −1: the two heads pull the ' +
-    'shared trunk apart, the road to the coupling instability. pg_variance, the spread of the policy gradient over four parts of the ' +
+    'shared trunk apart (not so at the coupling preset\'s crash: see its note). pg_variance, the spread of the policy gradient over four parts of the ' +
     'batch, is largest for REINFORCE, smaller with a baseline, smaller again with A2C. With critic_updates > 1 each layer has two bars: ' +
     "the policy step's and the last value step's.",
   maps:

@@ -52,7 +52,7 @@ export const NOTE = `
     <dt>The remedy</dt><dd data-ref="noteRemedy"></dd>
   </dl>
   <div class="note-watch" data-ref="noteWatch" hidden>
-    <div class="chart"><h3>Watch grad_cosine around the collapse</h3><div data-chart="coupling"></div></div>
+    <div class="chart"><h3>The collapse beside grad_cosine</h3><div data-chart="coupling"></div></div>
     <p class="hint" data-ref="noteWatchHint"></p>
   </div>
   <button type="button" class="controls-only" data-ref="applyRemedy" hidden>Apply the remedy</button>

@@ -99,8 +99,8 @@ const SB3: Preset = preset(
 const FAST: Preset = preset(
     "fast",
     "Fast",
-    "Stable-Baselines3's A2C with new settings, found by trying many over seeds 0–29 and keeping those that \
-     solve CartPole in the fewest env steps.",
+    "Stable-Baselines3's A2C with new settings, found by a search over many settings and seeds \
+     for those that solve CartPole in the fewest env steps.",
     None,
     || Config {
         n_envs: 12,
@@ -137,9 +137,12 @@ const ONLINE: Preset = preset(
 // the failures show at this size, and they train fast enough to watch live in
 // a browser tab. The criteria they meet are measured in bench/failure_modes.md.
 
-const ENTROPY_COLLAPSE_SYMPTOM: &str = "The entropy drops to near 0 early, mostly within the first 10,000 steps, \
-    while the 100-episode mean is still low, and then the reward stops improving: the policy has settled on one action per state \
-    (often one action everywhere) before it found good ones.";
+const ENTROPY_COLLAPSE_SYMPTOM: &str = "The entropy drops below 0.1 early, after {failure_modes.entropy-collapse.entropy_0_1_at.min} \
+    to {failure_modes.entropy-collapse.entropy_0_1_at.max} steps over {failure_modes.entropy-collapse.seeds} seeds, while the \
+    100-episode mean is still low ({failure_modes.entropy-collapse.100_ep_mean_then.min} to \
+    {failure_modes.entropy-collapse.100_ep_mean_then.max}), and then the reward stops improving: the mean is \
+    {failure_modes.entropy-collapse.100_ep_mean_at_200k.min} to {failure_modes.entropy-collapse.100_ep_mean_at_200k.max} at \
+    200,000 steps. The policy has settled on one action per state (often one action everywhere) before it found good ones.";
 
 const ENTROPY_COLLAPSE_CAUSE: &str = "There is no entropy bonus and the actor learns at 3e-2, a hundred times the \
     tutorial's 3e-4. Adam's steps have about the size of the learning rate whatever the gradient, so a few dozen updates \
@@ -153,9 +156,14 @@ const ENTROPY_COLLAPSE_LESSON: Lesson = Lesson {
     remedy: "Same learning rate, plus an entropy schedule: the coefficient starts at 0.5, strong enough to hold the \
         entropy up while the policy is still learning, and falls linearly to 0 over 200,000 steps, so that the policy can \
         become nearly deterministic once it is good.",
-    remedy_shows: "The entropy stays above 0.2 while the reward climbs, and the 100-episode mean passes 400 after \
-        about 90,000 to 145,000 steps; only then, as the coefficient keeps falling, does the policy become nearly \
-        deterministic. In about one seed in ten the strong early bonus keeps the policy near random for the whole run.",
+    remedy_shows: "The entropy stays above 0.2 while the reward climbs (its lowest before the mean passes 400 is \
+        {failure_modes.entropy-collapse-fixed.min_entropy_before.min} to {failure_modes.entropy-collapse-fixed.min_entropy_before.max}), \
+        and the 100-episode mean passes 400 after {failure_modes.entropy-collapse-fixed.100_ep_mean_400_at.min} to \
+        {failure_modes.entropy-collapse-fixed.100_ep_mean_400_at.max} steps; only then, as the coefficient keeps falling, does \
+        the policy become nearly deterministic. {failure_modes.entropy-collapse-fixed.met} of \
+        {failure_modes.entropy-collapse-fixed.seeds} seeds pass 400 by 200,000 steps with the entropy above 0.2, and those that solve (a 100-episode \
+        mean of 475) do so after {failure_modes.entropy-collapse-fixed.solved_at.min} to \
+        {failure_modes.entropy-collapse-fixed.solved_at.max} steps.",
     failure_preset: "entropy-collapse",
     remedy_preset: "entropy-collapse-fixed",
 };
@@ -193,10 +201,13 @@ const ENTROPY_COLLAPSE_BONUS_LESSON: Lesson = Lesson {
     remedy: "The tutorial's first solution: the same fast actor with a constant entropy bonus, entropy_coef 0.05 \
         (five times the tutorial's 0.01). The loss subtracts c2·H, so every update pays the actor for keeping both actions \
         likely, from the first step to the last.",
-    remedy_shows: "It does not cure this collapse. The entropy still falls to near 0 within the first 50,000 steps \
-        and the 100-episode mean stays near 9 (one action everywhere), unsolved at 200,000 steps, where the schedule \
-        solves in 60,000 to 105,000 in nine seeds of ten. Once π(a|s) is saturated, the entropy's gradient vanishes with it, so a small \
-        bonus cannot pull the policy back; the schedule's 0.5 holds the entropy up before the logits run apart.",
+    remedy_shows: "It does not cure this collapse: {failure_modes.entropy-collapse-bonus.met} of \
+        {failure_modes.entropy-collapse-bonus.seeds} seeds do what the schedule does (keep the entropy above 0.2 until the \
+        100-episode mean passes 400, by 200,000 steps); the entropy falls as low as \
+        {failure_modes.entropy-collapse-bonus.min_entropy_before.min}, where the schedule solves in \
+        {failure_modes.entropy-collapse-fixed.solved_at.min} to {failure_modes.entropy-collapse-fixed.solved_at.max} steps. Once \
+        π(a|s) is saturated, the entropy's gradient vanishes with it, so a small bonus cannot pull the policy back; the \
+        schedule's 0.5 holds the entropy up before the logits run apart.",
     failure_preset: "entropy-collapse",
     remedy_preset: "entropy-collapse-bonus",
 };
@@ -214,17 +225,23 @@ const ENTROPY_COLLAPSE_BONUS: Preset = preset(
 );
 
 const CRITIC_TOO_SLOW_LESSON: Lesson = Lesson {
-    symptom: "The explained variance stays near 0 and the value loss does not come down: V(s) says nothing about \
-        the returns that follow, and the reward creeps up far more slowly than with a working critic.",
+    symptom: "The explained variance stays near 0 (its mean over 40,000–50,000 steps is \
+        {failure_modes.critic-too-slow.mean_explained_variance_40k_50k.min} to \
+        {failure_modes.critic-too-slow.mean_explained_variance_40k_50k.max}) and the value loss does not come down: V(s) says \
+        nothing about the returns that follow, and the reward creeps up far more slowly than with a working critic (a \
+        100-episode mean of {failure_modes.critic-too-slow.100_ep_mean_at_200k.min} to \
+        {failure_modes.critic-too-slow.100_ep_mean_at_200k.max} at 200,000 steps).",
     cause: "The critic learns at 1e-6, three hundred times slower than the actor, with one step per update, so V stays near \
         its starting value of about 0. The returns are built from the critic too (GAE adds V of the state where the \
         rollout stops), so with V near 0 they count only the 8 rewards inside the rollout: the actor learns with an \
         8-step horizon and a baseline that removes none of the variance.",
     remedy: "The tutorial's first two strategies: the critic learns at 1e-3, about three times the actor's 3e-4, \
-        and takes five steps on each batch before the actor's one. V then tracks the returns (explained variance above \
-        0.8 between 40,000 and 50,000 steps), and bootstrapping from it carries reward from beyond the rollout.",
-    remedy_shows: "The explained variance rises above 0.8 by 40,000 to 50,000 steps and the value loss follows the \
-        returns: V(s) predicts what follows, and the reward climbs to the 500-step limit.",
+        and takes five steps on each batch before the actor's one. V then tracks the returns, and bootstrapping from it \
+        carries reward from beyond the rollout.",
+    remedy_shows: "The explained variance averages {failure_modes.critic-too-slow-fixed.mean_explained_variance_40k_50k.min} to \
+        {failure_modes.critic-too-slow-fixed.mean_explained_variance_40k_50k.max} over 40,000–50,000 steps and the value loss \
+        follows the returns: V(s) predicts what follows, and the agent solves after \
+        {failure_modes.critic-too-slow-fixed.solved_at.min} to {failure_modes.critic-too-slow-fixed.solved_at.max} steps.",
     failure_preset: "critic-too-slow",
     remedy_preset: "critic-too-slow-fixed",
 };
@@ -259,14 +276,17 @@ const CRITIC_TOO_SLOW_FIXED: Preset = preset(
 );
 
 const CRITIC_TOO_FAST_LESSON: Lesson = Lesson {
-    symptom: "The explained variance climbs to about 0.8, so the value loss is about a fifth of the returns' \
-        variance: the critic predicts the returns of the policy it sees. Yet the actor stays random: the entropy stays \
-        above 0.65, close to the ln 2 ≈ 0.69 of a coin toss, and the 100-episode mean is near 30 at 50,000 steps, by \
-        which \"Fast\", the same agent with the critic's loss weighted as usual, has reached the 500-step limit.",
+    symptom: "The explained variance climbs (its mean over 20,000–50,000 steps is \
+        {failure_modes.critic-too-fast.mean_explained_variance_20k_50k.min} to \
+        {failure_modes.critic-too-fast.mean_explained_variance_20k_50k.max}): the critic predicts the returns of the policy it \
+        sees. Yet the actor stays random: the entropy stays at or above {failure_modes.critic-too-fast.min_entropy_to_50k.min}, \
+        close to the ln 2 ≈ 0.69 of a coin toss, and the 100-episode mean is \
+        {failure_modes.critic-too-fast.100_ep_mean_at_50k.min} to {failure_modes.critic-too-fast.100_ep_mean_at_50k.max} at \
+        50,000 steps, while \"Fast\", the same agent with the critic's loss weighted as usual, solves in a median of \
+        {learning.fast.solve_median} steps.",
     cause: "One optimiser step moves both networks on the whole loss L_π + c1·L_V, and its gradient is clipped to a \
-        norm of 0.25 as one vector. With c1 at 10,000 the critic's part of that gradient is about a hundred thousand \
-        times the actor's (a norm of 10⁵ to 3.5·10⁵ against about 1), so clipping scales every gradient by about \
-        10⁻⁶. RMSprop divides each gradient by its own running size plus a small ε of 1e-5, so the critic still steps at \
+        norm of 0.25 as one vector. With c1 at 10,000 the critic's part of that gradient dwarfs the actor's, so \
+        clipping scales every gradient down by as much as the critic's needs. RMSprop divides each gradient by its own running size plus a small ε of 1e-5, so the critic still steps at \
         its full learning rate; what is left of the actor's gradient is far smaller than that ε, so it is divided by \
         about ε rather than by its own size, and the actor's weights hardly move. Each update goes almost wholly to the critic: it learns the \
         value of the random policy well, and the policy it judges never changes. No setting of the actor's is touched; \
@@ -274,9 +294,10 @@ const CRITIC_TOO_FAST_LESSON: Lesson = Lesson {
     remedy: "The tutorial's second strategy: five steps on c1·L_V, then one on L_π (critic_updates 5). Each step clips \
         its own gradient, so the actor's is no longer scaled down by the critic's; c1 stays at 10,000, which under RMSprop \
         leaves the critic's own steps as they were.",
-    remedy_shows: "The actor learns at once: the entropy falls as the reward climbs, and it reaches the 500-step limit \
-        after about 20,000 to 36,000 steps, sooner than \"Fast\" itself (40,000 to 56,000), the critic's five steps per \
-        update giving the actor a better baseline.",
+    remedy_shows: "The actor learns at once: the entropy falls as the reward climbs, and it solves after \
+        {failure_modes.critic-too-fast-fixed.solved_at.min} to {failure_modes.critic-too-fast-fixed.solved_at.max} steps (median \
+        {failure_modes.critic-too-fast-fixed.solved_at.median}), where \"Fast\" itself takes {learning.fast.solve_min} to \
+        {learning.fast.solve_max} (median {learning.fast.solve_median}).",
     failure_preset: "critic-too-fast",
     remedy_preset: "critic-too-fast-fixed",
 };
@@ -309,27 +330,50 @@ const CRITIC_TOO_FAST_FIXED: Preset = preset(
 
 const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
     symptom: "The reward climbs to the 500-step limit or near it, then crashes: episodes that had lasted 400 steps or \
-        more on average last 150 or fewer, 23 to 52 s after Train at the page's first speed (×5) over seeds 0–9 and 42, \
-        and the 100-episode mean drops with them. From 4 s to 1 s before that fall most updates have a small value loss and \
-        a gradient norm of a few tens (medians of 0.48 to 4.8 and of 15 to 40 over the seeds), with single updates in the \
-        hundreds (peaks of 133 to 683 and of 144 to 800). In the last second before the fall the gradient norm grows in most \
-        seeds: its 90th percentile is higher than before in 10 seeds of 11 (51 to 192, against 32 to 98), with peaks of up \
-        to 1,909, and the explained variance's median is lower in 8 of 11.",
+        more on average last 150 or fewer, {failure_modes.coupling-instability.s_after_train_at_the_page_s_speed.min} to \
+        {failure_modes.coupling-instability.s_after_train_at_the_page_s_speed.max} s after Train at the page's default speed \
+        over {failure_modes.coupling-instability.seeds} seeds (the page's seed: \
+        {failure_modes.coupling-instability.s_after_train_at_the_page_s_speed.page} s), and the 100-episode mean drops with \
+        them. From 4 s to 1 s before that fall most updates have a small value loss and a gradient norm of a few tens \
+        (medians of {failure_modes.coupling-instability.signature.value_loss.median.before.min} to \
+        {failure_modes.coupling-instability.signature.value_loss.median.before.max} and of \
+        {failure_modes.coupling-instability.signature.grad_norm.median.before.min} to \
+        {failure_modes.coupling-instability.signature.grad_norm.median.before.max} over the seeds), with single updates far \
+        above (peaks of {failure_modes.coupling-instability.signature.value_loss.highest.before.min} to \
+        {failure_modes.coupling-instability.signature.value_loss.highest.before.max} and of \
+        {failure_modes.coupling-instability.signature.grad_norm.highest.before.min} to \
+        {failure_modes.coupling-instability.signature.grad_norm.highest.before.max}). In the last second before the fall the \
+        gradient norm's 90th percentile is higher than before in \
+        {failure_modes.coupling-instability.signature.grad_norm.90th_percentile.higher} of the \
+        {failure_modes.coupling-instability.signature.falling} seeds that fall \
+        ({failure_modes.coupling-instability.signature.grad_norm.90th_percentile.around.min} to \
+        {failure_modes.coupling-instability.signature.grad_norm.90th_percentile.around.max}, against \
+        {failure_modes.coupling-instability.signature.grad_norm.90th_percentile.before.min} to \
+        {failure_modes.coupling-instability.signature.grad_norm.90th_percentile.before.max}), with peaks of up to \
+        {failure_modes.coupling-instability.signature.grad_norm.highest.around.max}, and the explained variance's median is \
+        higher than before in only {failure_modes.coupling-instability.signature.explained_variance.median.higher} of them.",
     cause: "Actor and critic are two heads on one trunk of 128 ReLU units, trained at lr 2.5e-3 (about eight times the \
         tutorial's) with neither gradient clipping nor an entropy bonus, on 64 envs × 5 steps, and, as in the tutorial's \
         code, the 500-step time-out counts as a failure. So V must predict a return of 0 at the time-out from a state that \
-        looks like those from which the episode goes on, worth up to 1/(1 − γ) = 100, and the better the policy, the more of its batches \
-        hold such a surprise. The gradient of that value loss goes unclipped into the shared trunk and rewrites the features \
-        the policy head reads, so the actor loses what it had learned. The diagnostic grad_cosine, the cosine between the \
-        actor's and the critic's gradients on the shared weights, does not pick out the crash here: its readings stay \
-        between -0.56 and 0.59 from 4 s before the fall to the fall, and its median is higher in the last second than \
-        before in 6 seeds of 11, lower in 5.",
+        looks like those from which the episode goes on, worth up to 1/(1 − γ) = 100, and the better the policy, the more of \
+        its batches hold such a surprise. The gradient of that value loss goes unclipped into the shared trunk and rewrites \
+        the features the policy head reads, so the actor loses what it had learned. The diagnostic grad_cosine, the cosine \
+        between the actor's and the critic's gradients on the shared weights, does not pick out the crash here: in the last \
+        second before the fall its readings stay between \
+        {failure_modes.coupling-instability.signature.grad_cosine.lowest.around.min} and \
+        {failure_modes.coupling-instability.signature.grad_cosine.highest.around.max}, much as from 4 s to 1 s before \
+        ({failure_modes.coupling-instability.signature.grad_cosine.lowest.before.min} to \
+        {failure_modes.coupling-instability.signature.grad_cosine.highest.before.max}), and its median is higher in the last \
+        second in {failure_modes.coupling-instability.signature.grad_cosine.median.higher} of the \
+        {failure_modes.coupling-instability.signature.falling} seeds.",
     remedy: "Separate actor and critic networks of the same size, so no weight receives both gradients; the gradient \
         norm clipped at 0.5, so no single update moves far; and lr 1e-4. A separate critic at 1e-4 learns too slowly to \
         be a useful baseline (see \"Critic too slow\"), so the critic gets 1e-3 and five steps per update.",
-    remedy_shows: "The reward climbs to the 500-step limit, solved after 177,000 to 220,000 env steps (11 to 14 s at \
-        ×5), and stays there through the minute in which the failure crashes: no fall in seeds 0–9 and 42 but seed 8, \
-        which falls once after 912,000 steps (57 s). grad_cosine has nothing to measure: no weight is shared.",
+    remedy_shows: "The reward climbs to the 500-step limit, solved after \
+        {failure_modes.coupling-instability-fixed.solved_at.min} to {failure_modes.coupling-instability-fixed.solved_at.max} \
+        env steps, and stays there through the minute in which the failure crashes: \
+        {failure_modes.coupling-instability-fixed.met} of {failure_modes.coupling-instability-fixed.seeds} seeds solve and do \
+        not fall in it. grad_cosine has nothing to measure: no weight is shared.",
     failure_preset: "coupling-instability",
     remedy_preset: "coupling-instability-fixed",
 };
@@ -337,7 +381,7 @@ const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
 const COUPLING_INSTABILITY: Preset = preset(
     "coupling-instability",
     "Actor-critic coupling instability",
-    "One shared trunk, a large learning rate and no clipping: it learns, then crashes within a minute at ×5.",
+    "One shared trunk, a large learning rate and no clipping: it learns, then crashes within a minute at the page's default speed.",
     Some(&COUPLING_INSTABILITY_LESSON),
     || Config {
         n_envs: 64,
@@ -374,7 +418,8 @@ const COUPLING_INSTABILITY_FIXED: Preset = preset(
 const REINFORCE_LESSON: Lesson = Lesson {
     symptom: "The reward climbs, but unevenly: the 100-episode mean stalls and dips between gains, and pg_variance, the \
         spread of the policy gradient between four quarters of the envs, is the largest of the three ways to estimate the \
-        advantage on these settings (REINFORCE, with baseline, A2C).",
+        advantage on these settings: a median of {reinforce.mc.pg_variance} over {reinforce.seeds} seeds, against \
+        {reinforce.mc_baseline.pg_variance} with a baseline and {reinforce.gae.pg_variance} for A2C.",
     cause: "Every action is weighted by G_t, the discounted return of the rest of its episode. In CartPole every reward is \
         +1, so every G_t is positive and grows with the time left: each action is pushed up, the good and the bad ones alike, \
         and only the difference in size between returns tells them apart. Which episodes an env happened to play changes \
@@ -383,9 +428,11 @@ const REINFORCE_LESSON: Lesson = Lesson {
         each action weighted by G_t − V(s_t), how much better the episode went from s_t than the critic expected. A baseline \
         that depends only on the state leaves the expected gradient unchanged, and it removes the part of G_t that every \
         action from s_t would have got anyway.",
-    remedy_shows: "pg_variance falls to about a quarter of REINFORCE's at the same env steps, and the 100-episode mean \
-        after 100,000 steps is higher (medians over five seeds). A2C on the same settings (advantage gae, rollouts of 32 steps) goes further: its advantages \
-        bootstrap from V after a few steps instead of summing a whole episode's rewards, and its pg_variance is smaller again.",
+    remedy_shows: "pg_variance falls to {reinforce.mc_baseline.variance_share} times REINFORCE's at the same env steps, and \
+        the 100-episode mean after {reinforce.steps} steps is {reinforce.mc_baseline.mean} against REINFORCE's {reinforce.mc.mean} \
+        (medians over {reinforce.seeds} seeds). A2C on the same settings (advantage gae, rollouts of 32 steps) goes further: its \
+        advantages bootstrap from V after a few steps instead of summing a whole episode's rewards, its pg_variance is \
+        {reinforce.gae.variance_share} times REINFORCE's and its mean {reinforce.gae.mean}.",
     failure_preset: "reinforce",
     remedy_preset: "reinforce-baseline",
 };
