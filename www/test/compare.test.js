@@ -105,9 +105,12 @@ test("the validator's reason stops a comparison, and only where it applies", asy
   assert.equal((await gate.sides(a3c, { preset: 'fast', critic_updates: 1, a3c_workers: 0 }, { presets, notes })).sides.length, 2);
   // The session's refusal of the companion: the same words the validator gives.
   assert.deepEqual(await gate.sides(a3c, { preset: 'x', critic_updates: 5, a3c_workers: 0 }, { presets, notes }), { reason: 'critic_updates must be 1 when a3c_workers > 0, got 5' });
-  // A valid side the validator refuses is the reason.
+  // A valid side the validator refuses is the reason, by its label.
   const odd = new CompareGate(check, async () => ({ config: { preset: 'x', critic_updates: 5, a3c_workers: 4 } }));
-  assert.deepEqual(await odd.sides(a3c, PRESETS.fast, { presets, notes }), { reason: 'critic_updates must be 1 when a3c_workers > 0, got 5' });
+  assert.deepEqual(await odd.sides(a3c, PRESETS.fast, { presets, notes }), { reason: 'A3C, 4 workers: critic_updates must be 1 when a3c_workers > 0, got 5' });
+  // Several refused: the first, and how many more.
+  const reinforce = await gate.sides({ name: 'reinforce' }, { preset: 'x', critic_updates: 5, a3c_workers: 4 }, { presets, notes });
+  assert.deepEqual(reinforce, { reason: 'A2C (and 2 more of its sides): critic_updates must be 1 when a3c_workers > 0, got 5' });
   // A request that fails (the worker stopped) says so, as the validator's does.
   const stopped = new CompareGate(check, async () => {
     throw new Error('companion: the trainer is not running (stopped)');

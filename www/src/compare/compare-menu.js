@@ -22,6 +22,8 @@ export class CompareMenu {
       const workers = companionWorkers(choice);
       if (workers !== null) ui.compareWorkers.value = String(workers);
       ui.compareWorkers.disabled = choice !== null && workers === null;
+      // What the workers do is said once they do it: beside A3C alone.
+      ui.compareWorkersHint.hidden = workers === null;
     }
     for (const option of ui.compareChoice.options) option.disabled = verdict.disabled.has(option.value);
     ui.compareBlocked.textContent = verdict.text;

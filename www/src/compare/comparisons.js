@@ -121,13 +121,18 @@ export class CompareGate {
     this.companion = companion;
   }
 
-  // Resolves to {sides} when every side is valid, else to {reason}.
+  // Resolves to {sides} when every side is valid, else to {reason}: the
+  // first side the validator refuses, by its label (the others are most
+  // often refused for the same setting, and the line stays short).
   async sides(choice, current, context) {
     const found = await comparisonSides(choice, current, { ...context, companion: this.companion });
     if (found.reason) return found;
     const reasons = await Promise.all(found.sides.map(({ settings }) => this.reason(settings)));
-    const wrong = reasons.filter((r) => r !== null);
-    return wrong.length === 0 ? found : { reason: [...new Set(wrong)].join('; ') };
+    const first = reasons.findIndex((r) => r !== null);
+    if (first < 0) return found;
+    const others = reasons.filter((r) => r !== null).length - 1;
+    const more = others > 0 ? ` (and ${others} more of its sides)` : '';
+    return { reason: `${found.sides[first].label}${more}: ${reasons[first]}` };
   }
 
   reason(settings) {

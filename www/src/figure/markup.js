@@ -233,7 +233,7 @@ export const COMPARE_MENU = `
   </select>
   <label for="compare-workers">A3C workers</label>
   <input type="text" inputmode="numeric" id="compare-workers" data-ref="compareWorkers" value="4" aria-describedby="compare-err">
-  <span>(A3C trains beside this run; a change starts both afresh)</span>
+  <span data-ref="compareWorkersHint" hidden>(A3C trains beside this run; a change starts both afresh)</span>
   <span class="err" id="compare-err" data-ref="compareErr" aria-live="polite"></span>
   <span class="hint blocked" id="compare-blocked" data-ref="compareBlocked" aria-live="polite"></span>
 </div>`;
