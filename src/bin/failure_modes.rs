@@ -536,8 +536,9 @@ fn run(args: Runs) -> Result<(), String> {
 /// The claims the lessons' notes cite: the rule (`min_met`, `share_of`,
 /// `page_seed`), and by preset and column of its table:
 /// `<preset>.<column>.min`, `.max` and `.median` over the seeds other than
-/// [`PAGE_SEED`] of every number the column holds, `.page` at [`PAGE_SEED`],
-/// and `<preset>.met` and `<preset>.seeds`, how many of those seeds met the
+/// [`PAGE_SEED`] of every number the column holds, `.page` at [`PAGE_SEED`]
+/// (for a column of env steps, the same in `.seconds.` at the page's default
+/// speed, whole seconds), and `<preset>.met` and `<preset>.seeds`, how many of those seeds met the
 /// criterion; for the coupling failure, its signatures' claims under
 /// `<preset>.signature.` ([`coupling_signatures`]).
 fn claims(args: &Runs, traces: &[Vec<Trace>]) -> Result<Vec<(String, f64)>, String> {
@@ -559,14 +560,20 @@ fn claims(args: &Runs, traces: &[Vec<Trace>]) -> Result<Vec<(String, f64)>, Stri
             let key = format!("{preset}.{}", claim_key(column));
             let mut values: Vec<f64> = others().filter_map(|(cells, _)| cell_number(&cells[c])).collect();
             values.sort_by(f64::total_cmp);
-            if let (Some(&min), Some(&max)) = (values.first(), values.last()) {
-                let n = values.len();
-                claims.push((format!("{key}.min"), min));
-                claims.push((format!("{key}.max"), max));
-                claims.push((format!("{key}.median"), (values[(n - 1) / 2] + values[n / 2]) / 2.0));
-            }
-            if let Some(page) = judged.iter().find(|(seed, _)| *seed == PAGE_SEED).and_then(|(_, (cells, _))| cell_number(&cells[c])) {
-                claims.push((format!("{key}.page"), page));
+            // A column of env steps ("… at") is also read as the seconds it takes at the page's default speed.
+            let per_second = criterion.page_steps_per_second() as f64;
+            let scales: &[(&str, f64)] = if column.ends_with(" at") { &[("", 1.0), (".seconds", per_second)] } else { &[("", 1.0)] };
+            for &(unit, per) in scales {
+                let in_unit = |x: f64| if per == 1.0 { x } else { (x / per).round() };
+                if let (Some(&min), Some(&max)) = (values.first(), values.last()) {
+                    let n = values.len();
+                    claims.push((format!("{key}{unit}.min"), in_unit(min)));
+                    claims.push((format!("{key}{unit}.max"), in_unit(max)));
+                    claims.push((format!("{key}{unit}.median"), in_unit((values[(n - 1) / 2] + values[n / 2]) / 2.0)));
+                }
+                if let Some(page) = judged.iter().find(|(seed, _)| *seed == PAGE_SEED).and_then(|(_, (cells, _))| cell_number(&cells[c])) {
+                    claims.push((format!("{key}{unit}.page"), in_unit(page)));
+                }
             }
         }
         if criterion.lesson == Lesson::Coupling && !criterion.fixed {

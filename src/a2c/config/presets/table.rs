@@ -138,7 +138,8 @@ const ONLINE: Preset = preset(
 // a browser tab. The criteria they meet are measured in bench/failure_modes.md.
 
 const ENTROPY_COLLAPSE_SYMPTOM: &str = "The entropy drops below 0.1 early, after {failure_modes.entropy-collapse.entropy_0_1_at.min} \
-    to {failure_modes.entropy-collapse.entropy_0_1_at.max} steps over {failure_modes.entropy-collapse.seeds} seeds, while the \
+    to {failure_modes.entropy-collapse.entropy_0_1_at.max} steps over {failure_modes.entropy-collapse.seeds} seeds (within \
+    {failure_modes.entropy-collapse.entropy_0_1_at.seconds.max} s of Train at the page's default speed), while the \
     100-episode mean is still low ({failure_modes.entropy-collapse.100_ep_mean_then.min} to \
     {failure_modes.entropy-collapse.100_ep_mean_then.max}), and then the reward stops improving: the mean is \
     {failure_modes.entropy-collapse.100_ep_mean_at_200k.min} to {failure_modes.entropy-collapse.100_ep_mean_at_200k.max} at \
@@ -159,7 +160,9 @@ const ENTROPY_COLLAPSE_LESSON: Lesson = Lesson {
     remedy_shows: "The entropy stays above 0.2 while the reward climbs (its lowest before the mean passes 400 is \
         {failure_modes.entropy-collapse-fixed.min_entropy_before.min} to {failure_modes.entropy-collapse-fixed.min_entropy_before.max}), \
         and the 100-episode mean passes 400 after {failure_modes.entropy-collapse-fixed.100_ep_mean_400_at.min} to \
-        {failure_modes.entropy-collapse-fixed.100_ep_mean_400_at.max} steps; only then, as the coefficient keeps falling, does \
+        {failure_modes.entropy-collapse-fixed.100_ep_mean_400_at.max} steps \
+        ({failure_modes.entropy-collapse-fixed.100_ep_mean_400_at.seconds.min} to \
+        {failure_modes.entropy-collapse-fixed.100_ep_mean_400_at.seconds.max} s at the page's default speed); only then, as the coefficient keeps falling, does \
         the policy become nearly deterministic. {failure_modes.entropy-collapse-fixed.met} of \
         {failure_modes.entropy-collapse-fixed.seeds} seeds pass 400 by 200,000 steps with the entropy above 0.2, and those that solve (a 100-episode \
         mean of 475) do so after {failure_modes.entropy-collapse-fixed.solved_at.min} to \
@@ -241,7 +244,9 @@ const CRITIC_TOO_SLOW_LESSON: Lesson = Lesson {
     remedy_shows: "The explained variance averages {failure_modes.critic-too-slow-fixed.mean_explained_variance_40k_50k.min} to \
         {failure_modes.critic-too-slow-fixed.mean_explained_variance_40k_50k.max} over 40,000–50,000 steps and the value loss \
         follows the returns: V(s) predicts what follows, and the agent solves after \
-        {failure_modes.critic-too-slow-fixed.solved_at.min} to {failure_modes.critic-too-slow-fixed.solved_at.max} steps.",
+        {failure_modes.critic-too-slow-fixed.solved_at.min} to {failure_modes.critic-too-slow-fixed.solved_at.max} steps \
+        ({failure_modes.critic-too-slow-fixed.solved_at.seconds.min} to {failure_modes.critic-too-slow-fixed.solved_at.seconds.max} s \
+        at the page's default speed).",
     failure_preset: "critic-too-slow",
     remedy_preset: "critic-too-slow-fixed",
 };
@@ -296,7 +301,8 @@ const CRITIC_TOO_FAST_LESSON: Lesson = Lesson {
         leaves the critic's own steps as they were.",
     remedy_shows: "The actor learns at once: the entropy falls as the reward climbs, and it solves after \
         {failure_modes.critic-too-fast-fixed.solved_at.min} to {failure_modes.critic-too-fast-fixed.solved_at.max} steps (median \
-        {failure_modes.critic-too-fast-fixed.solved_at.median}), where \"Fast\" itself takes {learning.fast.solve_min} to \
+        {failure_modes.critic-too-fast-fixed.solved_at.median}, {failure_modes.critic-too-fast-fixed.solved_at.seconds.median} s at \
+        the page's default speed), where \"Fast\" itself takes {learning.fast.solve_min} to \
         {learning.fast.solve_max} (median {learning.fast.solve_median}).",
     failure_preset: "critic-too-fast",
     remedy_preset: "critic-too-fast-fixed",
@@ -371,7 +377,8 @@ const COUPLING_INSTABILITY_LESSON: Lesson = Lesson {
         be a useful baseline (see \"Critic too slow\"), so the critic gets 1e-3 and five steps per update.",
     remedy_shows: "The reward climbs to the 500-step limit, solved after \
         {failure_modes.coupling-instability-fixed.solved_at.min} to {failure_modes.coupling-instability-fixed.solved_at.max} \
-        env steps, and stays there through the minute in which the failure crashes: \
+        env steps ({failure_modes.coupling-instability-fixed.solved_at.seconds.min} to \
+        {failure_modes.coupling-instability-fixed.solved_at.seconds.max} s at the page's default speed), and stays there through the minute in which the failure crashes: \
         {failure_modes.coupling-instability-fixed.met} of {failure_modes.coupling-instability-fixed.seeds} seeds solve and do \
         not fall in it. grad_cosine has nothing to measure: no weight is shared.",
     failure_preset: "coupling-instability",
