@@ -59,25 +59,16 @@ pub fn claim_text(value: f64) -> String {
 /// a name the table lacks is left as it is, for [`unknown_claims`] to report.
 pub fn fill(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
-    let mut rest = text;
-    while let Some(open) = rest.find('{') {
-        out.push_str(&rest[..open]);
-        let after = &rest[open..];
-        match after.find('}').map(|close| (&after[1..close], close)) {
-            Some((name, close)) if is_name(name) => {
-                match claims().get(name).and_then(Value::as_f64) {
-                    Some(value) => out.push_str(&claim_text(value)),
-                    None => out.push_str(&after[..=close]),
-                }
-                rest = &after[close + 1..];
-            }
-            _ => {
-                out.push('{');
-                rest = &after[1..];
-            }
+    let mut from = 0;
+    for (span, name) in placeholders(text) {
+        out.push_str(&text[from..span.start]);
+        match claims().get(name).and_then(Value::as_f64) {
+            Some(value) => out.push_str(&claim_text(value)),
+            None => out.push_str(&text[span.clone()]),
         }
+        from = span.end;
     }
-    out.push_str(rest);
+    out.push_str(&text[from..]);
     out
 }
 
@@ -93,18 +84,22 @@ pub fn fill_json(value: &mut Value) {
 
 /// The `{section.name}` placeholders in `text` that name no claim.
 pub fn unknown_claims(text: &str) -> Vec<String> {
-    let mut unknown = Vec::new();
-    let mut rest = text;
-    while let Some(open) = rest.find('{') {
-        let after = &rest[open + 1..];
-        if let Some(name) = after.find('}').map(|close| &after[..close]).filter(|n| is_name(n)) {
-            if claims().get(name).and_then(Value::as_f64).is_none() {
-                unknown.push(name.to_string());
+    placeholders(text).filter(|(_, name)| claims().get(*name).and_then(Value::as_f64).is_none()).map(|(_, name)| name.to_string()).collect()
+}
+
+/// Each `{section.name}` in `text`: where it stands, braces included, and the name.
+fn placeholders(text: &str) -> impl Iterator<Item = (std::ops::Range<usize>, &str)> {
+    let mut from = 0;
+    std::iter::from_fn(move || {
+        while let Some(open) = text[from..].find('{').map(|i| from + i) {
+            from = open + 1;
+            if let Some(close) = text[from..].find('}').map(|i| from + i).filter(|&close| is_name(&text[from..close])) {
+                from = close + 1;
+                return Some((open..close + 1, &text[open + 1..close]));
             }
         }
-        rest = after;
-    }
-    unknown
+        None
+    })
 }
 
 /// A claim's name: a section and a name, of lower-case letters, digits, `_` and `-`.
