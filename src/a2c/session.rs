@@ -7,10 +7,9 @@ use super::feed::PAGE_TRACE_WIDTH;
 use super::frame::{Bounds, Frame, Frames, CHART_COLUMNS, PAGE_BOUNDS, SPS};
 use super::metrics::Metrics;
 use super::run::Run;
-use super::trainer::Trainer;
+use super::trainer::{checkpoint_of_text, Trainer};
 use crate::error::{Error, Result};
 use crate::snapshot::{Reader, Writer};
-use serde_json::Value;
 
 /// The key of a saved run's charts (see [`Session::checkpoint_json`]).
 const CHARTS_KEY: &str = "charts";
@@ -91,8 +90,8 @@ impl Session {
     /// trainer's checkpoint, which has no charts), with no companion: its
     /// charts as they were saved, its metrics and env 0 in the first frame.
     pub fn from_checkpoint_json(text: &str) -> Result<Session> {
-        let mut session = Session::of(Trainer::from_checkpoint_json(text)?, None, PAGE_BOUNDS);
-        let saved: Value = serde_json::from_str(text).map_err(|e| Error::new(format!("checkpoint: not valid JSON ({e})")))?;
+        let saved = checkpoint_of_text(text)?;
+        let mut session = Session::of(Trainer::from_checkpoint_value(&saved)?, None, PAGE_BOUNDS);
         let charts_note = match saved.get(CHARTS_KEY) {
             Some(charts) => {
                 let charts = charts.as_str().ok_or_else(|| Error::new(format!("checkpoint: \"{CHARTS_KEY}\" must be a string")))?;
@@ -124,7 +123,7 @@ impl Session {
     /// The main run's checkpoint ([`Trainer::checkpoint_json`]) with its
     /// charts as the page keeps them, so a loaded run looks as it was.
     pub fn checkpoint_json(&self) -> String {
-        let mut saved: Value = serde_json::from_str(&self.main.trainer().checkpoint_json()).expect("a checkpoint is JSON");
+        let mut saved = self.main.trainer().checkpoint_value();
         let mut w = Writer::default();
         self.frames.save_charts(&mut w);
         saved[CHARTS_KEY] = w.into_base64().into();

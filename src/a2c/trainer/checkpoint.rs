@@ -25,6 +25,11 @@ impl Trainer {
     /// number the run needs to go on exactly as it would have (weights,
     /// optimiser moments, envs, random generators, episode records) as base64.
     pub fn checkpoint_json(&self) -> String {
+        self.checkpoint_value().to_string()
+    }
+
+    /// [`Trainer::checkpoint_json`] as a JSON value, for a file that adds to it.
+    pub fn checkpoint_value(&self) -> Value {
         let mut w = Writer::default();
         self.save_state(&mut w);
         json!({
@@ -36,13 +41,15 @@ impl Trainer {
             "episodes": self.metrics.episodes,
             "state": w.into_base64(),
         })
-        .to_string()
     }
 
     /// A trainer that resumes a [`Trainer::checkpoint_json`] bit for bit.
     pub fn from_checkpoint_json(text: &str) -> Result<Trainer> {
-        let v: Value =
-            serde_json::from_str(text).map_err(|e| Error::new(format!("checkpoint: not valid JSON ({e})")))?;
+        Trainer::from_checkpoint_value(&checkpoint_of_text(text)?)
+    }
+
+    /// [`Trainer::from_checkpoint_json`] of the parsed JSON.
+    pub fn from_checkpoint_value(v: &Value) -> Result<Trainer> {
         if v.get("format").and_then(Value::as_str) != Some(CHECKPOINT_FORMAT) {
             return Err(Error::new(format!("checkpoint: \"format\" must be \"{CHECKPOINT_FORMAT}\"; is this a checkpoint file?")));
         }
@@ -87,6 +94,11 @@ impl Trainer {
         let verb = if lost.len() == 1 { "starts" } else { "start" };
         Some(format!("This run was saved by an older version (checkpoint version {version}): {parts} {verb} afresh."))
     }
+}
+
+/// A checkpoint file's text as JSON, or an error saying it is not JSON.
+pub fn checkpoint_of_text(text: &str) -> Result<Value> {
+    serde_json::from_str(text).map_err(|e| Error::new(format!("checkpoint: not valid JSON ({e})")))
 }
 
 /// The order of the fields is the state's format: changing it needs a new `CHECKPOINT_VERSION`.

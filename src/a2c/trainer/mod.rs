@@ -5,6 +5,7 @@
 mod a3c;
 mod batch;
 mod checkpoint;
+pub use checkpoint::checkpoint_of_text;
 mod diagnostics;
 mod last_update;
 mod update;
