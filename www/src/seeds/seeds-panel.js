@@ -151,10 +151,7 @@ export class SeedsPanel {
   draw() {
     const { runs, ui } = this;
     if (!runs) return;
-    const sets = runs.sets.map(({ label, runs: seeds }) => {
-      const curves = seeds.map((r) => r.curve);
-      return { label, curves, rows: bands(curves, runs.budget) };
-    });
+    const sets = bandSets(runs, (r) => r.curve);
     const labels = sets.map((set) => set.label);
     setText(ui.seedsTitle, `${runs.solve.window}-episode mean reward over seeds${sets.length > 1 ? `: ${labels.join(' against ')}` : ''}`);
     // What was drawn, and whether from finished runs: the drawing trails
@@ -174,10 +171,7 @@ export class SeedsPanel {
     const offer = lesson !== null && !lesson.holds && runs.sets[0].settings.preset !== VARIANCE_PRESET;
     ui.seedsTryPreset.hidden = !offer;
     if (lesson === null) return;
-    const sets = runs.sets.map(({ label, runs: seeds }) => {
-      const curves = seeds.map((r) => r.variance);
-      return { label, curves, rows: bands(curves, runs.budget) };
-    });
+    const sets = bandSets(runs, (r) => r.variance);
     const drawn = drawBands(ui.seedsVariance, { sets, budget: runs.budget, axis: logAxis(sets) }, colors);
     const offered = offer ? ` The ${VARIANCE_PRESET} preset's settings show it.` : '';
     setText(ui.seedsVerdict, `${runs.done ? '' : 'So far: '}${lesson.text}${offered}`);
@@ -188,6 +182,15 @@ export class SeedsPanel {
   get debugState() {
     return { count: this.count, running: this.running, ...this.drawn, summary: this.ui.seedsSummary.textContent };
   }
+}
+
+// Each setting's seeds as drawBands() takes them: the curve `pick` reads of
+// each seed's run, and the bands over them.
+function bandSets(runs, pick) {
+  return runs.sets.map(({ label, runs: seeds }) => {
+    const curves = seeds.map(pick);
+    return { label, curves, rows: bands(curves, runs.budget) };
+  });
 }
 
 function seedsOf(runs) {
